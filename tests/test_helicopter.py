@@ -138,3 +138,33 @@ def test_compiled_and_python_paths_agree(hover):
         out[flag] = eval(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                                         check=True).stdout)
     assert np.allclose(out["0"], out["1"], rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("aircraft, options", [
+    ("ah1g", {}),
+    ("bo105", {}),
+    ("ah1g", {"scas": "ah1g_example", "ground_contact": True, "ground_effect": True}),
+    ("ah1g", {"rpm_mode": "constant", "wind_ned": (10.0, -5.0, 1.0)}),
+])
+def test_state_derivative_without_outputs_is_bit_identical(aircraft, options):
+    """derivatives_state (the RK stages 2-4) gives the very bits of derivatives_core, gusts included.
+
+    Random states around a 60 kt trim (rates, attitudes, flapping, rotor speed,
+    SCAS filter states and a low altitude for the ground paths all perturbed).
+    """
+    from helidyn.model.helicopter import NDIAG, derivatives_core, derivatives_state
+    from helidyn.units import FPS_PER_KT
+
+    h = Helicopter(aircraft, **options)
+    tr = trim(h, airspeed=60 * FPS_PER_KT, altitude=30.0)
+    assert tr.success, tr.message
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        x = tr.x + rng.normal(0.0, 1.0, S.NX) * np.r_[[5.0, 5.0, 5.0, 0.2, 0.2, 0.2], [0.02] * 4,
+                                                       [10.0, 10.0, 8.0], [0.01] * 6, [1.0, 5.0, 0.01, 0.01],
+                                                       [0.05] * (S.NX - 23)]
+        u = np.r_[tr.u, rng.normal(0.0, 3.0, 6) * (rng.random() < 0.5)]
+        xa, xb = np.empty(S.NX), np.empty(S.NX)
+        derivatives_core(0.0, x, u, h.p, xa, np.empty(NDIAG))
+        derivatives_state(0.0, x, u, h.p, xb, np.full(NDIAG, np.nan))
+        assert np.array_equal(xa, xb, equal_nan=True)

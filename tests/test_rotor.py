@@ -25,7 +25,7 @@ def _rp(eps=0.0, kbeta=0.0, k1=0.0, teeter=True, mbeta=3308.9):
 def _mr(rp, u, v, w, p=0.0, q=0.0, r=0.0, theta0=0.25, a1s_c=0.0, b1s_c=0.0, a0=0.048, a1s=0.0, b1s=0.0,
         a1sd=0.0, b1sd=0.0, a0d=0.0, cw=False, omega=32.88, tilt=0.0):
     out = np.zeros(R.NMR_OUT)
-    R.main_rotor(rp, RHO0, omega, tilt, u, v, w, p, q, r, 0.0, 0.0, 0.0, 1.0, theta0, a1s_c, b1s_c,
+    R.main_rotor(rp, RHO0, omega, math.cos(tilt), math.sin(tilt), u, v, w, p, q, r, 0.0, 0.0, 0.0, 1.0, theta0, a1s_c, b1s_c,
                  a0, a1s, b1s, a0d, a1sd, b1sd, cw, out)
     return out
 
@@ -158,3 +158,65 @@ def test_vortex_ring_curve_is_continuous_with_momentum_theory_at_its_ends():
     vz = 3.0
     nu = R.solve_inflow(0.0, vz * lh, ct, 0.0)[1]
     assert nu / lh == pytest.approx((vz - math.sqrt(vz ** 2 - 4)) / 2, rel=1e-6)
+
+
+def test_inflow_residual_slope_is_its_derivative():
+    """The analytic slope Newton uses agrees with central differences of the residual.
+
+    Over plain momentum theory, ground effect and the vortex-ring blend (both
+    sides of the ground-effect and VRS branches).  Central differences with
+    h = 1e-6 carry an O(h^2 g''') truncation plus 1e-16/h round-off, about
+    1e-8 of the slope here; 1e-5 relative (on a slope of order 1) leaves
+    room and would still catch any wrong term (each is of order 0.01-1).
+    """
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(3000):
+        mu = rng.choice([0.0, rng.uniform(0.0, 0.4)])
+        mu_z = rng.uniform(-0.1, 0.15)
+        ct0 = rng.uniform(-0.002, 0.016)
+        ctl = rng.uniform(0.0, 0.17)
+        vrs_w = rng.choice([0.0, rng.uniform(0.0, 1.0)])
+        ge = rng.choice([0.0, rng.uniform(0.0, 0.5)])
+        lam = rng.uniform(-0.15, 0.1)
+        if abs(lam) < 2e-4 or math.hypot(mu, lam) < 1e-3:
+            continue           # the 1e-9 clamp of sqrt(mu^2 + lam^2) and the ge kink at lam = 0
+        h = 1e-6
+        g, dg = R._inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
+        gp = R._inflow_residual(lam + h, mu, mu_z, ct0, ctl, vrs_w, ge)[0]
+        gm = R._inflow_residual(lam - h, mu, mu_z, ct0, ctl, vrs_w, ge)[0]
+        fd = (gp - gm) / (2 * h)
+        worst = max(worst, abs(dg - fd) / max(1.0, abs(fd)))
+    assert worst < 1e-5, worst
+
+
+@pytest.mark.parametrize("teeter, cw, tilt", [(True, False, 0.0), (True, True, 0.05), (False, False, 0.08),
+                                              (False, True, -0.03)])
+def test_flap_acceleration_increment_equals_a_reevaluation(teeter, cw, tilt):
+    """The closed-form second pass: the change of the flapping accelerations with the airframe
+    angular accelerations (and, for the teetering rotor, the load factor) equals evaluating the
+    rotor again, in hub-body axes, mirrored rotor and tilted shaft included.
+
+    A sideslipping, rolling and pitching condition with flapping rates, so every
+    rotation of the derivation matters.  Round-off of two evaluations of
+    accelerations about 10-100 rad/s^2: 1e-10 absolute is far below the
+    increments (about 0.3-2 rad/s^2) and far above round-off.
+    """
+    rp = _rp(eps=0.0 if teeter else 0.05, kbeta=0.0 if teeter else 3000.0, k1=0.3, teeter=teeter)
+    base = dict(u=150.0, v=-20.0, w=12.0, p=0.2, q=-0.1, r=0.15, theta0=0.22, a1s_c=0.03, b1s_c=-0.02,
+                a1s=0.02, b1s=-0.01, a1sd=0.05, b1sd=-0.04, cw=cw, tilt=tilt)
+    ci, si = math.cos(tilt), math.sin(tilt)
+    pd, qd, rd = 0.7, -0.4, 0.3
+    dnh = 0.2 if teeter else 0.0        # with coning, the load factor also moves the inflow
+    out0 = np.zeros(R.NMR_OUT)
+    out1 = np.zeros(R.NMR_OUT)
+    args = lambda b, pd_, qd_, rd_, nh: (rp, RHO0, 32.88, ci, si, b["u"], b["v"], b["w"], b["p"], b["q"], b["r"],  # noqa: E731
+                                         pd_, qd_, rd_, nh, b["theta0"], b["a1s_c"], b["b1s_c"], 0.048, b["a1s"],
+                                         b["b1s"], 0.01, b["a1sd"], b["b1sd"], b["cw"])
+    R.main_rotor(*args(base, 0.0, 0.0, 0.0, 1.0), out0)
+    R.main_rotor(*args(base, pd, qd, rd, 1.0 + dnh), out1)
+    da0, da1, db1 = R.flap_acceleration_increment(rp, pd, qd, rd, dnh, ci, si)
+    assert abs(out1[R.MR_A1SDD] - out0[R.MR_A1SDD]) > 0.1 and abs(out1[R.MR_B1SDD] - out0[R.MR_B1SDD]) > 0.1
+    assert out1[R.MR_A1SDD] == pytest.approx(out0[R.MR_A1SDD] + da1, abs=1e-10)
+    assert out1[R.MR_B1SDD] == pytest.approx(out0[R.MR_B1SDD] + db1, abs=1e-10)
+    assert out1[R.MR_A0DD] == pytest.approx(out0[R.MR_A0DD] + da0, abs=1e-10)

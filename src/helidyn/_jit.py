@@ -73,15 +73,29 @@ def cache_is_cold() -> bool:
     return not any(Path(CACHE_DIR).rglob("*.nbi"))
 
 
-def njit(func=None, **kwargs):
-    """``numba.njit(cache=True, **kwargs)``, or the identity when disabled.
+def njit(func=None, *, nrt=False, **kwargs):
+    """``numba.njit(cache=True, error_model="numpy", **kwargs)``, or the identity when disabled.
 
     Usable bare (``@njit``) or with options (``@njit(parallel=True)``).
+
+    By default a function is compiled *without* numba's reference-counted
+    memory manager (NRT): the model core never allocates, and without NRT
+    numba emits no atomic reference-count update for each array argument of
+    each call (they cost about a quarter of a derivative evaluation, and in a
+    batch on several cores they contend for shared cache lines).  It also
+    makes "no allocation in the step loop" a compile-time guarantee.  A
+    function that creates arrays says ``@njit(nrt=True)``.
+
+    ``error_model="numpy"``: a float division by zero gives inf/nan (which
+    the integrators' finiteness checks report with the time and state) rather
+    than a branch and an exception path on every division.
     """
     def wrap(f):
         if DISABLED:
             return f
-        opts = {"cache": True}
+        opts = {"cache": True, "error_model": "numpy"}
+        if not nrt:
+            opts["_nrt"] = False
         opts.update(kwargs)
         return _numba.njit(**opts)(f)
 

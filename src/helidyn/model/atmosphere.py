@@ -31,7 +31,7 @@ _TB = (518.67, 389.97, 389.97)
 _LB = (-0.00356616, 0.0, 0.00054864)
 
 
-@njit
+@njit(nrt=True)
 def _base_pressures():
     pb = np.empty(3)
     pb[0] = P0

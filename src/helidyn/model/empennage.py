@@ -129,7 +129,12 @@ def lift_curve_slope(aspect_ratio, sweep_eff):
     (AR 3) 3.77/rad; fin (AR 1.56, 45 deg) 2.33/rad.  Returns 0 for a
     non-positive denominator (degenerate input) instead of dividing.
     """
-    c = math.cos(sweep_eff)
+    return _slope_from_cos(aspect_ratio, math.cos(sweep_eff))
+
+
+@njit
+def _slope_from_cos(aspect_ratio, c):
+    """:func:`lift_curve_slope` from ``c = cos(sweep_eff)`` (the HS has it from its flow angles)."""
     if c < 0.0:
         c = 0.0   # beyond 90 deg effective sweep the surface makes no lift
     den = aspect_ratio + 2.0 * c
@@ -251,21 +256,31 @@ def _faded_coefficients(alpha, cos_beta, a_s, cl_max, aspect_ratio, smooth_drag)
 
 @njit
 def _flow_angles(u, v_normal, w_span):
-    """Squared speed, flow angle atan2(v_normal, u), spanwise angle beta = asin(w_span/V), sin and cos beta.
+    """Local-wind angles of a surface: ``(V^2, alpha_w, sin alpha_w, cos alpha_w, sin beta, cos beta)``.
 
-    The same local-wind angles for both surfaces: for the HS the normal
-    velocity is w and the spanwise one v; for the fin, v and w (App. E, T5/T7).
+    ``alpha_w = atan2(v_normal, u)`` and the spanwise angle ``beta = asin(w_span/V)``;
+    the sines and cosines come from the velocity components (no further
+    trigonometric calls).  The same angles serve both surfaces: for the HS the
+    normal velocity is w and the spanwise one v; for the fin, v and w (App. E, T5/T7).
     """
     vsq = u * u + v_normal * v_normal + w_span * w_span
     if vsq < V_MIN * V_MIN:
-        return vsq, 0.0, 0.0, 0.0, 1.0
-    sb = w_span / math.sqrt(vsq)
+        return vsq, 0.0, 0.0, 1.0, 0.0, 1.0
+    speed = math.sqrt(vsq)
+    sb = w_span / speed
     if sb > 1.0:
         sb = 1.0
     elif sb < -1.0:
         sb = -1.0
-    beta = math.asin(sb)
-    return vsq, math.atan2(v_normal, u), beta, sb, math.cos(beta)
+    alpha_w = math.atan2(v_normal, u)
+    h = math.sqrt(u * u + v_normal * v_normal)
+    if h > 0.0:
+        sa = v_normal / h
+        ca = u / h
+    else:                      # flow along the span: atan2 of signed zeros decides, as before
+        sa = math.sin(alpha_w)
+        ca = math.cos(alpha_w)
+    return vsq, alpha_w, sa, ca, sb, h / speed
 
 
 @njit
@@ -292,15 +307,13 @@ def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta,
     Positive alpha (air from below) gives lift up, Z < 0.  The force acts at
     the quarter chord at the centre of area; the caller adds r_HS x F.
     """
-    vsq, alpha_w, beta, sb, cb = _flow_angles(u, w, v)
+    vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, w, v)
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
-    a_s = lift_curve_slope(aspect_ratio, beta)
+    a_s = _slope_from_cos(aspect_ratio, cb)          # lift_curve_slope(AR, beta_HS)
     cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max,
                                  aspect_ratio, smooth_drag)
     qs = 0.5 * rho * vsq * area * eta
-    sa = math.sin(alpha_w)
-    ca = math.cos(alpha_w)
     x = qs * (cl * sa - cd * ca * cb)
     y = -qs * cd * sb
     z = -qs * (cl * ca + cd * sa * cb)
@@ -333,15 +346,13 @@ def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta,
     resists the sideslip.  A positive i_F (leading edge left) in forward
     flight also gives lift toward -y.  The caller adds r_VF x F.
     """
-    vsq, alpha_w, beta, sb, cb = _flow_angles(u, v, w)
+    vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, v, w)
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
-    a_s = lift_curve_slope(aspect_ratio, sweep + beta)
+    a_s = lift_curve_slope(aspect_ratio, sweep + math.asin(sb))
     cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max,
                                  aspect_ratio, smooth_drag)
     qs = 0.5 * rho * vsq * area * eta
-    sa = math.sin(alpha_w)
-    ca = math.cos(alpha_w)
     x = qs * (cl * sa - cd * ca * cb)
     y = -qs * (cl * ca + cd * sa * cb)
     z = -qs * cd * sb

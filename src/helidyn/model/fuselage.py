@@ -69,6 +69,7 @@ from helidyn._jit import njit
 V_MIN = 1.0e-6                          # ft/s; below this all loads are zero
 BLEND_START = 15.0 * math.pi / 180.0    # psi_f where the high-angle share starts
 BLEND_WIDTH = 15.0 * math.pi / 180.0    # full high-angle model from 30 deg
+COS_BLEND_START = math.cos(BLEND_START)
 
 
 @njit
@@ -96,9 +97,9 @@ def fuselage_blend_weight(cos_psi):
     ``psi_f = acos(u/V)``; ``w = clip((psi_f - 15 deg) / 15 deg, 0, 1)``.
     """
     c = cos_psi
-    if c > 1.0:
-        c = 1.0
-    elif c < -1.0:
+    if c >= COS_BLEND_START:
+        return 0.0           # psi_f <= 15 deg (acos is decreasing): no high-angle share, no acos
+    if c < -1.0:
         c = -1.0
     x = (math.acos(c) - BLEND_START) / BLEND_WIDTH
     if x < 0.0:
@@ -129,18 +130,19 @@ def fuselage_low_angle(alpha, beta, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1,
 
     Valid for |alpha|, |beta| up to the 30 deg blend limit.
     """
-    a = alpha
-    b = beta
+    return _low_angle_loads(alpha, beta, math.sin(alpha), math.cos(alpha), math.sin(beta), math.cos(beta), q,
+                            D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign)
+
+
+@njit
+def _low_angle_loads(a, b, sa, ca, sb, cb, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign):
+    """:func:`fuselage_low_angle` with the sines and cosines of alpha and beta given."""
     drag = q * (D1 + D2 * a + D3 * a * a + D4 * b * b)
     lift = q * (XL0 + XL1 * a)
     side = q * lateral_sign * Y1 * b
     roll = q * lateral_sign * YL1 * b
     pitch = q * (XM1 + XM2 * a)
     yaw = q * lateral_sign * XN1 * b
-    sa = math.sin(a)
-    ca = math.cos(a)
-    sb = math.sin(b)
-    cb = math.cos(b)
     x = -drag * cb * ca - side * sb * ca + lift * sa
     y = side * cb - drag * sb
     z = -lift * ca - drag * cb * sa - side * sb * sa
@@ -211,8 +213,10 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1,
             sb = -1.0
         alpha = math.atan2(w, u)
         beta = math.asin(sb)
-        xl, yl, zl, ll, ml, nl = fuselage_low_angle(
-            alpha, beta, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1,
+        # u > 0 here, so h > 0: the angles' sines and cosines from the velocity components
+        h = math.sqrt(u * u + w * w)
+        xl, yl, zl, ll, ml, nl = _low_angle_loads(
+            alpha, beta, w / h, u / h, sb, h / speed, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1,
             lateral_sign)
         k = 1.0 - wt
         x += k * xl

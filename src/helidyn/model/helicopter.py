@@ -37,10 +37,11 @@ from .fuselage import fuselage_loads
 from .interference import downwash_ratio
 from .rigid_body import dcm_elements, euler_from_quat, gravity_body
 from .scas import scas_controls
-from .rotor import (MR_A0DD, MR_A1SDD, MR_B1SDD, MR_BETAW, MR_CHI, MR_CT, MR_FLAG, MR_H, MR_L,
+from .rotor import (RP_TEETER, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_COS_BW, MR_SIN_BW, MR_CHI, MR_CT, MR_FLAG, MR_H, MR_L,
                     MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_YW, MR_Z, MR_A1W,
                     MR_B1W, MR_DELTA, NMR_OUT, NTR_OUT, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU,
-                    TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, main_rotor, tail_rotor)
+                    TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, flap_acceleration_increment, main_rotor,
+                    tail_rotor)
 
 # ---- diagnostics layout
 COMPONENTS = ("main_rotor", "tail_rotor", "horizontal_stabilizer", "vertical_fin", "fuselage", "ground", "gravity")
@@ -58,12 +59,14 @@ _diag_names = ["D_LON", "D_COL", "D_LAT", "D_PED", "T", "H", "YW", "Q", "LAM", "
  D_Q_E, D_P_E, D_OMEGA_DOT, D_PHI, D_THETA, D_PSI, D_WIND_U, D_WIND_V,
  D_WIND_W) = range(D_TOTAL + 6, D_TOTAL + 6 + 46)   # one per name above (test_layouts.py)
 NDIAG_PUBLIC = D_TOTAL + 6 + len(_diag_names)
-# Scratch space at the end of ``diag`` (not outputs): the rotor result vectors, the load sum and the
-# SCAS work arrays live in the caller's buffer, so the compiled core allocates nothing per call.
+# Scratch space at the end of ``diag`` (not outputs): the rotor results and the SCAS work values live
+# in the caller's buffer at these offsets, so the compiled core allocates nothing per call.  The
+# functions get the whole array and an offset, never a slice: in numba every array view costs an
+# atomic reference-count update, and in a batch those of vehicles sharing one parent array contend
+# for the same cache line across cores.
 D_MRO = NDIAG_PUBLIC
 D_TRO = D_MRO + NMR_OUT
-D_TOT = D_TRO + NTR_OUT
-D_SCAS_WORK = D_TOT + 6
+D_SCAS_WORK = D_TRO + NTR_OUT
 NDIAG = D_SCAS_WORK + 12
 DIAG_NAMES = tuple(
     [f"{c}_{a}" for c in COMPONENTS for a in ("X", "Y", "Z", "L", "M", "N")]
@@ -82,19 +85,32 @@ def _add_load(diag, off, fx, fy, fz, mx, my, mz, rx, ry, rz):
 
 
 @njit
+def _add_main_rotor_load(diag, p):
+    """The main-rotor result (about the hub) as a load about the c.g."""
+    _add_load(diag, D_MR, diag[D_MRO + MR_X], diag[D_MRO + MR_Y], diag[D_MRO + MR_Z], diag[D_MRO + MR_L],
+              diag[D_MRO + MR_M], diag[D_MRO + MR_N], p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
+
+
+@njit
+def _load_sum(diag, k):
+    """Sum over the components (gravity excluded) of load k (X Y Z L M N)."""
+    return (diag[D_MR + k] + diag[D_TR + k] + diag[D_HS + k] + diag[D_VF + k] + diag[D_FUS + k]
+            + diag[D_GND + k])
+
+
+@njit
 def _point_velocity(ua, va, wa, p, q, r, rx, ry, rz):
     """Air-relative velocity of a point at r from the c.g.: V + omega x r."""
     return ua + q * rz - r * ry, va + r * rx - p * rz, wa + p * ry - q * rx
 
 
 @njit
-def _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, mro, ge,
-                     flapping_only):
+def _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, diag, ge):
     pr, qr, rr = x[S.P], x[S.Q], x[S.R]
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
-    main_rotor(p[P.P_MR:P.P_MR + 16], rho, omega, p[P.P_SHAFT_TILT], uh, vh, wh, pr, qr, rr, pd, qd, rd,
+    main_rotor(p, rho, omega, p[P.P_SHAFT_COS], p[P.P_SHAFT_SIN], uh, vh, wh, pr, qr, rr, pd, qd, rd,
                n_h, theta0, a1s, b1s, x[S.A0], x[S.A1S], x[S.B1S], x[S.A0DOT], x[S.A1SDOT], x[S.B1SDOT],
-               p[P.P_MR_CW] > 0.5, mro, ge, flapping_only)
+               p[P.P_MR_CW] > 0.5, diag, ge, P.P_MR, D_MRO)
 
 
 @njit
@@ -190,16 +206,34 @@ def _rigid_accelerations(p, x, fx, fy, fz, mx, my, mz):
     qd = p[P.P_INV11] * ty
     rd = p[P.P_INV20] * tx + p[P.P_INV22] * tz
     # n_H = -z_H . (F_aero / m) / g  (specific force along the shaft, model-notes 2.1)
-    si, ci = math.sin(p[P.P_SHAFT_TILT]), math.cos(p[P.P_SHAFT_TILT])
-    n_h = -(-si * fx + ci * fz) / (p[P.P_MASS] * p[P.P_G])
+    n_h = -(-p[P.P_SHAFT_SIN] * fx + p[P.P_SHAFT_COS] * fz) / (p[P.P_MASS] * p[P.P_G])
     return pd, qd, rd, n_h
 
 
 @njit
 def derivatives_core(t, x, u, p, xdot, diag):
     """State derivative ``xdot`` and diagnostics ``diag`` of the full model (see module doc)."""
-    for i in range(NDIAG_PUBLIC):
-        diag[i] = 0.0
+    _derivatives(t, x, u, p, xdot, diag, True)
+
+
+@njit
+def derivatives_state(t, x, u, p, xdot, diag):
+    """:func:`derivatives_core` without the output block: the same ``xdot``, bit for bit.
+
+    ``diag`` is used as work space and receives the per-component loads, but
+    not the outputs after them (rotor diagnostics, angles, powers): the
+    intermediate Runge-Kutta stages need none of those, and skipping them
+    (Euler angles, flow angles, the zeroing and the stores) saves about a
+    tenth of an evaluation.
+    """
+    _derivatives(t, x, u, p, xdot, diag, False)
+
+
+@njit
+def _derivatives(t, x, u, p, xdot, diag, outputs):
+    if outputs:
+        for i in range(NDIAG_PUBLIC):
+            diag[i] = 0.0
     pr, qr, rr = x[S.P], x[S.Q], x[S.R]
     q0, q1, q2, q3 = x[S.Q0], x[S.Q1], x[S.Q2], x[S.Q3]
     nq = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
@@ -228,11 +262,12 @@ def derivatives_core(t, x, u, p, xdot, diag):
         pa -= u[S.U_GUST + 3]
         qa -= u[S.U_GUST + 4]
         ra -= u[S.U_GUST + 5]
-    phi_e, theta_e, psi_e = euler_from_quat(q0, q1, q2, q3)
+    phi_e = theta_e = psi_e = 0.0
+    if outputs or p[P.P_SCAS_ON] > 0.5:         # the SCAS feeds back roll and pitch attitude
+        phi_e, theta_e, psi_e = euler_from_quat(q0, q1, q2, q3)
     vair = math.sqrt(ua * ua + va * va + wa * wa)
     # --- Fig. 4 SCAS -> App. H controls -> blade angles
-    d_lon, d_col, d_lat, d_ped = scas_controls(x, u, p, vair, theta_e, phi_e, xdot,
-                                               diag[D_SCAS_WORK:D_SCAS_WORK + 12])
+    d_lon, d_col, d_lat, d_ped = scas_controls(x, u, p, vair, theta_e, phi_e, xdot, diag, D_SCAS_WORK)
     theta0, a1s, b1s, theta0_tr = blade_angles(d_lon, d_col, d_lat, d_ped,
                                                p[P.P_C1], p[P.P_C2], p[P.P_C3], p[P.P_C4], p[P.P_C5],
                                                p[P.P_C6], p[P.P_C7], p[P.P_C8], p[P.P_CA1S], p[P.P_CB1S])
@@ -250,40 +285,39 @@ def derivatives_core(t, x, u, p, xdot, diag):
                 ge = 0.5
         else:
             ge = 0.5
-    mro = diag[D_MRO:D_MRO + NMR_OUT]
-    si, ci = math.sin(p[P.P_SHAFT_TILT]), math.cos(p[P.P_SHAFT_TILT])
+    si, ci = p[P.P_SHAFT_SIN], p[P.P_SHAFT_COS]
     n_h0 = (-si * gx + ci * gz) / p[P.P_G]
-    _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, mro, ge, False)
-    vi = mro[MR_VI]
-    chi = mro[MR_CHI]
-    beta_w = mro[MR_BETAW]
+    _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, diag, ge)
+    vi = diag[D_MRO + MR_VI]
+    chi = diag[D_MRO + MR_CHI]
+    cbw = diag[D_MRO + MR_COS_BW]          # hub sideslip beta_w (mirrored for a clockwise rotor)
+    sbw = diag[D_MRO + MR_SIN_BW]
     pw = p[P.P_PRINTED_WEIGHTS] > 0.5
     # downwash moves the air down along the shaft: velocity relative to the air gains -v along z_H
     # --- tail rotor (T3 with the main-rotor downwash, T4)
-    kd = downwash_ratio(chi, beta_w, p, P.K_TR0, P.K_TR90, P.K_TR180, pw) * vi
+    kd = downwash_ratio(chi, cbw, sbw, p, P.K_TR0, P.K_TR90, P.K_TR180, pw) * vi
     ut, vt, wt = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
     ut += kd * si
     wt -= kd * ci
     omega_tr = p[P.P_TR_GEAR] * omega
-    tro = diag[D_TRO:D_TRO + NTR_OUT]
-    tail_rotor(p[P.P_TR:P.P_TR + 16], rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, p[P.P_TR_TOP_FWD] > 0.5, tro)
-    _add_load(diag, D_TR, tro[TR_X], tro[TR_Y], tro[TR_Z], tro[TR_L], tro[TR_M], tro[TR_N],
-              p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
+    tail_rotor(p, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, p[P.P_TR_TOP_FWD] > 0.5, diag, P.P_TR, D_TRO)
+    _add_load(diag, D_TR, diag[D_TRO + TR_X], diag[D_TRO + TR_Y], diag[D_TRO + TR_Z], diag[D_TRO + TR_L],
+              diag[D_TRO + TR_M], diag[D_TRO + TR_N], p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
     # --- horizontal stabilizer (T5/T6)
-    kd = p[P.P_HS_KMR] * downwash_ratio(chi, beta_w, p, P.K_HS0, P.K_HS90, P.K_HS180, pw) * vi
+    kd = p[P.P_HS_KMR] * downwash_ratio(chi, cbw, sbw, p, P.K_HS0, P.K_HS90, P.K_HS180, pw) * vi
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RHS_X], p[P.P_RHS_Y], p[P.P_RHS_Z])
     fx, fy, fz = horizontal_stabilizer(uh + kd * si, vh, wh - kd * ci, rho, p[P.P_HS_AREA], p[P.P_HS_AR],
                                        p[P.P_HS_CLMAX], p[P.P_HS_ETA], p[P.P_HS_INC], p[P.P_SMOOTH_DRAG] > 0.5)
     _add_load(diag, D_HS, fx, fy, fz, 0.0, 0.0, 0.0, p[P.P_RHS_X], p[P.P_RHS_Y], p[P.P_RHS_Z])
     # --- vertical fin (T7/T8): main-rotor downwash and tail-rotor sidewash
-    kd = downwash_ratio(chi, beta_w, p, P.K_VF0, P.K_VF90, P.K_VF180, pw) * vi
+    kd = downwash_ratio(chi, cbw, sbw, p, P.K_VF0, P.K_VF90, P.K_VF180, pw) * vi
     uf, vf, wf = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RVF_X], p[P.P_RVF_Y], p[P.P_RVF_Z])
-    fx, fy, fz = vertical_fin(uf + kd * si, vf + p[P.P_VF_KTR] * tro[TR_VI], wf - kd * ci, rho,
+    fx, fy, fz = vertical_fin(uf + kd * si, vf + p[P.P_VF_KTR] * diag[D_TRO + TR_VI], wf - kd * ci, rho,
                               p[P.P_VF_AREA], p[P.P_VF_AR], p[P.P_VF_SWEEP], p[P.P_VF_CLMAX], p[P.P_VF_ETA],
                               p[P.P_VF_INC], p[P.P_SMOOTH_DRAG] > 0.5)
     _add_load(diag, D_VF, fx, fy, fz, 0.0, 0.0, 0.0, p[P.P_RVF_X], p[P.P_RVF_Y], p[P.P_RVF_Z])
     # --- fuselage (T9/T10)
-    kd = downwash_ratio(chi, beta_w, p, P.K_FUS, P.K_FUS, P.K_FUS, pw) * vi
+    kd = downwash_ratio(chi, cbw, sbw, p, P.K_FUS, P.K_FUS, P.K_FUS, pw) * vi
     ufu, vfu, wfu = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RF_X], p[P.P_RF_Y], p[P.P_RF_Z])
     fl = fuselage_loads(ufu + kd * si, vfu, wfu - kd * ci, rho, p[P.P_D1], p[P.P_D2], p[P.P_D3], p[P.P_D4],
                         p[P.P_D5], p[P.P_D6], p[P.P_XL0], p[P.P_XL1], p[P.P_Y1], p[P.P_YL1], p[P.P_YL2],
@@ -297,31 +331,32 @@ def derivatives_core(t, x, u, p, xdot, diag):
     if p[P.P_GROUND_ON] > 0.5:
         _ground_loads(x, p, c00, c01, c02, c10, c11, c12, c20, c21, c22, diag, xdot)
     # --- main rotor pass 2 with the accelerations the pass-1 loads produce
-    _add_load(diag, D_MR, mro[MR_X], mro[MR_Y], mro[MR_Z], mro[MR_L], mro[MR_M], mro[MR_N],
-              p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
-    tot = diag[D_TOT:D_TOT + 6]
+    _add_main_rotor_load(diag, p)
+    pd, qd, rd, n_h = _rigid_accelerations(p, x, _load_sum(diag, 0), _load_sum(diag, 1), _load_sum(diag, 2),
+                                           _load_sum(diag, 3), _load_sum(diag, 4), _load_sum(diag, 5))
+    if p[P.P_MR + RP_TEETER] > 0.5:
+        # teetering rotor: its loads and inflow do not depend on these accelerations, and the
+        # flapping accelerations depend on them linearly: add the change (the second pass in closed form)
+        _da0, da1, db1 = flap_acceleration_increment(p, pd, qd, rd, n_h - n_h0, ci, si, P.P_MR)
+        diag[D_MRO + MR_A1SDD] += da1
+        diag[D_MRO + MR_B1SDD] += db1
+    else:
+        _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, diag, ge)
+        _add_main_rotor_load(diag, p)
     for k in range(6):
-        tot[k] = (diag[D_MR + k] + diag[D_TR + k] + diag[D_HS + k] + diag[D_VF + k] + diag[D_FUS + k]
-                  + diag[D_GND + k])
-    pd, qd, rd, n_h = _rigid_accelerations(p, x, tot[0], tot[1], tot[2], tot[3], tot[4], tot[5])
-    _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, mro, ge,
-                     p[P.P_MR + 12] > 0.5)
-    _add_load(diag, D_MR, mro[MR_X], mro[MR_Y], mro[MR_Z], mro[MR_L], mro[MR_M], mro[MR_N],
-              p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
-    for k in range(6):
-        tot[k] = (diag[D_MR + k] + diag[D_TR + k] + diag[D_HS + k] + diag[D_VF + k] + diag[D_FUS + k]
-                  + diag[D_GND + k])
-        diag[D_TOTAL + k] = tot[k]
+        diag[D_TOTAL + k] = _load_sum(diag, k)
+    fx, fy, fz = diag[D_TOTAL], diag[D_TOTAL + 1], diag[D_TOTAL + 2]
     m = p[P.P_MASS]
     diag[D_GRAV] = m * gx
     diag[D_GRAV + 1] = m * gy
     diag[D_GRAV + 2] = m * gz
     # --- rigid body (model-notes 8.1)
     u_, v_, w_ = x[S.U], x[S.V], x[S.W]
-    xdot[S.U] = tot[0] / m + gx - (qr * w_ - rr * v_)
-    xdot[S.V] = tot[1] / m + gy - (rr * u_ - pr * w_)
-    xdot[S.W] = tot[2] / m + gz - (pr * v_ - qr * u_)
-    pd, qd, rd, _nh = _rigid_accelerations(p, x, tot[0], tot[1], tot[2], tot[3], tot[4], tot[5])
+    xdot[S.U] = fx / m + gx - (qr * w_ - rr * v_)
+    xdot[S.V] = fy / m + gy - (rr * u_ - pr * w_)
+    xdot[S.W] = fz / m + gz - (pr * v_ - qr * u_)
+    pd, qd, rd, _nh = _rigid_accelerations(p, x, fx, fy, fz, diag[D_TOTAL + 3], diag[D_TOTAL + 4],
+                                           diag[D_TOTAL + 5])
     xdot[S.P] = pd
     xdot[S.Q] = qd
     xdot[S.R] = rd
@@ -334,16 +369,15 @@ def derivatives_core(t, x, u, p, xdot, diag):
     xdot[S.YE] = c10 * u_ + c11 * v_ + c12 * w_
     xdot[S.ZD] = c20 * u_ + c21 * v_ + c22 * w_
     # --- flapping (App. C): first-order form of the second-order equations
-    teeter = p[P.P_MR + 12] > 0.5
+    teeter = p[P.P_MR + RP_TEETER] > 0.5
     xdot[S.A0] = 0.0 if teeter else x[S.A0DOT]
-    xdot[S.A0DOT] = 0.0 if teeter else mro[MR_A0DD]
+    xdot[S.A0DOT] = 0.0 if teeter else diag[D_MRO + MR_A0DD]
     xdot[S.A1S] = x[S.A1SDOT]
     xdot[S.B1S] = x[S.B1SDOT]
-    xdot[S.A1SDOT] = mro[MR_A1SDD]
-    xdot[S.B1SDOT] = mro[MR_B1SDD]
+    xdot[S.A1SDOT] = diag[D_MRO + MR_A1SDD]
+    xdot[S.B1SDOT] = diag[D_MRO + MR_B1SDD]
     # --- rotor speed and engine (App. G)
-    q_req = mro[MR_Q] + p[P.P_TR_GEAR] * tro[TR_Q]
-    p_e = engine_power(x[S.PGAS], x[S.THROTTLE], p[P.P_PMAX])
+    q_req = diag[D_MRO + MR_Q] + p[P.P_TR_GEAR] * diag[D_TRO + TR_Q]
     if p[P.P_RPM_MODE] > 0.5:
         xdot[S.OMEGA] = 0.0
         xdot[S.PGAS] = 0.0
@@ -360,28 +394,31 @@ def derivatives_core(t, x, u, p, xdot, diag):
         xdot[S.THROTTLE] = xtd
         xdot[S.GOVINT] = gid
         omega_dot = od
-    # --- diagnostics
-    diag[D_T] = mro[MR_T]
-    diag[D_H] = mro[MR_H]
-    diag[D_YW] = mro[MR_YW]
-    diag[D_Q] = mro[MR_Q]
-    diag[D_LAM] = mro[MR_LAM]
-    diag[D_VI] = mro[MR_VI]
-    diag[D_MU] = mro[MR_MU]
-    diag[D_BETAW] = mro[MR_BETAW]
-    diag[D_CT] = mro[MR_CT]
-    diag[D_FLAG] = mro[MR_FLAG]
-    diag[D_A1W] = mro[MR_A1W]
-    diag[D_B1W] = mro[MR_B1W]
-    diag[D_CHI] = mro[MR_CHI]
-    diag[D_DELTA] = mro[MR_DELTA]
-    diag[D_TR_T] = tro[TR_T]
-    diag[D_TR_Q] = tro[TR_Q]
-    diag[D_TR_LAM] = tro[TR_LAM]
-    diag[D_TR_VI] = tro[TR_VI]
-    diag[D_TR_MU] = tro[TR_MU]
-    diag[D_TR_CT] = tro[TR_CT]
-    diag[D_TR_FLAG] = tro[TR_FLAG]
+    # --- outputs (not needed for the state derivative)
+    if not outputs:
+        return
+    p_e = engine_power(x[S.PGAS], x[S.THROTTLE], p[P.P_PMAX])
+    diag[D_T] = diag[D_MRO + MR_T]
+    diag[D_H] = diag[D_MRO + MR_H]
+    diag[D_YW] = diag[D_MRO + MR_YW]
+    diag[D_Q] = diag[D_MRO + MR_Q]
+    diag[D_LAM] = diag[D_MRO + MR_LAM]
+    diag[D_VI] = diag[D_MRO + MR_VI]
+    diag[D_MU] = diag[D_MRO + MR_MU]
+    diag[D_BETAW] = math.atan2(sbw, cbw)
+    diag[D_CT] = diag[D_MRO + MR_CT]
+    diag[D_FLAG] = diag[D_MRO + MR_FLAG]
+    diag[D_A1W] = diag[D_MRO + MR_A1W]
+    diag[D_B1W] = diag[D_MRO + MR_B1W]
+    diag[D_CHI] = diag[D_MRO + MR_CHI]
+    diag[D_DELTA] = diag[D_MRO + MR_DELTA]
+    diag[D_TR_T] = diag[D_TRO + TR_T]
+    diag[D_TR_Q] = diag[D_TRO + TR_Q]
+    diag[D_TR_LAM] = diag[D_TRO + TR_LAM]
+    diag[D_TR_VI] = diag[D_TRO + TR_VI]
+    diag[D_TR_MU] = diag[D_TRO + TR_MU]
+    diag[D_TR_CT] = diag[D_TRO + TR_CT]
+    diag[D_TR_FLAG] = diag[D_TRO + TR_FLAG]
     diag[D_D_LON] = d_lon
     diag[D_D_COL] = d_col
     diag[D_D_LAT] = d_lat
@@ -394,9 +431,9 @@ def derivatives_core(t, x, u, p, xdot, diag):
     diag[D_VAIR] = vair
     diag[D_ALPHA] = math.atan2(wa, ua) if vair > 1e-9 else 0.0
     diag[D_BETA] = math.asin(va / vair) if vair > 1e-9 else 0.0
-    diag[D_NZ] = -tot[2] / (m * p[P.P_G])
-    diag[D_P_MR] = mro[MR_Q] * omega / HP
-    diag[D_P_TR] = tro[TR_Q] * omega_tr / HP
+    diag[D_NZ] = -fz / (m * p[P.P_G])
+    diag[D_P_MR] = diag[D_MRO + MR_Q] * omega / HP
+    diag[D_P_TR] = diag[D_TRO + TR_Q] * omega_tr / HP
     diag[D_P_REQ] = q_req * omega / HP
     diag[D_Q_E] = HP * p_e / omega
     diag[D_P_E] = p_e
@@ -508,7 +545,7 @@ class Helicopter:
     def derivatives(self, t, x, u):
         """State derivative (a new array) for the integrators."""
         xd = np.empty(S.NX)
-        derivatives_core(t, np.asarray(x, dtype=float), np.asarray(u, dtype=float), self.p, xd, self._diag)
+        derivatives_state(t, np.asarray(x, dtype=float), np.asarray(u, dtype=float), self.p, xd, self._diag)
         return xd
 
     def evaluate(self, x, u, t=0.0):

@@ -22,8 +22,11 @@ def _cubic(k, i, chi):
 
 
 @njit
-def downwash_ratio(chi, beta_w, k, i0, i90, i180, printed_weights):
+def downwash_ratio(chi, cos_bw, sin_bw, k, i0, i90, i180, printed_weights):
     """w_i/v_i at a component; ``k`` holds the three cubics at offsets i0, i90, i180.
+
+    ``cos_bw, sin_bw``: cosine and sine of the hub sideslip beta_w (the main
+    rotor has them from its hub-wind direction, so no angle is needed here).
 
     Sideslip interpolation: with ``printed_weights`` the seed's legible form,
     weights |cos beta_w| and |sin beta_w|; by default their squares, which sum to
@@ -35,8 +38,8 @@ def downwash_ratio(chi, beta_w, k, i0, i90, i180, printed_weights):
         chi = 0.0
     elif chi > 0.5 * math.pi:
         chi = 0.5 * math.pi
-    cb = math.cos(beta_w)
-    sb = math.sin(beta_w)
+    cb = cos_bw
+    sb = sin_bw
     if printed_weights:
         wc, ws = abs(cb), abs(sb)
     else:

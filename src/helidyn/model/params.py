@@ -12,6 +12,8 @@ any aircraft and lets a batch of helicopters be a 2-D array.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..units import G0
@@ -26,7 +28,7 @@ _names = [
     "RH_X", "RH_Y", "RH_Z", "RTR_X", "RTR_Y", "RTR_Z", "RHS_X", "RHS_Y", "RHS_Z",
     "RVF_X", "RVF_Y", "RVF_Z", "RF_X", "RF_Y", "RF_Z",
     # main rotor
-    "SHAFT_TILT", "OMEGA0", "MR_CW",
+    "SHAFT_TILT", "SHAFT_COS", "SHAFT_SIN", "OMEGA0", "MR_CW",
     # tail rotor
     "TR_GEAR", "TR_TOP_FWD",
     # horizontal stabilizer, vertical fin
@@ -50,14 +52,14 @@ _names = [
 # one index per name above (test_params.py checks the two lists agree)
 (P_MASS, P_G, P_IXX, P_IYY, P_IZZ, P_IXZ, P_INV00, P_INV02, P_INV11, P_INV20, P_INV22, P_RH_X,
  P_RH_Y, P_RH_Z, P_RTR_X, P_RTR_Y, P_RTR_Z, P_RHS_X, P_RHS_Y, P_RHS_Z, P_RVF_X, P_RVF_Y, P_RVF_Z,
- P_RF_X, P_RF_Y, P_RF_Z, P_SHAFT_TILT, P_OMEGA0, P_MR_CW, P_TR_GEAR, P_TR_TOP_FWD, P_HS_AREA,
+ P_RF_X, P_RF_Y, P_RF_Z, P_SHAFT_TILT, P_SHAFT_COS, P_SHAFT_SIN, P_OMEGA0, P_MR_CW, P_TR_GEAR, P_TR_TOP_FWD, P_HS_AREA,
  P_HS_AR, P_HS_CLMAX, P_HS_ETA, P_HS_INC, P_HS_KMR, P_VF_AREA, P_VF_AR, P_VF_SWEEP, P_VF_CLMAX,
  P_VF_ETA, P_VF_INC, P_VF_KTR, P_SMOOTH_DRAG, P_D1, P_D2, P_D3, P_D4, P_D5, P_D6, P_XL0, P_XL1,
  P_Y1, P_YL1, P_YL2, P_XM1, P_XM2, P_XM3, P_XN1, P_XN2, P_LAT_SIGN, P_C1, P_C2, P_C3, P_C4, P_C5,
  P_C6, P_C7, P_C8, P_CA1S, P_CB1S, P_J, P_KE, P_TAU_E, P_TAU_T, P_G1, P_G2, P_G3, P_PMAX, P_PE0,
  P_RPM_MODE, P_DT_ISA, P_WIND_N, P_WIND_E, P_WIND_D, P_PRINTED_WEIGHTS, P_GROUND_ON, P_GE_ON,
  P_GROUND_ELEV, P_GEAR_K, P_GEAR_C, P_GEAR_MU, P_GEAR_V0, P_CP0_X, P_CP0_Y, P_CP0_Z, P_CP1_X,
- P_CP1_Y, P_CP1_Z, P_CP2_X, P_CP2_Y, P_CP2_Z, P_CP3_X, P_CP3_Y, P_CP3_Z) = range(106)
+ P_CP1_Y, P_CP1_Z, P_CP2_X, P_CP2_Y, P_CP2_Z, P_CP3_X, P_CP3_Y, P_CP3_Z) = range(108)
 P_MR = len(_names)                 # main-rotor parameter block (rotor.RP_* layout)
 P_TR = P_MR + NRP                  # tail-rotor block
 P_K = P_TR + NRP                   # downwash cubics: fuselage, HS 0/90/180, TR 0/90/180, VF 0/90/180
@@ -126,6 +128,8 @@ def build_parameters(ac, *, rpm_mode="governed", temperature_deviation=0.0, wind
         tr.radius, tr.lift_slope, tr.solidity, tr.blades, tr.chord, 0.0, d.tr_flap_inertia, 0.0, 0.0,
         tr.pitch_flap_coupling, tr.twist, tr.precone, True, 0.0, False, G0)
     put("SHAFT_TILT", mr.shaft_tilt)
+    put("SHAFT_COS", math.cos(mr.shaft_tilt))     # used by the core (no trigonometry per call)
+    put("SHAFT_SIN", math.sin(mr.shaft_tilt))
     put("OMEGA0", mr.omega)
     put("MR_CW", 1.0 if mr.rotation == "cw" else 0.0)
     put("TR_GEAR", d.tr_gear_ratio)

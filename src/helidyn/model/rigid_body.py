@@ -25,7 +25,7 @@ NRB = 13
 QUAT_NORM_GAIN = 1.0
 
 
-@njit
+@njit(nrt=True)
 def quat_from_euler(phi, theta, psi):
     """Unit quaternion (body-to-NED) from roll, pitch, yaw (rad), 3-2-1 sequence."""
     cph, sph = math.cos(0.5 * phi), math.sin(0.5 * phi)
@@ -66,7 +66,7 @@ def dcm_elements(q0, q1, q2, q3):
             2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3)
 
 
-@njit
+@njit(nrt=True)
 def dcm_body_to_ned(q0, q1, q2, q3):
     """Direction-cosine matrix C with v_ned = C @ v_body (unit quaternion assumed)."""
     c = np.empty((3, 3))

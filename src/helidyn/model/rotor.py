@@ -72,22 +72,23 @@ def rotor_parameters(radius, lift_slope, solidity, blades, chord, hinge_offset, 
 
 
 @njit
-def lock_number(rp, rho):
+def lock_number(rp, rho, o=0):
     """gamma = rho a c R^4 / I_beta at the current density (model-notes 2.2)."""
-    return rho * rp[RP_A] * rp[RP_CHORD] * rp[RP_R] ** 4 / rp[RP_IBETA]
+    r2 = rp[o + RP_R] * rp[o + RP_R]
+    return rho * rp[o + RP_A] * rp[o + RP_CHORD] * (r2 * r2) / rp[o + RP_IBETA]
 
 
 @njit
-def flap_frequency_sq(rp, gamma, omega):
+def flap_frequency_sq(rp, gamma, omega, o=0):
     """p^2 = 1 + K_beta/(I_beta Omega^2) + eps R M_beta/(g I_beta) + gamma K1/8 (1 - 4 eps/3)  (model-notes 2.2)."""
-    eps = rp[RP_EPS]
-    ib = rp[RP_IBETA]
-    return (1.0 + rp[RP_KBETA] / (ib * omega * omega) + eps * rp[RP_R] * rp[RP_MBETA] / (rp[RP_G] * ib)
-            + gamma * rp[RP_K1] / 8.0 * (1.0 - 4.0 / 3.0 * eps))
+    eps = rp[o + RP_EPS]
+    ib = rp[o + RP_IBETA]
+    return (1.0 + rp[o + RP_KBETA] / (ib * omega * omega) + eps * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * ib)
+            + gamma * rp[o + RP_K1] / 8.0 * (1.0 - 4.0 / 3.0 * eps))
 
 
 @njit
-def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h):
+def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, o=0):
     """Tip-path-plane flapping equation (seed eq. 1, model-notes 2.3), hub-wind axes.
 
     ``a_ddot + D a_dot + K a = f`` with identity mass matrix.  Returns the
@@ -96,11 +97,11 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
     angular accelerations (rad/s^2), ``n_h`` the normal load factor along the
     shaft.
     """
-    eps = rp[RP_EPS]
-    k1 = rp[RP_K1]
-    tt = rp[RP_THETA_T]
-    p2 = flap_frequency_sq(rp, gamma, omega)
-    ke = 1.0 + eps * rp[RP_R] * rp[RP_MBETA] / (rp[RP_G] * rp[RP_IBETA])
+    eps = rp[o + RP_EPS]
+    k1 = rp[o + RP_K1]
+    tt = rp[o + RP_THETA_T]
+    p2 = flap_frequency_sq(rp, gamma, omega, o)
+    ke = 1.0 + eps * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * rp[o + RP_IBETA])
     c4 = 0.25 - 2.0 / 3.0 * eps + 0.5 * eps * eps
     c3 = 1.0 / 3.0 - eps + eps * eps
     h = 0.5 * (1.0 - eps) ** 2
@@ -132,7 +133,7 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
           - g2 * mu * e3 * b1c
           + gamma * mu / 8.0 * (2.0 / 3.0 - eps) * pb
           + g2 * e3 * lam
-          - rp[RP_MBETA] / (rp[RP_IBETA] * w2) * n_h)
+          - rp[o + RP_MBETA] / (rp[o + RP_IBETA] * w2) * n_h)
     f2 = (g2 * (e4 + 0.25 * mu2 * h) * a1c
           - 2.0 * ke * pb - g2 * e4 * qb - ke * qdw / w2)
     f3 = (-g2 * mu * (2.0 / 3.0 - eps) * theta0 - g2 * mu * (0.5 - 2.0 / 3.0 * eps) * tt
@@ -146,16 +147,16 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
 
 @njit
 def flap_accelerations(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h,
-                       a0, a1, b1, a0d, a1d, b1d):
+                       a0, a1, b1, a0d, a1d, b1d, o=0):
     """Second derivatives (a0dd, a1dd, b1dd) in hub-wind axes (rad/s^2).
 
     Teetering rotor (seed App. C): the coning row is dropped, ``a0`` is held at
     the precone (its derivatives zero) and enters rows 2-3 as a constant.
     """
-    s = flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h)
+    s = flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, o)
     a1dd = s[19] - (s[3] * a0d + s[4] * a1d + s[5] * b1d) - (s[12] * a0 + s[13] * a1 + s[14] * b1)
     b1dd = s[20] - (s[6] * a0d + s[7] * a1d + s[8] * b1d) - (s[15] * a0 + s[16] * a1 + s[17] * b1)
-    if rp[RP_TEETER] > 0.5:
+    if rp[o + RP_TEETER] > 0.5:
         a0dd = 0.0
     else:
         a0dd = s[18] - (s[0] * a0d + s[1] * a1d + s[2] * b1d) - (s[9] * a0 + s[10] * a1 + s[11] * b1)
@@ -163,11 +164,11 @@ def flap_accelerations(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c,
 
 
 @njit
-def thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, b1c, a0, a1, b1, a0p, b1p):
+def thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o=0):
     """T/F0 without the blade-inertia term (model-notes 2.5, thrust)."""
-    eps = rp[RP_EPS]
-    k1 = rp[RP_K1]
-    tt = rp[RP_THETA_T]
+    eps = rp[o + RP_EPS]
+    k1 = rp[o + RP_K1]
+    tt = rp[o + RP_THETA_T]
     mu2 = mu * mu
     bb = b1c - k1 * b1
     return (0.5 * lam * (1.0 - eps * eps)
@@ -189,12 +190,12 @@ def profile_drag_coefficient(ct, sigma, a):
 
 
 @njit
-def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p):
+def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o=0):
     """H/F0, Y/F0 and Q/(F0 R) in hub-wind axes (model-notes 2.5, verified forms)."""
-    eps = rp[RP_EPS]
-    k1 = rp[RP_K1]
-    tt = rp[RP_THETA_T]
-    a = rp[RP_A]
+    eps = rp[o + RP_EPS]
+    k1 = rp[o + RP_K1]
+    tt = rp[o + RP_THETA_T]
+    a = rp[o + RP_A]
     e2 = 1.0 - eps * eps
     em2 = (1.0 - eps) ** 2
     e1 = 1.0 - eps
@@ -248,18 +249,18 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
 
 @njit
 def hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
-                     a1d, b1d, a1dd, b1dd, pw, qw):
+                     a1d, b1d, a1dd, b1dd, pw, qw, o=0):
     """Hub moments L_w, M_w (lb ft) from the flap spring and the hinge shear (model-notes 2.5).
 
-    Zero for a teetering rotor (eps = K_beta = 0).  With ``rp[RP_CORIOLIS]`` set,
+    Zero for a teetering rotor (eps = K_beta = 0).  With ``rp[o + RP_CORIOLIS]`` set,
     adds the optional Coriolis completion of the hinge shear (model-notes 2.5,
     deviation D3 of the docs).
     """
-    eps = rp[RP_EPS]
-    k1 = rp[RP_K1]
-    tt = rp[RP_THETA_T]
-    nb = rp[RP_NB]
-    r = rp[RP_R]
+    eps = rp[o + RP_EPS]
+    k1 = rp[o + RP_K1]
+    tt = rp[o + RP_THETA_T]
+    nb = rp[o + RP_NB]
+    r = rp[o + RP_R]
     e2 = 1.0 - eps * eps
     e1 = 1.0 - eps
     mu2 = mu * mu
@@ -268,19 +269,19 @@ def hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, 
     bb = b1c - k1 * b1
     x1 = b1p - a1
     x2 = a1p + b1
-    sb = rp[RP_MBETA] / rp[RP_G]        # first mass moment of the blade about the hinge, slug ft
+    sb = rp[o + RP_MBETA] / rp[o + RP_G]        # first mass moment of the blade about the hinge, slug ft
     er = eps * r
     w2 = omega * omega
-    aero = eps * rho * rp[RP_A] * rp[RP_CHORD] * r ** 4 * w2
-    mw = (0.5 * nb * (rp[RP_KBETA] * a1 - er * sb * (a1dd + 2.0 * omega * b1d - w2 * a1))
+    aero = eps * rho * rp[o + RP_A] * rp[o + RP_CHORD] * r ** 4 * w2
+    mw = (0.5 * nb * (rp[o + RP_KBETA] * a1 - er * sb * (a1dd + 2.0 * omega * b1d - w2 * a1))
           - 0.5 * nb * aero * (-(1.0 / 6.0 + mu2 / 8.0 * e1) * aa - mu / 4.0 * e2 * a0 + mu2 / 8.0 * e1 * b1
                                + (1.0 / 6.0 - 0.25 * eps) * x2 + qb / 6.0))
-    lw = (0.5 * nb * (rp[RP_KBETA] * b1 - er * sb * (b1dd - 2.0 * omega * a1d - w2 * b1))
+    lw = (0.5 * nb * (rp[o + RP_KBETA] * b1 - er * sb * (b1dd - 2.0 * omega * a1d - w2 * b1))
           - 0.5 * nb * aero * (0.5 * mu * e2 * big_t - (1.0 / 6.0 + 0.375 * mu2 * e1) * bb + mu / 3.0 * tt
                                + 0.5 * mu * e1 * lam + mu2 / 8.0 * e1 * a1 - 0.25 * mu * e1 * e1 * a0p
                                + (1.0 / 6.0 - 0.25 * eps) * x1 + pb / 6.0))
-    if rp[RP_CORIOLIS] > 0.5:
-        c = nb * omega * er * (er * rp[RP_MBLADE] + sb)
+    if rp[o + RP_CORIOLIS] > 0.5:
+        c = nb * omega * er * (er * rp[o + RP_MBLADE] + sb)
         mw -= c * pw
         lw += c * qw
     return lw, mw
@@ -293,39 +294,66 @@ def _vrs_poly(x):
 
 
 @njit
-def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
-    """g(lam) = lam - mu_z + nu(lam); nu is momentum theory blended toward the VRS curve by vrs_w.
+def _vrs_poly_slope(x):
+    k = VRS_K
+    return (k[1] + x * (2.0 * k[2] + x * (3.0 * k[3] + x * 4.0 * k[4]))) / k[0]
 
-    Ground effect (``ge = (R/4z)^2 > 0``): Cheeseman-Bennett scale the induced
+
+@njit
+def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
+    """g(lam) = lam - mu_z + nu(lam) and its slope dg/dlam (analytic); returns ``(g, dg)``.
+
+    nu is momentum theory blended toward the VRS curve by vrs_w.  Ground
+    effect (``ge = (R/4z)^2 > 0``): Cheeseman-Bennett scale the induced
     velocity *itself*, nu = k nu_OGE with k = 1 - ge / (1 + (mu/lam)^2), so the
     momentum relation is evaluated with the out-of-ground-effect inflow
-    ``lam_OGE = mu_z - nu / k`` (in hover nu = k sqrt(C_T/2) exactly).
+    ``lam_OGE = mu_z - nu / k`` (in hover nu = k sqrt(C_T/2) exactly).  The
+    slope is differentiated term by term (tests/test_rotor.py checks it
+    against central differences), so Newton needs one evaluation per step.
     """
     ct = ct0 + ctl * lam
     kg = 1.0
+    dkg = 0.0
     lam_m = lam
+    dlam_m = 1.0
     if ge > 0.0:
-        kg = 1.0 - ge * lam * lam / (lam * lam + mu * mu + 1e-30)
+        mu2e = mu * mu + 1e-30
+        den = lam * lam + mu2e
+        kg = 1.0 - ge * lam * lam / den
+        dkg = -2.0 * ge * lam * mu2e / (den * den)
         lam_m = mu_z - (mu_z - lam) / kg
+        dlam_m = (kg + (mu_z - lam) * dkg) / (kg * kg)
     s = math.sqrt(mu * mu + lam_m * lam_m)
     if s < 1e-9:
         s = 1e-9
-    nu = 0.5 * ct / s
+        ds = 0.0
+    else:
+        ds = lam_m * dlam_m / s
+    inv_s = 1.0 / s
+    nu = 0.5 * ct * inv_s
+    dnu = (0.5 * ctl - nu * ds) * inv_s
     if vrs_w > 0.0 and ct > 0.0:
         lh = math.sqrt(0.5 * ct)
         x = -mu_z / lh
         if -2.0 < x < 0.0:
-            nu = vrs_w * lh * _vrs_poly(x) + (1.0 - vrs_w) * nu
-    return lam - mu_z + kg * nu
+            dlh = 0.25 * ctl / lh
+            dx = mu_z * dlh / (lh * lh)
+            pv = _vrs_poly(x)
+            nu = vrs_w * lh * pv + (1.0 - vrs_w) * nu
+            dnu = vrs_w * (dlh * pv + lh * _vrs_poly_slope(x) * dx) + (1.0 - vrs_w) * dnu
+    return lam - mu_z + kg * nu, 1.0 + dkg * nu + kg * dnu
 
 
 @njit
 def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
-    """Damped Newton-Raphson (finite-difference slope, step limited to 0.05); returns (lam, ok)."""
+    """Damped Newton-Raphson (analytic slope, step limited to 0.05); returns (lam, ok).
+
+    Converged when a step is below 1e-10 (relative to max(1, |lam|)): the
+    convergence is quadratic there, so the error left is of order the step
+    squared times the residual's curvature ratio, far below 1e-15.
+    """
     for _ in range(80):
-        g = _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
-        hstep = 1e-7 * max(1.0, abs(lam))
-        dg = (_inflow_residual(lam + hstep, mu, mu_z, ct0, ctl, vrs_w, ge) - g) / hstep
+        g, dg = _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
         if abs(dg) < 1e-6:
             dg = 1e-6 if dg >= 0.0 else -1e-6
         step = g / dg
@@ -336,19 +364,19 @@ def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
         lam -= step
         if not math.isfinite(lam):
             return lam, False
-        if abs(step) < 1e-13 * max(1.0, abs(lam)) or abs(g) < 1e-15:
+        if abs(step) < 1e-10 * max(1.0, abs(lam)) or abs(g) < 1e-15:
             return lam, True
-    return lam, abs(_inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)) < 1e-10
+    return lam, abs(_inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)[0]) < 1e-10
 
 
 @njit
 def _bisect_inflow(mu, mu_z, ct0, ctl, vrs_w, ge):
     lo = mu_z - 2.0
-    glo = _inflow_residual(lo, mu, mu_z, ct0, ctl, vrs_w, ge)
+    glo = _inflow_residual(lo, mu, mu_z, ct0, ctl, vrs_w, ge)[0]
     hi = mu_z + 2.0
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        gm = _inflow_residual(mid, mu, mu_z, ct0, ctl, vrs_w, ge)
+        gm = _inflow_residual(mid, mu, mu_z, ct0, ctl, vrs_w, ge)[0]
         if (gm > 0.0) == (glo > 0.0):
             lo, glo = mid, gm
         else:
@@ -385,7 +413,9 @@ def solve_inflow(mu, mu_z, ct0, ctl, ge=0.0):
     if ct_est > 0.0 and mu_z >= 2.0 * lh_est and mu < lh_est:
         lam0 = mu_z                       # windmill-brake side
     else:
-        lam0 = mu_z - math.copysign(lh_est, ct_est)   # helicopter branch
+        # helicopter branch: momentum theory with the hover inflow in the root, which is the
+        # hover answer at mu = 0 and tends to Glauert's C_T/(2 mu) in fast forward flight
+        lam0 = mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh_est * lh_est)
     lam, ok = _newton_inflow(lam0, mu, mu_z, ct0, ctl, 0.0, ge)
     flag = 0
     if not ok:
@@ -413,33 +443,33 @@ def solve_inflow(mu, mu_z, ct0, ctl, ge=0.0):
 
 @njit
 def hub_wind_direction(u, v, vr):
-    """In-plane air velocity (u, v) in hub-body axes -> (mu, cos beta, sin beta, beta).
+    """In-plane air velocity (u, v) in hub-body axes -> (mu, cos beta, sin beta).
 
     beta is the hub sideslip (the angle of the hub-wind x axis from hub-body x,
-    four-quadrant), defined zero when the in-plane velocity vanishes
-    (App. C, T1; model-notes 2.1).
+    four-quadrant: ``atan2(sin beta, cos beta)``), defined zero when the
+    in-plane velocity vanishes (App. C, T1; model-notes 2.1).
     """
     vin = math.sqrt(u * u + v * v)
     if vin > 1e-9:
-        return vin / vr, u / vin, v / vin, math.atan2(v, u)
-    return vin / vr, 1.0, 0.0, 0.0
+        return vin / vr, u / vin, v / vin
+    return vin / vr, 1.0, 0.0
 
 
 # Number of values returned by main_rotor / tail_rotor (see their docstrings).
-NMR_OUT = 24
+NMR_OUT = 25
 (MR_X, MR_Y, MR_Z, MR_L, MR_M, MR_N, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_T, MR_H, MR_YW, MR_Q, MR_LAM,
- MR_VI, MR_MU, MR_BETAW, MR_CT, MR_FLAG, MR_A1W, MR_B1W, MR_WH, MR_CHI, MR_DELTA) = range(NMR_OUT)
+ MR_VI, MR_MU, MR_COS_BW, MR_SIN_BW, MR_CT, MR_FLAG, MR_A1W, MR_B1W, MR_WH, MR_CHI, MR_DELTA) = range(NMR_OUT)
 
 
 @njit
-def main_rotor(rp, rho, omega, shaft_tilt, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
-               theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, out, ge=0.0, flapping_only=False):
+def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
+               theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, out, ge=0.0, o=0, oo=0):
     """Main-rotor loads and flapping accelerations (App. C with T1 and T2).
 
     Inputs (body axes): hub velocity relative to the local air ``u_hub..w_hub``
     (ft/s; the caller adds omega x r_H and any gust), body rates ``p, q, r`` and
-    angular accelerations ``pd, qd, rd``, normal load factor ``n_h``; shaft
-    tilt ``i_s`` (rad, forward positive); blade controls ``theta0`` (root
+    angular accelerations ``pd, qd, rd``, normal load factor ``n_h``; cosine
+    and sine of the shaft tilt ``i_s`` (forward positive); blade controls ``theta0`` (root
     collective), ``a1s_cyc``/``b1s_cyc`` = A1s/B1s (swashplate cyclic in hub-body
     axes); flapping states in hub-body axes.  ``cw``: clockwise rotor
     (evaluated on the mirror image, model-notes 2.10).
@@ -447,8 +477,9 @@ def main_rotor(rp, rho, omega, shaft_tilt, u_hub, v_hub, w_hub, p, q, r, pd, qd,
     Writes into ``out`` (length NMR_OUT): body-axis force and moment *about
     the hub* (lb, lb ft; the caller transfers them to the c.g.), the
     hub-body flapping accelerations, and diagnostics: T, H, Y (lb), Q (lb ft),
-    lam, v_i (ft/s, positive down), mu, beta_w (rad), C_T, inflow flag,
-    hub-wind a1, b1, w_H (ft/s), wake angle chi (rad), profile drag delta.
+    lam, v_i (ft/s, positive down), mu, cos and sin of the hub sideslip beta_w,
+    C_T, inflow flag, hub-wind a1, b1, w_H (ft/s), wake angle chi (rad),
+    profile drag delta.
     """
     sgn = -1.0 if cw else 1.0
     v_hub = sgn * v_hub
@@ -459,8 +490,7 @@ def main_rotor(rp, rho, omega, shaft_tilt, u_hub, v_hub, w_hub, p, q, r, pd, qd,
     a1s_cyc = sgn * a1s_cyc
     b1s = sgn * b1s
     b1sd = sgn * b1sd
-    R = rp[RP_R]
-    ci, si = math.cos(shaft_tilt), math.sin(shaft_tilt)
+    R = rp[o + RP_R]
     # T1: body -> hub-body (model-notes 2.1)
     u_h = u_hub * ci + w_hub * si
     v_h = v_hub
@@ -470,7 +500,7 @@ def main_rotor(rp, rho, omega, shaft_tilt, u_hub, v_hub, w_hub, p, q, r, pd, qd,
     pd_h = pd * ci + rd * si
     qd_h = qd
     vr = omega * R
-    mu, cb, sb, beta_w = hub_wind_direction(u_h, v_h, vr)
+    mu, cb, sb = hub_wind_direction(u_h, v_h, vr)
     mu_z = w_h / vr
     # hub-body -> hub-wind: rates, accelerations, cyclic, flapping
     pw = p_h * cb + q_h * sb
@@ -479,8 +509,8 @@ def main_rotor(rp, rho, omega, shaft_tilt, u_hub, v_hub, w_hub, p, q, r, pd, qd,
     qdw = -pd_h * sb + qd_h * cb
     a1c = a1s_cyc * cb - b1s_cyc * sb
     b1c = a1s_cyc * sb + b1s_cyc * cb
-    if rp[RP_TEETER] > 0.5:
-        a0 = rp[RP_PRECONE]
+    if rp[o + RP_TEETER] > 0.5:
+        a0 = rp[o + RP_PRECONE]
         a0d = 0.0
     a1 = a1s * cb - b1s * sb
     b1 = a1s * sb + b1s * cb
@@ -488,78 +518,90 @@ def main_rotor(rp, rho, omega, shaft_tilt, u_hub, v_hub, w_hub, p, q, r, pd, qd,
     b1d = a1sd * sb + b1sd * cb
     pb, qb = pw / omega, qw / omega
     a0p, a1p, b1p = a0d / omega, a1d / omega, b1d / omega
-    gam = lock_number(rp, rho)
-    if flapping_only:
-        # a second evaluation of a teetering rotor with new airframe accelerations: its loads and
-        # inflow do not depend on them (eps = 0, a0 fixed), so only the flapping accelerations are
-        # recomputed; ``out`` keeps the loads of the first evaluation
-        a0dd, a1dd, b1dd = flap_accelerations(rp, gam, omega, mu, out[MR_LAM], pb, qb, pdw, qdw, theta0, a1c, b1c,
-                                              n_h, a0, a1, b1, a0d, a1d, b1d)
-        out[MR_A0DD] = a0dd
-        out[MR_A1SDD] = a1dd * cb + b1dd * sb
-        out[MR_B1SDD] = sgn * (-a1dd * sb + b1dd * cb)
-        return
+    gam = lock_number(rp, rho, o)
     area = math.pi * R * R
-    f0 = rho * area * vr * vr * rp[RP_SIGMA] * rp[RP_A] * 0.5
-    nb_sb = rp[RP_NB] * rp[RP_MBETA] / rp[RP_G]
+    f0 = rho * area * vr * vr * rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5
+    nb_sb = rp[o + RP_NB] * rp[o + RP_MBETA] / rp[o + RP_G]
     # Thrust is linear in lam, including the coning-acceleration term -n_b S_beta a0dd
     # (a0dd is itself linear in lam): value at lam = 0 and the lam coefficients, which are
     # (1 - eps^2)/2 for T/F0 and Omega^2 gamma/2 (1/3 - eps/2) for a0dd (model-notes 2.3, 2.5).
-    eps = rp[RP_EPS]
-    tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, b1c, a0, a1, b1, a0p, b1p)
+    eps = rp[o + RP_EPS]
+    tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o)
     tc1 = 0.5 * (1.0 - eps * eps)
-    if rp[RP_TEETER] > 0.5:
+    if rp[o + RP_TEETER] > 0.5:
         dd0 = 0.0                      # the teetering rotor has no coning degree of freedom
         dd1 = 0.0
     else:
         dd0 = flap_accelerations(rp, gam, omega, mu, 0.0, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h,
-                                 a0, a1, b1, a0d, a1d, b1d)[0]
+                                 a0, a1, b1, a0d, a1d, b1d, o)[0]
         dd1 = omega * omega * 0.5 * gam * (1.0 / 3.0 - 0.5 * eps)
     rho_a = rho * area * vr * vr
     ct0 = (f0 * tc0 - nb_sb * dd0) / rho_a
     ctl = (f0 * tc1 - nb_sb * dd1) / rho_a
     lam, nu, ct, flag = solve_inflow(mu, mu_z, ct0, ctl, ge)
     a0dd, a1dd, b1dd = flap_accelerations(rp, gam, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c,
-                                          n_h, a0, a1, b1, a0d, a1d, b1d)
+                                          n_h, a0, a1, b1, a0d, a1d, b1d, o)
     thrust = ct * rho_a
-    delta = profile_drag_coefficient(ct, rp[RP_SIGMA], rp[RP_A])
-    hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p)
+    delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
+    hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o)
     h_w = f0 * hh
     y_w = f0 * yy
     torque = f0 * R * qq
     lw, mw = hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
-                              a1d, b1d, a1dd, b1dd, pw, qw)
+                              a1d, b1d, a1dd, b1dd, pw, qw, o)
     # T2: hub-wind -> hub-body -> body (model-notes 2.8)
     h_h = h_w * cb + y_w * sb
     y_h = -h_w * sb + y_w * cb
     l_h = lw * cb - mw * sb
     m_h = lw * sb + mw * cb
-    out[MR_X] = thrust * si - h_h * ci
-    out[MR_Y] = sgn * y_h
-    out[MR_Z] = -thrust * ci - h_h * si
-    out[MR_L] = sgn * (l_h * ci - torque * si)
-    out[MR_M] = m_h
-    out[MR_N] = sgn * (torque * ci + l_h * si)
+    out[oo + MR_X] = thrust * si - h_h * ci
+    out[oo + MR_Y] = sgn * y_h
+    out[oo + MR_Z] = -thrust * ci - h_h * si
+    out[oo + MR_L] = sgn * (l_h * ci - torque * si)
+    out[oo + MR_M] = m_h
+    out[oo + MR_N] = sgn * (torque * ci + l_h * si)
     # flapping accelerations back to hub-body axes
-    out[MR_A0DD] = a0dd
-    out[MR_A1SDD] = a1dd * cb + b1dd * sb
-    out[MR_B1SDD] = sgn * (-a1dd * sb + b1dd * cb)
-    out[MR_T] = thrust
-    out[MR_H] = h_w
-    out[MR_YW] = sgn * y_w
-    out[MR_Q] = torque
-    out[MR_LAM] = lam
-    out[MR_VI] = nu * vr
-    out[MR_MU] = mu
-    out[MR_BETAW] = sgn * beta_w
-    out[MR_CT] = ct
-    out[MR_FLAG] = flag
-    out[MR_A1W] = a1
-    out[MR_B1W] = sgn * b1
-    out[MR_WH] = w_h
+    out[oo + MR_A0DD] = a0dd
+    out[oo + MR_A1SDD] = a1dd * cb + b1dd * sb
+    out[oo + MR_B1SDD] = sgn * (-a1dd * sb + b1dd * cb)
+    out[oo + MR_T] = thrust
+    out[oo + MR_H] = h_w
+    out[oo + MR_YW] = sgn * y_w
+    out[oo + MR_Q] = torque
+    out[oo + MR_LAM] = lam
+    out[oo + MR_VI] = nu * vr
+    out[oo + MR_MU] = mu
+    out[oo + MR_COS_BW] = cb
+    out[oo + MR_SIN_BW] = sgn * sb
+    out[oo + MR_CT] = ct
+    out[oo + MR_FLAG] = flag
+    out[oo + MR_A1W] = a1
+    out[oo + MR_B1W] = sgn * b1
+    out[oo + MR_WH] = w_h
     # wake angle in hub-body axes: chi = atan2(mu, -lam), 0 in hover, 90 deg edgewise
-    out[MR_CHI] = math.atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
-    out[MR_DELTA] = delta
+    out[oo + MR_CHI] = math.atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
+    out[oo + MR_DELTA] = delta
+
+
+@njit
+def flap_acceleration_increment(rp, dpd, dqd, drd, dn_h, ci, si, o=0):
+    """Change of the hub-body flapping accelerations (a0dd, a1sdd, b1sdd) with the airframe accelerations.
+
+    The flapping equation (seed eq. 1, model-notes 2.3) is linear in the
+    hub-wind angular accelerations and the load factor: they enter the
+    forcing only, as ``-k_e qdot_w`` (a1 row), ``-k_e pdot_w`` (b1 row) and
+    ``-(M_beta/I_beta) n_H`` (coning row), with
+    ``k_e = 1 + eps R M_beta / (g I_beta)``.  Rotated back to hub-body axes
+    the sideslip drops out (cos^2 + sin^2), and the mirror sign of a
+    clockwise rotor appears twice: ``d a1sdd = -k_e d qdot``,
+    ``d b1sdd = -k_e (d pdot cos i_s + d rdot sin i_s)``.  As long as the
+    inflow does not change, which holds when the loads do not depend on these
+    inputs (teetering rotor: eps = 0, no coning freedom) or n_H is unchanged,
+    this equals a re-evaluation of :func:`main_rotor` (tests/test_rotor.py).
+    """
+    ke = 1.0 + rp[o + RP_EPS] * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * rp[o + RP_IBETA])
+    da0 = 0.0 if rp[o + RP_TEETER] > 0.5 else -rp[o + RP_MBETA] / rp[o + RP_IBETA] * dn_h
+    return da0, -ke * dqd, -ke * (dpd * ci + drd * si)
 
 
 @njit
@@ -574,12 +616,12 @@ def tail_rotor_flapping(gamma, k1, mu, a0, theta0, theta_t, lam, pb, qb):
     return a1, b1
 
 
-NTR_OUT = 14
-(TR_X, TR_Y, TR_Z, TR_L, TR_M, TR_N, TR_T, TR_Q, TR_LAM, TR_VI, TR_MU, TR_CT, TR_FLAG, TR_BETA) = range(NTR_OUT)
+NTR_OUT = 13
+(TR_X, TR_Y, TR_Z, TR_L, TR_M, TR_N, TR_T, TR_Q, TR_LAM, TR_VI, TR_MU, TR_CT, TR_FLAG) = range(NTR_OUT)
 
 
 @njit
-def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, out):
+def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, out, o=0, oo=0):
     """Tail-rotor loads about its hub in body axes (App. D with T3 and T4).
 
     The main-rotor closed forms in their quasi-static limit (no cyclic,
@@ -593,47 +635,46 @@ def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o
     sgn = -1.0 if top_forward else 1.0
     w_tr = sgn * w_tr
     p = sgn * p
-    R = rp[RP_R]
+    R = rp[o + RP_R]
     vr = omega_tr * R
     # TR hub-body velocity: (u_T, v_T, w_T) = (u, w, -v)
-    mu, cb, sb, beta = hub_wind_direction(u_tr, w_tr, vr)
+    mu, cb, sb = hub_wind_direction(u_tr, w_tr, vr)
     mu_z = -v_tr / vr
     # rates in TR hub-body: p_T = p, q_T = r; then hub-wind
     pw = p * cb + r * sb
     qw = -p * sb + r * cb
     pb, qb = pw / omega_tr, qw / omega_tr
-    gam = lock_number(rp, rho)
-    k1 = rp[RP_K1]
-    tt = rp[RP_THETA_T]
-    a0 = rp[RP_PRECONE]
+    gam = lock_number(rp, rho, o)
+    k1 = rp[o + RP_K1]
+    tt = rp[o + RP_THETA_T]
+    a0 = rp[o + RP_PRECONE]
     area = math.pi * R * R
     rho_a = rho * area * vr * vr
-    f0 = rho_a * rp[RP_SIGMA] * rp[RP_A] * 0.5
+    f0 = rho_a * rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5
     # a1, b1 are linear in lam; thrust is linear in lam through them
     a1_0, b1_0 = tail_rotor_flapping(gam, k1, mu, a0, theta0, tt, 0.0, pb, qb)
     a1_1, b1_1 = tail_rotor_flapping(gam, k1, mu, a0, theta0, tt, 1.0, pb, qb)
-    tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, 0.0, a0, a1_0, b1_0, 0.0, 0.0)
-    tc1 = thrust_coefficient_over_f0(rp, mu, 1.0, pb, theta0, 0.0, a0, a1_1, b1_1, 0.0, 0.0) - tc0
+    tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, 0.0, a0, a1_0, b1_0, 0.0, 0.0, o)
+    tc1 = thrust_coefficient_over_f0(rp, mu, 1.0, pb, theta0, 0.0, a0, a1_1, b1_1, 0.0, 0.0, o) - tc0
     lam, nu, ct, flag = solve_inflow(mu, mu_z, f0 * tc0 / rho_a, f0 * tc1 / rho_a)
     a1, b1 = tail_rotor_flapping(gam, k1, mu, a0, theta0, tt, lam, pb, qb)
     thrust = ct * rho_a
-    delta = profile_drag_coefficient(ct, rp[RP_SIGMA], rp[RP_A])
-    hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, 0.0, 0.0, delta, a0, a1, b1, 0.0, 0.0, 0.0)
+    delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
+    hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, 0.0, 0.0, delta, a0, a1, b1, 0.0, 0.0, 0.0, o)
     h_w = f0 * hh
     y_w = f0 * yy
     torque = f0 * R * qq
     # T4 (model-notes 3.5); the torque reaction acts about z_T = -y body
-    out[TR_X] = -h_w * cb - y_w * sb
-    out[TR_Y] = thrust
-    out[TR_Z] = sgn * (-h_w * sb + y_w * cb)
-    out[TR_L] = 0.0
-    out[TR_M] = -sgn * torque
-    out[TR_N] = 0.0
-    out[TR_T] = thrust
-    out[TR_Q] = torque
-    out[TR_LAM] = lam
-    out[TR_VI] = nu * vr
-    out[TR_MU] = mu
-    out[TR_CT] = ct
-    out[TR_FLAG] = flag
-    out[TR_BETA] = sgn * beta
+    out[oo + TR_X] = -h_w * cb - y_w * sb
+    out[oo + TR_Y] = thrust
+    out[oo + TR_Z] = sgn * (-h_w * sb + y_w * cb)
+    out[oo + TR_L] = 0.0
+    out[oo + TR_M] = -sgn * torque
+    out[oo + TR_N] = 0.0
+    out[oo + TR_T] = thrust
+    out[oo + TR_Q] = torque
+    out[oo + TR_LAM] = lam
+    out[oo + TR_VI] = nu * vr
+    out[oo + TR_MU] = mu
+    out[oo + TR_CT] = ct
+    out[oo + TR_FLAG] = flag

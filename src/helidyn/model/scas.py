@@ -77,37 +77,38 @@ def _interp_index(p, s):
 
 
 @njit
-def scas_controls(x, u, p, airspeed, theta, phi, xdot, work):
+def scas_controls(x, u, p, airspeed, theta, phi, xdot, work, w0=0):
     """Effective cockpit controls (lon, col, lat, ped) and the SCAS state derivatives.
 
     Writes ``xdot[ACT0:ACT0+4]`` and ``xdot[WO0:WO0+8]``; returns the four
-    controls that go to the App. H gearing.  ``work``: 12 floats of scratch
-    space supplied by the caller (no allocation per call).
+    controls that go to the App. H gearing.  ``work[w0:w0+12]``: scratch
+    space supplied by the caller (no allocation per call; an offset rather
+    than a slice, which would cost a reference count in the compiled code).
     """
     d0, d1, d2, d3 = u[0], u[1], u[2], u[3]
     for i in range(12):
         xdot[S.ACT0 + i] = 0.0
     if p[P.P_SCAS_ON] < 0.5:
         return d0, d1, d2, d3
-    # deviations from the reference, through the washout filters
-    e = work[0:8]
-    e[0] = x[S.U] - p[P.P_SCAS_XREF]
-    e[1] = x[S.W] - p[P.P_SCAS_XREF + 1]
-    e[2] = x[S.Q] - p[P.P_SCAS_XREF + 2]
-    e[3] = theta - p[P.P_SCAS_XREF + 3]
-    e[4] = x[S.V] - p[P.P_SCAS_XREF + 4]
-    e[5] = x[S.P] - p[P.P_SCAS_XREF + 5]
-    e[6] = phi - p[P.P_SCAS_XREF + 6]
-    e[7] = x[S.R] - p[P.P_SCAS_XREF + 7]
+    # deviations from the reference, through the washout filters: work[e + 0..7]
+    e = w0
+    work[e] = x[S.U] - p[P.P_SCAS_XREF]
+    work[e + 1] = x[S.W] - p[P.P_SCAS_XREF + 1]
+    work[e + 2] = x[S.Q] - p[P.P_SCAS_XREF + 2]
+    work[e + 3] = theta - p[P.P_SCAS_XREF + 3]
+    work[e + 4] = x[S.V] - p[P.P_SCAS_XREF + 4]
+    work[e + 5] = x[S.P] - p[P.P_SCAS_XREF + 5]
+    work[e + 6] = phi - p[P.P_SCAS_XREF + 6]
+    work[e + 7] = x[S.R] - p[P.P_SCAS_XREF + 7]
     for i in range(8):
         tau = p[P.P_SCAS_TAU_WO + i]
         if tau > 0.0:
-            y = e[i] - x[S.WO0 + i]
+            y = work[e + i] - x[S.WO0 + i]
             xdot[S.WO0 + i] = y / tau
-            e[i] = y
+            work[e + i] = y
     k0, k1, w = _interp_index(p, airspeed)
     dp = (d0, d1, d2, d3)
-    out = work[8:12]
+    out = w0 + 8                       # the four SCAS outputs: work[out + 0..3]
     for j in range(4):
         c = 0.0
         if p[P.P_SCAS_AXIS + j] > 0.5:
@@ -118,7 +119,7 @@ def scas_controls(x, u, p, airspeed, theta, phi, xdot, work):
             for m in range(8):
                 a = p[P.P_SCAS_KFB + 32 * k0 + 8 * j + m]
                 b = p[P.P_SCAS_KFB + 32 * k1 + 8 * j + m]
-                c += ((1.0 - w) * a + w * b) * e[m]
+                c += ((1.0 - w) * a + w * b) * work[e + m]
         lim = p[P.P_SCAS_AUTH + j]
         if c > lim:
             c = lim
@@ -127,10 +128,10 @@ def scas_controls(x, u, p, airspeed, theta, phi, xdot, work):
         tau = p[P.P_SCAS_TAU_ACT + j]
         if tau > 0.0:
             xdot[S.ACT0 + j] = (c - x[S.ACT0 + j]) / tau
-            out[j] = x[S.ACT0 + j]
+            work[out + j] = x[S.ACT0 + j]
         else:
-            out[j] = c
-    return d0 + out[0], d1 + out[1], d2 + out[2], d3 + out[3]
+            work[out + j] = c
+    return d0 + work[out], d1 + work[out + 1], d2 + work[out + 2], d3 + work[out + 3]
 
 
 @dataclass(frozen=True)

@@ -339,7 +339,7 @@ def mean_wind_ned(h_agl_ft, speed_fps, from_deg, *, log_profile=False,
 
 
 # --------------------------------------------------------------------------- numeric core
-@njit
+@njit(nrt=True)
 def _matmul(a, b):
     n, m = a.shape
     p = b.shape[1]
@@ -353,7 +353,7 @@ def _matmul(a, b):
     return out
 
 
-@njit
+@njit(nrt=True)
 def _matmul_bt(a, b):
     """a @ b.T without forming the transpose."""
     n, m = a.shape
@@ -368,7 +368,7 @@ def _matmul_bt(a, b):
     return out
 
 
-@njit
+@njit(nrt=True)
 def dryden_continuous(V, L_u, L_v, L_w, b):
     """Continuous-time Dryden disturbance model (A, B): dx/dt = A x + B eta.
 
@@ -408,7 +408,7 @@ def dryden_continuous(V, L_u, L_v, L_w, b):
     return A, B
 
 
-@njit
+@njit(nrt=True)
 def dryden_output_matrix(sigma_u, sigma_v, sigma_w, L_w, b):
     """Output matrix C: (u_g, v_g, w_g, p_g, q_g, r_g) = C x.  Independent of V.
 
@@ -436,7 +436,7 @@ def dryden_output_matrix(sigma_u, sigma_v, sigma_w, L_w, b):
     return C
 
 
-@njit
+@njit(nrt=True)
 def _van_loan_exact(A, B, dt):
     """Exact Phi = e^{A dt} and Q = int_0^dt e^{As} B B^T e^{A^T s} ds.
 
@@ -490,7 +490,7 @@ def _van_loan_exact(A, B, dt):
     return Phi, Q
 
 
-@njit
+@njit(nrt=True)
 def dryden_discrete(V, L_u, L_v, L_w, b, dt):
     """Exact discrete model for a step dt: (Phi, Q_d) with x_{k+1} = Phi x_k + w_k, w_k ~ N(0, Q_d).
 
@@ -502,7 +502,7 @@ def dryden_discrete(V, L_u, L_v, L_w, b, dt):
     return _van_loan_exact(A, B, dt)
 
 
-@njit
+@njit(nrt=True)
 def psd_cholesky(Q):
     """Lower-triangular G with G G^T = Q for a symmetric positive semidefinite Q.
 
@@ -530,7 +530,7 @@ def psd_cholesky(Q):
     return G
 
 
-@njit
+@njit(nrt=True)
 def dryden_stationary_covariance(L_u, L_v, L_w, b):
     """Stationary covariance P of the 8 states (A P + P A^T + B B^T = 0).
 
@@ -543,7 +543,7 @@ def dryden_stationary_covariance(L_u, L_v, L_w, b):
     return P
 
 
-@njit
+@njit(nrt=True)
 def dryden_discretize(V, L_u, L_v, L_w, sigma_u, sigma_v, sigma_w, b, dt, v_min):
     """(Phi, G, C) for one step: x_{k+1} = Phi x_k + G nu_k, gust_k = C x_k, nu_k ~ N(0, I_8).
 
@@ -557,7 +557,7 @@ def dryden_discretize(V, L_u, L_v, L_w, sigma_u, sigma_v, sigma_w, b, dt, v_min)
     return Phi, G, C
 
 
-@njit
+@njit(nrt=True)
 def dryden_run(x, Phi, G, C, nu):
     """Advance the state over len(nu) steps; returns the gusts after each step, shape (n, 6).
 

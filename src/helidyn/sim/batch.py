@@ -20,33 +20,44 @@ import numpy as np
 from .._jit import njit
 from .._jit import _numba
 from ..model import state as S
-from ..model.helicopter import NDIAG, NDIAG_PUBLIC, derivatives_core
+from ..model.helicopter import NDIAG, NDIAG_PUBLIC, derivatives_core, derivatives_state
 
 prange = range if _numba is None else _numba.prange
 
 
 @njit
-def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag):
-    """Integrate n steps; returns the number of steps completed (n, or the step that failed)."""
+def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
+    """Integrate n steps; returns the number of steps completed (n, or the step that failed).
+
+    The intermediate stages use :func:`derivatives_state` (the same ``xdot``
+    without the outputs).  ``x`` and ``u`` are work vectors for the current
+    state and controls: the
+    rows are copied rather than sliced, because an array view costs an atomic
+    reference-count update, and the views of N vehicles sharing one parent
+    array would contend for one cache line across cores.
+    """
     nx = x0.size
+    nu = us.shape[1]
     for i in range(nx):
         xs[0, i] = x0[i]
     for k in range(n):
-        x = xs[k]
-        u = us[k]
+        for i in range(nx):
+            x[i] = xs[k, i]
+        for i in range(nu):
+            u[i] = us[k, i]
         t = k * dt
         derivatives_core(t, x, u, p, k1, diag)
         for i in range(diags.shape[1]):
             diags[k, i] = diag[i]
         for i in range(nx):
             xt[i] = x[i] + (0.5 * dt) * k1[i]
-        derivatives_core(t + 0.5 * dt, xt, u, p, k2, diag)
+        derivatives_state(t + 0.5 * dt, xt, u, p, k2, diag)
         for i in range(nx):
             xt[i] = x[i] + (0.5 * dt) * k2[i]
-        derivatives_core(t + 0.5 * dt, xt, u, p, k3, diag)
+        derivatives_state(t + 0.5 * dt, xt, u, p, k3, diag)
         for i in range(nx):
             xt[i] = x[i] + dt * k3[i]
-        derivatives_core(t + dt, xt, u, p, k4, diag)
+        derivatives_state(t + dt, xt, u, p, k4, diag)
         bad = False
         for i in range(nx):
             v = x[i] + (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -55,10 +66,20 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag):
             xs[k + 1, i] = v
         if bad:
             return k
-    derivatives_core(n * dt, xs[n], us[n], p, k1, diag)
+    for i in range(nx):
+        x[i] = xs[n, i]
+    for i in range(nu):
+        u[i] = us[n, i]
+    derivatives_core(n * dt, x, u, p, k1, diag)
     for i in range(diags.shape[1]):
         diags[n, i] = diag[i]
     return n
+
+
+def _work(nx, nu):
+    """The per-vehicle work vectors of :func:`_rk4_loop` (k1..k4, the stage state, diag, x, u)."""
+    return (np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG),
+            np.empty(nx), np.empty(nu))
 
 
 def run_compiled(p, x0, controls, dt, limits=None):
@@ -74,28 +95,30 @@ def run_compiled(p, x0, controls, dt, limits=None):
     diags = np.zeros((n + 1, NDIAG_PUBLIC))
     lim = S.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
     done = _rk4_loop(np.asarray(x0, dtype=float), us, np.asarray(p, dtype=float), float(dt), n, lim, xs, diags,
-                     np.empty(S.NX), np.empty(S.NX), np.empty(S.NX), np.empty(S.NX), np.empty(S.NX),
-                     np.empty(NDIAG))
+                     *_work(S.NX, us.shape[1]))
     return xs, diags, int(done)
 
 
-@njit(parallel=True)
+@njit(parallel=True, nrt=True)
 def _batch(x0s, us, ps, dt, n, limits, xs, diags, done):
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
     for j in prange(nveh):
+        nu = us.shape[2]
         done[j] = _rk4_loop(x0s[j], us[j], ps[j], dt, n, limits, xs[j], diags[j], np.empty(nx), np.empty(nx),
-                            np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG))
+                            np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx), np.empty(nu))
 
 
-@njit(parallel=True)
+@njit(parallel=True, nrt=True)
 def _batch_states_only(x0s, us, ps, dt, n, limits, xs, done):
     """Batch without stored outputs (a zero-width output array: the same loop, no memory for outputs)."""
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
     for j in prange(nveh):
+        nu = us.shape[2]
         done[j] = _rk4_loop(x0s[j], us[j], ps[j], dt, n, limits, xs[j], np.empty((n + 1, 0)), np.empty(nx),
-                            np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG))
+                            np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx),
+                            np.empty(nu))
 
 
 def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None):

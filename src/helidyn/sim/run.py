@@ -24,7 +24,7 @@ from ..model import state as S
 from ..model.controls import travel_ranges
 from ..model.helicopter import D_TOTAL
 from ..model.helicopter import D_WIND_U as D_WIND_INDEX
-from ..model.helicopter import DIAG_NAMES, NDIAG, Helicopter, derivatives_core
+from ..model.helicopter import DIAG_NAMES, NDIAG, Helicopter, derivatives_core, derivatives_state
 from ..model.rigid_body import euler_from_quat
 from ..units import DEG_PER_RAD, KT_PER_FPS
 from .integrate import check_state
@@ -356,9 +356,9 @@ def simulate(start, duration, *, inputs=None, helicopter: Helicopter | None = No
                         break
                     # RK4 with the controls held over the step (helidyn.sim.integrate.rk4_step)
                     k1[:] = xd
-                    derivatives_core(t + dt / 2, x + dt / 2 * k1, u, p, k2, dg)
-                    derivatives_core(t + dt / 2, x + dt / 2 * k2, u, p, k3, dg)
-                    derivatives_core(t + dt, x + dt * k3, u, p, k4, dg)
+                    derivatives_state(t + dt / 2, x + dt / 2 * k1, u, p, k2, dg)
+                    derivatives_state(t + dt / 2, x + dt / 2 * k2, u, p, k3, dg)
+                    derivatives_state(t + dt, x + dt * k3, u, p, k4, dg)
                     xn = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
                     msg = check_state(t + dt, xn, S.NAMES, S.RUNAWAY_LIMITS)
                     if msg:
