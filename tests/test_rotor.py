@@ -161,7 +161,7 @@ def test_vortex_ring_curve_is_continuous_with_momentum_theory_at_its_ends():
 
 
 def test_inflow_residual_slope_is_its_derivative():
-    """The analytic slope Newton uses agrees with central differences of the residual.
+    """The analytic slope and curvature the iteration uses agree with central differences.
 
     Over plain momentum theory, ground effect and the vortex-ring blend (both
     sides of the ground-effect and VRS branches).  Central differences with
@@ -170,7 +170,8 @@ def test_inflow_residual_slope_is_its_derivative():
     room and would still catch any wrong term (each is of order 0.01-1).
     """
     rng = np.random.default_rng(7)
-    worst = 0.0
+    worst = worst2 = 0.0
+    n_exact = 0
     for _ in range(3000):
         mu = rng.choice([0.0, rng.uniform(0.0, 0.4)])
         mu_z = rng.uniform(-0.1, 0.15)
@@ -182,12 +183,21 @@ def test_inflow_residual_slope_is_its_derivative():
         if abs(lam) < 2e-4 or math.hypot(mu, lam) < 1e-3:
             continue           # the 1e-9 clamp of sqrt(mu^2 + lam^2) and the ge kink at lam = 0
         h = 1e-6
-        g, dg = R._inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
-        gp = R._inflow_residual(lam + h, mu, mu_z, ct0, ctl, vrs_w, ge)[0]
-        gm = R._inflow_residual(lam - h, mu, mu_z, ct0, ctl, vrs_w, ge)[0]
-        fd = (gp - gm) / (2 * h)
+        g, dg, d2g, exact = R._inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
+        _gp, dgp, _, _ = R._inflow_residual(lam + h, mu, mu_z, ct0, ctl, vrs_w, ge)
+        _gm, dgm, _, _ = R._inflow_residual(lam - h, mu, mu_z, ct0, ctl, vrs_w, ge)
+        fd = (_gp - _gm) / (2 * h)
         worst = max(worst, abs(dg - fd) / max(1.0, abs(fd)))
+        if exact:
+            n_exact += 1
+            fd2 = (dgp - dgm) / (2 * h)
+            worst2 = max(worst2, abs(d2g - fd2) / max(1.0, abs(fd2)))
+        else:
+            assert d2g == 0.0
     assert worst < 1e-5, worst
+    # the curvature (Halley's step) where it is exact: plain momentum theory, including with vrs_w
+    # given but outside the vortex-ring range; curvatures reach ~1e3 near hover, so relative 1e-4
+    assert n_exact > 500 and worst2 < 1e-4, (n_exact, worst2)
 
 
 @pytest.mark.parametrize("teeter, cw, tilt", [(True, False, 0.0), (True, True, 0.05), (False, False, 0.08),
