@@ -230,3 +230,33 @@ def test_flap_acceleration_increment_equals_a_reevaluation(teeter, cw, tilt):
     assert out1[R.MR_A1SDD] == pytest.approx(out0[R.MR_A1SDD] + da1, abs=1e-10)
     assert out1[R.MR_B1SDD] == pytest.approx(out0[R.MR_B1SDD] + db1, abs=1e-10)
     assert out1[R.MR_A0DD] == pytest.approx(out0[R.MR_A0DD] + da0, abs=1e-10)
+
+
+def test_tail_rotor_reduced_forms_equal_the_main_rotor_forms_in_their_limit():
+    """App. D's reduced tail-rotor forces (model-notes 3.3, written out) equal the general closed
+    forms (sec. 2.5, oracle-verified) with no cyclic, eps = K_beta = 0 and zero flapping derivatives,
+    and the flapping written as linear in the inflow solves the flapping equation.
+
+    Random conditions over the whole range (mu to 0.5, climb and descent inflow, rates, K1 up to
+    tan 45 deg, coning, twist).  The two evaluations differ only by round-off in sums of terms of
+    order 0.1: 1e-14 absolute.
+    """
+    rng = np.random.default_rng(11)
+    for _ in range(500):
+        k1 = rng.uniform(0.0, 1.0)
+        rp = _rp(eps=0.0, kbeta=0.0, k1=k1, teeter=True)
+        rp[R.RP_THETA_T] = rng.uniform(-0.15, 0.05)
+        mu, lam, pb, qb = rng.uniform(0.0, 0.5), rng.uniform(-0.15, 0.1), rng.normal(0, 0.01), rng.normal(0, 0.01)
+        theta0, a0, gam = rng.uniform(-0.1, 0.4), rng.uniform(-0.02, 0.06), rng.uniform(2.0, 8.0)
+        a1, b1 = R.tail_rotor_flapping(gam, k1, mu, a0, theta0, rp[R.RP_THETA_T], lam, pb, qb)
+        delta = rng.uniform(0.008, 0.02)
+        t, h, y, q = R.tail_rotor_forces(mu, lam, pb, qb, theta0, rp[R.RP_THETA_T], k1, a0, a1, b1,
+                                         delta / rp[R.RP_A])
+        tg = R.thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, 0.0, a0, a1, b1, 0.0, 0.0)
+        hg, yg, qg = R.hub_wind_forces(rp, mu, lam, pb, qb, theta0, 0.0, 0.0, delta, a0, a1, b1, 0.0, 0.0, 0.0)
+        assert (t, h, y, q) == pytest.approx((tg, hg, yg, qg), abs=1e-14)
+        # the flapping from its inflow-linear form solves rows 2-3 of the flapping equation
+        # (accelerations of order 10 with the unit rotor speed used here: 1e-12 is round-off)
+        dd = R.flap_accelerations(rp, gam, 1.0, mu, lam, pb, qb, 0.0, 0.0, theta0, 0.0, 0.0, 0.0,
+                                  a0, a1, b1, 0.0, 0.0, 0.0)
+        assert abs(dd[1]) < 1e-12 and abs(dd[2]) < 1e-12

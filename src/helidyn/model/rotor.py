@@ -625,13 +625,63 @@ def flap_acceleration_increment(rp, dpd, dqd, drd, dn_h, ci, si, o=0):
 @njit
 def tail_rotor_flapping(gamma, k1, mu, a0, theta0, theta_t, lam, pb, qb):
     """Quasi-static tail-rotor flapping a1, b1 (App. D, model-notes 3.2)."""
+    a1_0, b1_0, da1, db1 = tail_rotor_flapping_in_lambda(gamma, k1, mu, a0, theta0, theta_t, pb, qb)
+    return a1_0 + lam * da1, b1_0 + lam * db1
+
+
+@njit
+def tail_rotor_flapping_in_lambda(gamma, k1, mu, a0, theta0, theta_t, pb, qb):
+    """The quasi-static flapping as linear functions of the inflow: ``(a1(0), b1(0), da1/dlam, db1/dlam)``.
+
+    Model-notes 3.2: lam enters only f2, as ``-2 mu lam``, so
+    ``da1/dlam = 2 mu (1 + mu^2/2) / Delta`` and
+    ``db1/dlam = -2 K1 mu (1 + mu^2/2) / Delta``.
+    """
     m2 = mu * mu
     f1 = 4.0 / 3.0 * mu * a0 - 16.0 / gamma * pb - qb
-    f2 = 8.0 / 3.0 * k1 * mu * a0 + 16.0 / gamma * qb - mu * (8.0 / 3.0 * theta0 + 2.0 * theta_t + 2.0 * lam) - pb
-    det = 1.0 - m2 * m2 / 4.0 + k1 * k1 * (1.0 + 0.5 * m2) * (1.0 + 1.5 * m2)
-    a1 = (k1 * (1.0 + 1.5 * m2) * f1 - (1.0 + 0.5 * m2) * f2) / det
-    b1 = ((1.0 - 0.5 * m2) * f1 + k1 * (1.0 + 0.5 * m2) * f2) / det
-    return a1, b1
+    f2 = 8.0 / 3.0 * k1 * mu * a0 + 16.0 / gamma * qb - mu * (8.0 / 3.0 * theta0 + 2.0 * theta_t) - pb
+    inv_det = 1.0 / (1.0 - m2 * m2 / 4.0 + k1 * k1 * (1.0 + 0.5 * m2) * (1.0 + 1.5 * m2))
+    a1 = (k1 * (1.0 + 1.5 * m2) * f1 - (1.0 + 0.5 * m2) * f2) * inv_det
+    b1 = ((1.0 - 0.5 * m2) * f1 + k1 * (1.0 + 0.5 * m2) * f2) * inv_det
+    c = 2.0 * mu * (1.0 + 0.5 * m2) * inv_det
+    return a1, b1, c, -k1 * c
+
+
+@njit
+def tail_rotor_forces(mu, lam, pb, qb, theta0, theta_t, k1, a0, a1, b1, d):
+    """T/F0, H/F0, Y/F0 and Q/(F0 R) of the tail rotor in its hub-wind axes (App. D; model-notes 3.3).
+
+    The reduced forms of App. D: the main-rotor expressions (sec. 2.5) with
+    no cyclic, eps = K_beta = 0 and all flapping derivatives zero, written
+    out so that the vanishing terms cost nothing.  ``d = delta / a``.
+    tests/test_rotor.py checks them against :func:`thrust_coefficient_over_f0`
+    and :func:`hub_wind_forces` in that limit.
+    """
+    m2 = mu * mu
+    t = (0.5 * lam + theta0 * (1.0 / 3.0 + 0.5 * m2) + theta_t * (0.25 + 0.25 * m2)
+         + k1 * (0.5 * mu * b1 - a0 * (1.0 / 3.0 + 0.5 * m2)) + 0.25 * mu * pb)
+    h = (0.5 * d * mu + theta0 * (a1 / 3.0 - 0.5 * mu * lam - pb / 6.0)
+         + theta_t * (0.25 * a1 - 0.25 * mu * lam - 0.125 * pb)
+         + lam * (0.75 * a1 - 0.5 * pb + k1 * (0.5 * mu * a0 - 0.25 * b1))
+         + 0.25 * mu * (a0 * a0 + a1 * a1) - a0 * b1 / 6.0 - mu / 16.0 * a1 * pb - a0 / 6.0 * qb
+         - mu / 16.0 * b1 * qb
+         + k1 * (-0.5 * a0 * a1 + a0 * pb / 6.0 + 0.25 * mu * a1 * b1 - mu / 16.0 * a1 * qb
+                 - 3.0 * mu / 16.0 * b1 * pb))
+    y = (theta0 * (b1 / 3.0 + 0.5 * m2 * b1 - 0.75 * mu * a0 + qb / 6.0)
+         + theta_t * (0.25 * b1 + 0.25 * m2 * b1 - 0.5 * mu * a0 + 0.125 * qb)
+         + lam * (0.75 * b1 - 1.5 * mu * a0 + 0.5 * qb + 0.25 * k1 * a1)
+         + a0 * a1 / 6.0 - m2 * a0 * a1 + 0.25 * mu * a1 * b1 + 7.0 * mu / 16.0 * a1 * qb - a0 / 6.0 * pb
+         + 5.0 * mu / 16.0 * b1 * pb
+         + k1 * (0.75 * mu * a0 * a0 - m2 * a0 * b1 - 0.5 * a0 * b1 - a0 * qb / 6.0 + 0.25 * mu * a1 * a1
+                 + 0.5 * mu * b1 * b1 + mu / 16.0 * a1 * pb + mu / 16.0 * b1 * qb))
+    q = (0.25 * d * (1.0 + m2) - theta0 * (lam / 3.0 + mu / 6.0 * pb) - theta_t * (0.25 * lam + 0.125 * mu * pb)
+         - 0.5 * lam * lam + lam * (k1 * (a0 / 3.0 - 0.25 * mu * b1) - 0.5 * mu * a1)
+         - 0.25 * m2 * a0 * a0 + mu / 3.0 * a0 * b1 - (0.125 + 3.0 / 16.0 * m2) * a1 * a1
+         - (0.125 + m2 / 16.0) * b1 * b1 + 0.25 * a1 * pb + (mu / 3.0 * a0 - 0.25 * b1) * qb
+         - 0.125 * (pb * pb + qb * qb)
+         + k1 * (mu / 6.0 * a0 * a1 + mu / 6.0 * a0 * pb - 0.125 * m2 * a1 * b1 - 0.125 * a1 * qb
+                 - 0.125 * b1 * pb))
+    return t, h, y, q
 
 
 NTR_OUT = 13
@@ -644,7 +694,7 @@ def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o
 
     The main-rotor closed forms in their quasi-static limit (no cyclic,
     eps = K_beta = 0, constant coning = precone, all flapping derivatives
-    zero), in TR hub-body axes ``x_T = x, y_T = z, z_T = -y`` (thrust along
+    zero: :func:`tail_rotor_forces`), in TR hub-body axes ``x_T = x, y_T = z, z_T = -y`` (thrust along
     +y body) for a rotor turning bottom-blade-forward (model-notes 3.1).
     ``u_tr..w_tr``: TR hub velocity relative to the local air (body axes,
     main-rotor downwash already added by the caller).  ``top_forward``
@@ -669,16 +719,16 @@ def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o
     area = math.pi * R * R
     rho_a = rho * area * vr * vr
     f0 = rho_a * rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5
-    # a1, b1 are linear in lam; thrust is linear in lam through them
-    a1_0, b1_0 = tail_rotor_flapping(gam, k1, mu, a0, theta0, tt, 0.0, pb, qb)
-    a1_1, b1_1 = tail_rotor_flapping(gam, k1, mu, a0, theta0, tt, 1.0, pb, qb)
-    tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, 0.0, a0, a1_0, b1_0, 0.0, 0.0, o)
-    tc1 = thrust_coefficient_over_f0(rp, mu, 1.0, pb, theta0, 0.0, a0, a1_1, b1_1, 0.0, 0.0, o) - tc0
+    # a1, b1 are linear in lam; thrust is linear in lam directly (1/2) and through b1 (K1 mu/2)
+    a1_0, b1_0, da1, db1 = tail_rotor_flapping_in_lambda(gam, k1, mu, a0, theta0, tt, pb, qb)
+    tc0 = tail_rotor_forces(mu, 0.0, pb, qb, theta0, tt, k1, a0, a1_0, b1_0, 0.0)[0]
+    tc1 = 0.5 + 0.5 * k1 * mu * db1
     lam, nu, ct, flag = solve_inflow(mu, mu_z, f0 * tc0 / rho_a, f0 * tc1 / rho_a)
-    a1, b1 = tail_rotor_flapping(gam, k1, mu, a0, theta0, tt, lam, pb, qb)
+    a1 = a1_0 + lam * da1
+    b1 = b1_0 + lam * db1
     thrust = ct * rho_a
     delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
-    hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, 0.0, 0.0, delta, a0, a1, b1, 0.0, 0.0, 0.0, o)
+    _tc, hh, yy, qq = tail_rotor_forces(mu, lam, pb, qb, theta0, tt, k1, a0, a1, b1, delta / rp[o + RP_A])
     h_w = f0 * hh
     y_w = f0 * yy
     torque = f0 * R * qq

@@ -25,7 +25,7 @@ from ..model.helicopter import NDIAG, NDIAG_PUBLIC, derivatives_core, derivative
 prange = range if _numba is None else _numba.prange
 
 
-@njit
+@njit(fastmath=False)      # the RK4 arithmetic exactly as numpy does it (helidyn.sim.integrate.rk4)
 def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
     """Integrate n steps; returns the number of steps completed (n, or the step that failed).
 
@@ -99,7 +99,7 @@ def run_compiled(p, x0, controls, dt, limits=None):
     return xs, diags, int(done)
 
 
-@njit(parallel=True, nrt=True)
+@njit(parallel=True, nrt=True, fastmath=False)
 def _batch(x0s, us, ps, dt, n, limits, xs, diags, done):
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
@@ -109,7 +109,7 @@ def _batch(x0s, us, ps, dt, n, limits, xs, diags, done):
                             np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx), np.empty(nu))
 
 
-@njit(parallel=True, nrt=True)
+@njit(parallel=True, nrt=True, fastmath=False)
 def _batch_states_only(x0s, us, ps, dt, n, limits, xs, done):
     """Batch without stored outputs (a zero-width output array: the same loop, no memory for outputs)."""
     nveh = x0s.shape[0]
