@@ -300,6 +300,36 @@ def _vrs_poly_slope(x):
 
 
 @njit
+def _momentum_nu(ct, ctl, mu, lam_m, dlam_m):
+    """nu = C_T / (2 sqrt(mu^2 + lam_m^2)) with its slope and (for dlam_m = 1) curvature, and the clamp flag."""
+    s = math.sqrt(mu * mu + lam_m * lam_m)
+    clamped = s < 1e-9
+    if clamped:
+        s = 1e-9
+        ds = 0.0
+    else:
+        ds = lam_m * dlam_m / s
+    inv_s = 1.0 / s
+    nu = 0.5 * ct * inv_s
+    dnu = (0.5 * ctl - nu * ds) * inv_s
+    d2nu = 0.0 if clamped else inv_s * inv_s * inv_s * (-ctl * lam_m - 0.5 * ct
+                                                         + 1.5 * ct * lam_m * lam_m * inv_s * inv_s)
+    return nu, dnu, d2nu, clamped
+
+
+@njit
+def _momentum_residual(lam, mu, mu_z, ct0, ctl):
+    """:func:`_inflow_residual` for plain momentum theory (out of ground effect, no VRS blend).
+
+    Kept small so that the compiler inlines it into the iteration, the case of
+    nearly every evaluation.
+    """
+    ct = ct0 + ctl * lam
+    nu, dnu, d2nu, clamped = _momentum_nu(ct, ctl, mu, lam, 1.0)
+    return lam - mu_z + nu, 1.0 + dnu, d2nu, not clamped
+
+
+@njit
 def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
     """g(lam) = lam - mu_z + nu(lam) with its slope and curvature; returns ``(g, dg, d2g, exact)``.
 
@@ -312,6 +342,8 @@ def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
     plain momentum theory (``exact`` true), else it is returned as 0
     (tests/test_rotor.py checks both against central differences).
     """
+    if ge <= 0.0 and vrs_w <= 0.0:
+        return _momentum_residual(lam, mu, mu_z, ct0, ctl)
     ct = ct0 + ctl * lam
     kg = 1.0
     dkg = 0.0
@@ -324,20 +356,10 @@ def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
         dkg = -2.0 * ge * lam * mu2e / (den * den)
         lam_m = mu_z - (mu_z - lam) / kg
         dlam_m = (kg + (mu_z - lam) * dkg) / (kg * kg)
-    s = math.sqrt(mu * mu + lam_m * lam_m)
-    clamped = s < 1e-9
-    if clamped:
-        s = 1e-9
-        ds = 0.0
-    else:
-        ds = lam_m * dlam_m / s
-    inv_s = 1.0 / s
-    nu = 0.5 * ct * inv_s
-    dnu = (0.5 * ctl - nu * ds) * inv_s
+    nu, dnu, d2nu, clamped = _momentum_nu(ct, ctl, mu, lam_m, dlam_m)
     exact = ge <= 0.0 and not clamped
-    d2nu = 0.0
-    if exact:                       # nu = ct/(2 s), s = sqrt(mu^2 + lam^2)
-        d2nu = inv_s * inv_s * inv_s * (-ctl * lam - 0.5 * ct + 1.5 * ct * lam * lam * inv_s * inv_s)
+    if not exact:
+        d2nu = 0.0
     if vrs_w > 0.0 and ct > 0.0:
         lh = math.sqrt(0.5 * ct)
         x = -mu_z / lh
@@ -364,8 +386,12 @@ def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
     the step cubed) or 1e-10 (Newton, order the step squared), relative to
     max(1, |lam|): both far below 1e-15.
     """
+    plain = ge <= 0.0 and vrs_w <= 0.0
     for _ in range(80):
-        g, dg, d2g, exact = _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
+        if plain:
+            g, dg, d2g, exact = _momentum_residual(lam, mu, mu_z, ct0, ctl)
+        else:
+            g, dg, d2g, exact = _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
         den = 2.0 * dg * dg - g * d2g
         if exact and den > 0.0 and dg > 0.0:
             step = 2.0 * g * dg / den
