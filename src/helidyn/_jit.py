@@ -99,6 +99,13 @@ def njit(func=None, *, nrt=False, **kwargs):
     reassociation, no approximate functions.  The result: the compiled model
     agrees with the pure-Python fallback to round-off (tests/test_helicopter.py),
     and a given machine reproduces its own results bit for bit.
+
+    The component functions of the model core are marked
+    ``@njit(inline="always")``: numba then inlines them into their caller
+    before LLVM sees the code, so no call passes a dozen floats and array
+    structures through the stack and results a caller does not use are never
+    computed (LLVM's own inliner leaves functions of this size alone).  About
+    13 % off an evaluation, for some 3 s more of first-run compilation.
     """
     def wrap(f):
         if DISABLED:

@@ -206,7 +206,7 @@ def induced_drag(cl, aspect_ratio):
     return cl * cl / (INDUCED_EFFICIENCY * PI * aspect_ratio)
 
 
-@njit
+@njit(inline='always')
 def lift_and_profile_drag(alpha, a_s, cl_max, smooth_drag):
     """(C_L, C_Dp) for any real angle of attack (App. E; notes 4.1-4.3).
 
@@ -244,7 +244,7 @@ def surface_coefficients(alpha, a_s, cl_max, aspect_ratio, smooth_drag):
     return cl, cdp + induced_drag(cl, aspect_ratio)
 
 
-@njit
+@njit(inline='always')
 def _faded_coefficients(alpha, cos_beta, a_s, cl_max, aspect_ratio, smooth_drag):
     """(C_L, C_D) with the spanwise-flow fade g = cos(beta) (deviation 7)."""
     cl, cdp = lift_and_profile_drag(alpha, a_s, cl_max, smooth_drag)
@@ -254,7 +254,7 @@ def _faded_coefficients(alpha, cos_beta, a_s, cl_max, aspect_ratio, smooth_drag)
     return cl, cdp + induced_drag(cl, aspect_ratio)
 
 
-@njit
+@njit(inline='always')
 def _flow_angles(u, v_normal, w_span):
     """Local-wind angles of a surface: ``(V^2, alpha_w, sin alpha_w, cos alpha_w, sin beta, cos beta)``.
 
@@ -283,7 +283,7 @@ def _flow_angles(u, v_normal, w_span):
     return vsq, alpha_w, sa, ca, sb, h / speed
 
 
-@njit
+@njit(inline='always')
 def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta,
                           incidence, smooth_drag):
     """Body-axis force (X, Y, Z), lb, on the horizontal stabilizer.
@@ -320,7 +320,7 @@ def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta,
     return x, y, z
 
 
-@njit
+@njit(inline='always')
 def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta,
                  incidence, smooth_drag):
     """Body-axis force (X, Y, Z), lb, on the vertical fin.

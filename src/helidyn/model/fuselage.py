@@ -173,7 +173,7 @@ def fuselage_high_angle(cx, cy, cz, q, D1, D5, D6, YL2, XM3, XN2, lateral_sign):
             q * lateral_sign * XN2 * ay)
 
 
-@njit
+@njit(inline='always')
 def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1,
                    YL2, XM1, XM2, XM3, XN1, XN2, lateral_sign):
     """Fuselage forces and moments (X, Y, Z, L, M, N), body axes, lb and lb ft.

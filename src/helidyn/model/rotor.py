@@ -71,14 +71,14 @@ def rotor_parameters(radius, lift_slope, solidity, blades, chord, hinge_offset, 
     return rp
 
 
-@njit
+@njit(inline='always')
 def lock_number(rp, rho, o=0):
     """gamma = rho a c R^4 / I_beta at the current density (model-notes 2.2)."""
     r2 = rp[o + RP_R] * rp[o + RP_R]
     return rho * rp[o + RP_A] * rp[o + RP_CHORD] * (r2 * r2) / rp[o + RP_IBETA]
 
 
-@njit
+@njit(inline='always')
 def flap_frequency_sq(rp, gamma, omega, o=0):
     """p^2 = 1 + K_beta/(I_beta Omega^2) + eps R M_beta/(g I_beta) + gamma K1/8 (1 - 4 eps/3)  (model-notes 2.2)."""
     eps = rp[o + RP_EPS]
@@ -87,7 +87,7 @@ def flap_frequency_sq(rp, gamma, omega, o=0):
             + gamma * rp[o + RP_K1] / 8.0 * (1.0 - 4.0 / 3.0 * eps))
 
 
-@njit
+@njit(inline='always')
 def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, o=0):
     """Tip-path-plane flapping equation (seed eq. 1, model-notes 2.3), hub-wind axes.
 
@@ -145,7 +145,7 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
             w2 * f1, w2 * f2, w2 * f3)
 
 
-@njit
+@njit(inline='always')
 def flap_accelerations(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h,
                        a0, a1, b1, a0d, a1d, b1d, o=0):
     """Second derivatives (a0dd, a1dd, b1dd) in hub-wind axes (rad/s^2).
@@ -163,7 +163,7 @@ def flap_accelerations(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c,
     return a0dd, a1dd, b1dd
 
 
-@njit
+@njit(inline='always')
 def thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o=0):
     """T/F0 without the blade-inertia term (model-notes 2.5, thrust)."""
     eps = rp[o + RP_EPS]
@@ -189,7 +189,7 @@ def profile_drag_coefficient(ct, sigma, a):
     return 0.009 + 0.3 * x * x
 
 
-@njit
+@njit(inline='always')
 def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o=0):
     """H/F0, Y/F0 and Q/(F0 R) in hub-wind axes (model-notes 2.5, verified forms)."""
     eps = rp[o + RP_EPS]
@@ -247,7 +247,7 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
     return h, y, q
 
 
-@njit
+@njit(inline='always')
 def hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
                      a1d, b1d, a1dd, b1dd, pw, qw, o=0):
     """Hub moments L_w, M_w (lb ft) from the flap spring and the hinge shear (model-notes 2.5).
@@ -655,7 +655,7 @@ def tail_rotor_flapping(gamma, k1, mu, a0, theta0, theta_t, lam, pb, qb):
     return a1_0 + lam * da1, b1_0 + lam * db1
 
 
-@njit
+@njit(inline='always')
 def tail_rotor_flapping_in_lambda(gamma, k1, mu, a0, theta0, theta_t, pb, qb):
     """The quasi-static flapping as linear functions of the inflow: ``(a1(0), b1(0), da1/dlam, db1/dlam)``.
 
@@ -673,7 +673,7 @@ def tail_rotor_flapping_in_lambda(gamma, k1, mu, a0, theta0, theta_t, pb, qb):
     return a1, b1, c, -k1 * c
 
 
-@njit
+@njit(inline='always')
 def tail_rotor_forces(mu, lam, pb, qb, theta0, theta_t, k1, a0, a1, b1, d):
     """T/F0, H/F0, Y/F0 and Q/(F0 R) of the tail rotor in its hub-wind axes (App. D; model-notes 3.3).
 
@@ -714,7 +714,7 @@ NTR_OUT = 13
 (TR_X, TR_Y, TR_Z, TR_L, TR_M, TR_N, TR_T, TR_Q, TR_LAM, TR_VI, TR_MU, TR_CT, TR_FLAG) = range(NTR_OUT)
 
 
-@njit
+@njit(inline='always')
 def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, out, o=0, oo=0):
     """Tail-rotor loads about its hub in body axes (App. D with T3 and T4).
 

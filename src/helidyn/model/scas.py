@@ -76,7 +76,7 @@ def _interp_index(p, s):
     return n - 1, n - 1, 0.0
 
 
-@njit
+@njit(inline='always')
 def scas_controls(x, u, p, airspeed, theta, phi, xdot, work, w0=0):
     """Effective cockpit controls (lon, col, lat, ped) and the SCAS state derivatives.
 
