@@ -30,7 +30,8 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
     """Integrate n steps; returns the number of steps completed (n, or the step that failed).
 
     The intermediate stages use :func:`derivatives_state` (the same ``xdot``
-    without the outputs).  ``x`` and ``u`` are work vectors for the current
+    without the outputs), and so does the first when ``diags`` has no
+    columns (no outputs wanted).  ``x`` and ``u`` are work vectors for the current
     state and controls: the
     rows are copied rather than sliced, because an array view costs an atomic
     reference-count update, and the views of N vehicles sharing one parent
@@ -38,6 +39,7 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
     """
     nx = x0.size
     nu = us.shape[1]
+    nd = diags.shape[1]
     for i in range(nx):
         xs[0, i] = x0[i]
     for k in range(n):
@@ -46,9 +48,12 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
         for i in range(nu):
             u[i] = us[k, i]
         t = k * dt
-        derivatives_core(t, x, u, p, k1, diag)
-        for i in range(diags.shape[1]):
-            diags[k, i] = diag[i]
+        if nd > 0:
+            derivatives_core(t, x, u, p, k1, diag)
+            for i in range(nd):
+                diags[k, i] = diag[i]
+        else:                        # no outputs wanted: the first stage needs only xdot too
+            derivatives_state(t, x, u, p, k1, diag)
         for i in range(nx):
             xt[i] = x[i] + (0.5 * dt) * k1[i]
         derivatives_state(t + 0.5 * dt, xt, u, p, k2, diag)
@@ -66,13 +71,14 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
             xs[k + 1, i] = v
         if bad:
             return k
-    for i in range(nx):
-        x[i] = xs[n, i]
-    for i in range(nu):
-        u[i] = us[n, i]
-    derivatives_core(n * dt, x, u, p, k1, diag)
-    for i in range(diags.shape[1]):
-        diags[n, i] = diag[i]
+    if nd > 0:
+        for i in range(nx):
+            x[i] = xs[n, i]
+        for i in range(nu):
+            u[i] = us[n, i]
+        derivatives_core(n * dt, x, u, p, k1, diag)
+        for i in range(nd):
+            diags[n, i] = diag[i]
     return n
 
 
