@@ -339,10 +339,24 @@ def bench_simulation(rows, details, reps, tr100):
         x0s = np.tile(x0, (nveh, 1))
         ub = np.tile(u0, (nveh, nb + 1, 1))
         batch_simulate(h.p, x0s[:1], ub[:1, :3], 0.01, outputs=False)
-        times = _time_repeats(lambda: batch_simulate(h.p, x0s, ub, 0.01, outputs=False), max(2, reps["sim"] // 2))
+        # Three untimed full-size runs first: the first runs after a large allocation pay for the
+        # operating system's first touch of fresh memory (and the thread pool's start), up to 40 %
+        # at N = 1000 here; a long study runs in the steady state measured after them.
+        times = _time_repeats(lambda: batch_simulate(h.p, x0s, ub, 0.01, outputs=False),
+                              max(3, reps["sim"]), warmup=3)
         rows.append(_rate_row(f"batch_{nveh}", f"batch throughput, N = {nveh} (prange on all cores, {nb} steps)",
                               times, nveh * nb, "vehicle-steps / s",
-                              target=">= 1,000,000 at N = 1000" if nveh == 1000 else ""))
+                              target=">= 1,000,000 at N = 1000" if nveh == 1000 else "",
+                              floor=1e6 if nveh == 1000 else None,
+                              note="every state stored; a fresh output array per call"))
+        if nveh == 1000:
+            buf = np.empty((nveh, nb + 1, x0.size))
+            times = _time_repeats(lambda: batch_simulate(h.p, x0s, ub, 0.01, outputs=False, out=buf),
+                                  max(3, reps["sim"]), warmup=3)
+            rows.append(_rate_row("batch_1000_reused", "batch throughput, N = 1000, reused output buffer (out=)",
+                                  times, nveh * nb, "vehicle-steps / s", target=">= 1,000,000", floor=1e6,
+                                  note="the same run into one preallocated state array: no first touch of fresh "
+                                       "memory by the operating system"))
 
     # What the integrator costs on top of the model: four derivative calls per
     # step at the measured core rate would allow this factor with zero overhead.

@@ -93,3 +93,19 @@ print(allocations(100), allocations(1000))
     out = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, NUMBA_NRT_STATS="1"),
                          capture_output=True, text=True, check=True).stdout.split()
     assert out[0] == out[1], out
+
+
+def test_batch_into_a_reused_output_buffer(trims):
+    """``out=``: the states land in the caller's buffer, identical to a fresh run; a wrong buffer
+    gets one clear message naming the shape it needs."""
+    tr = trims[1]
+    us = np.array([_controls(tr, 50, 0.1), _controls(tr, 50, -0.1)])
+    ref, _, _ = batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, outputs=False)
+    buf = np.full((2, 51, S.NX), np.nan)
+    for _ in range(2):                       # reused: the second run overwrites the first
+        xs, _, done = batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, outputs=False, out=buf)
+        assert xs is buf and np.all(done == 50) and np.array_equal(buf, ref)
+    with pytest.raises(ValueError, match=r"shape \(2, 51, 43\).*got shape \(2, 50, 43\)"):
+        batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, out=np.zeros((2, 50, S.NX)))
+    with pytest.raises(ValueError, match="got shape .* dtype float32"):
+        batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, out=np.zeros((2, 51, S.NX), np.float32))

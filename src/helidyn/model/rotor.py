@@ -382,9 +382,9 @@ def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
     ``2 g g' / (2 g'^2 - g g'')`` converges cubically: from the starting
     value of :func:`solve_inflow` it needs about 2.4 instead of 3.4 steps,
     and it also converges near hover in descent where Newton oscillates.
-    Converged when a step is below 1e-7 (Halley; the error left is of order
-    the step cubed) or 1e-10 (Newton, order the step squared), relative to
-    max(1, |lam|): both far below 1e-15.
+    Converged when a step is below 1e-6 (Halley: the error left is about
+    K step^3 with K = O(1/(mu^2 + lam^2)) <= ~400, so <= 4e-16) or 1e-10
+    (Newton, order the step squared), relative to max(1, |lam|).
     """
     plain = ge <= 0.0 and vrs_w <= 0.0
     for _ in range(80):
@@ -395,7 +395,7 @@ def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
         den = 2.0 * dg * dg - g * d2g
         if exact and den > 0.0 and dg > 0.0:
             step = 2.0 * g * dg / den
-            tol = 1e-7
+            tol = 1e-6
         else:
             if abs(dg) < 1e-6:
                 dg = 1e-6 if dg >= 0.0 else -1e-6

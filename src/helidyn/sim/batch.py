@@ -31,20 +31,18 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
 
     The intermediate stages use :func:`derivatives_state` (the same ``xdot``
     without the outputs), and so does the first when ``diags`` has no
-    columns (no outputs wanted).  ``x`` and ``u`` are work vectors for the current
-    state and controls: the
-    rows are copied rather than sliced, because an array view costs an atomic
-    reference-count update, and the views of N vehicles sharing one parent
-    array would contend for one cache line across cores.
+    columns (no outputs wanted).  ``x`` and ``u`` are work vectors holding
+    the current state and controls (copies, not views of ``xs`` and ``us``: a
+    view costs a reference-count update wherever NRT is on, and the views of N
+    vehicles sharing one parent array would contend for one cache line).
     """
     nx = x0.size
     nu = us.shape[1]
     nd = diags.shape[1]
     for i in range(nx):
         xs[0, i] = x0[i]
+        x[i] = x0[i]
     for k in range(n):
-        for i in range(nx):
-            x[i] = xs[k, i]
         for i in range(nu):
             u[i] = us[k, i]
         t = k * dt
@@ -69,6 +67,7 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
             if not np.isfinite(v) or abs(v) > limits[i]:
                 bad = True
             xs[k + 1, i] = v
+            x[i] = v                 # x[i] is not read again in this step: the new state is current
         if bad:
             return k
     if nd > 0:
@@ -127,7 +126,7 @@ def _batch_states_only(x0s, us, ps, dt, n, limits, xs, done):
                             np.empty(nu))
 
 
-def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None):
+def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None, out=None):
     """N vehicles in parallel.
 
     ``ps`` (N, NP) parameter vectors (or one, broadcast), ``x0s`` (N, NX),
@@ -135,14 +134,30 @@ def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None):
     done)`` with states (N, n+1, NX), outputs (N, n+1, NDIAG) (None if
     ``outputs`` is false, which saves memory for large N) and completed steps
     per vehicle.
+
+    ``out``: an optional float64 C-contiguous array of shape (N, n+1, NX) for
+    the states, returned as ``xs``.  A study that runs batch after batch can
+    reuse one buffer instead of having the operating system provide (and zero)
+    fresh memory each time, which costs a few per cent at N = 1000.
     """
     us = np.ascontiguousarray(controls, dtype=float)
+    if us.ndim != 3:
+        raise ValueError(f"controls must be an (N, n+1, NU) array; got shape {us.shape}")
     nveh, n1 = us.shape[0], us.shape[1]
     x0s = np.ascontiguousarray(np.broadcast_to(np.asarray(x0s, dtype=float), (nveh, S.NX)))
     ps = np.asarray(ps, dtype=float)
     ps = np.ascontiguousarray(np.broadcast_to(ps, (nveh, ps.shape[-1])))
     lim = S.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
-    xs = np.zeros((nveh, n1, S.NX))
+    if out is None:
+        xs = np.zeros((nveh, n1, S.NX))
+    else:
+        want = (nveh, n1, S.NX)
+        if not (isinstance(out, np.ndarray) and out.shape == want and out.dtype == np.float64
+                and out.flags.c_contiguous and out.flags.writeable):
+            got = (f"shape {out.shape}, dtype {out.dtype}" if isinstance(out, np.ndarray) else type(out).__name__)
+            raise ValueError(f"out must be a writeable C-contiguous float64 array of shape {want} "
+                             f"(vehicles, steps + 1, states); got {got}")
+        xs = out
     done = np.zeros(nveh, dtype=np.int64)
     if outputs:
         diags = np.zeros((nveh, n1, NDIAG_PUBLIC))
