@@ -355,8 +355,9 @@ def _derivatives(t, x, u, p, xdot, diag, outputs):
     xdot[S.U] = fx / m + gx - (qr * w_ - rr * v_)
     xdot[S.V] = fy / m + gy - (rr * u_ - pr * w_)
     xdot[S.W] = fz / m + gz - (pr * v_ - qr * u_)
-    pd, qd, rd, _nh = _rigid_accelerations(p, x, fx, fy, fz, diag[D_TOTAL + 3], diag[D_TOTAL + 4],
-                                           diag[D_TOTAL + 5])
+    if p[P.P_MR + RP_TEETER] < 0.5:     # teetering: the loads are those of pass 1, and so are pd, qd, rd
+        pd, qd, rd, _nh = _rigid_accelerations(p, x, fx, fy, fz, diag[D_TOTAL + 3], diag[D_TOTAL + 4],
+                                               diag[D_TOTAL + 5])
     xdot[S.P] = pd
     xdot[S.Q] = qd
     xdot[S.R] = rd

@@ -591,8 +591,10 @@ def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd,
     h_w = f0 * hh
     y_w = f0 * yy
     torque = f0 * R * qq
-    lw, mw = hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
-                              a1d, b1d, a1dd, b1dd, pw, qw, o)
+    lw = mw = 0.0                      # exactly zero without hinge offset and flap spring (teetering)
+    if rp[o + RP_EPS] != 0.0 or rp[o + RP_KBETA] != 0.0:
+        lw, mw = hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
+                                  a1d, b1d, a1dd, b1dd, pw, qw, o)
     # T2: hub-wind -> hub-body -> body (model-notes 2.8)
     h_h = h_w * cb + y_w * sb
     y_h = -h_w * sb + y_w * cb
