@@ -4,7 +4,8 @@ Every numeric core function is written once, as plain Python over floats and
 NumPy arrays, and decorated with :func:`njit`.  With numba available and
 ``HELIDYN_NO_JIT`` unset the functions are compiled (``cache=True``); with
 ``HELIDYN_NO_JIT=1`` they run as ordinary Python, which is slower but lets a
-debugger step through the equations and gives identical results.
+debugger step through the equations and gives the same results to round-off
+(the compiled code may fuse a multiply and an add, see :func:`njit`).
 
 Compiled functions bake in module-level constants of *other* modules (the
 state and parameter layouts), while numba checks a cache entry only against
