@@ -168,3 +168,26 @@ def test_state_derivative_without_outputs_is_bit_identical(aircraft, options):
         derivatives_core(0.0, x, u, h.p, xa, np.empty(NDIAG))
         derivatives_state(0.0, x, u, h.p, xb, np.full(NDIAG, np.nan))
         assert np.array_equal(xa, xb, equal_nan=True)
+
+
+def test_side_by_side_inflow_equals_one_rotor_after_the_other(hover):
+    """Without main-rotor downwash data at the tail rotor (the built-in aircraft) the two inflows are
+    solved side by side; forcing the sequential path (the flag set, the downwash fits still zero)
+    gives the same derivative to round-off, over random states around hover and 100 kt."""
+    from helidyn.model import params as P
+    from helidyn.units import FPS_PER_KT
+
+    h = Helicopter()
+    assert h.p[P.P_TR_DOWNWASH] == 0.0
+    p_seq = h.p.copy()
+    p_seq[P.P_TR_DOWNWASH] = 1.0
+    h_seq = Helicopter(p=p_seq)
+    rng = np.random.default_rng(8)
+    for tr in (hover, trim(h, airspeed=100 * FPS_PER_KT)):
+        for _ in range(100):
+            x = tr.x.copy()
+            x[:6] += rng.normal(0.0, 1.0, 6) * [5.0, 5.0, 5.0, 0.2, 0.2, 0.2]
+            x[S.A1S:S.B1S + 1] += rng.normal(0.0, 0.01, 2)
+            a = h.derivatives(0.0, x, tr.u)
+            b = h_seq.derivatives(0.0, x, tr.u)
+            assert np.allclose(a, b, rtol=1e-11, atol=1e-11)

@@ -260,3 +260,19 @@ def test_tail_rotor_reduced_forms_equal_the_main_rotor_forms_in_their_limit():
         dd = R.flap_accelerations(rp, gam, 1.0, mu, lam, pb, qb, 0.0, 0.0, theta0, 0.0, 0.0, 0.0,
                                   a0, a1, b1, 0.0, 0.0, 0.0)
         assert abs(dd[1]) < 1e-12 and abs(dd[2]) < 1e-12
+
+
+def test_inflow_pair_equals_two_single_solves():
+    """solve_inflow_pair (main and tail rotor side by side) gives what two solve_inflow calls give,
+    over hover, climb, descent through the vortex ring, windmill brake, negative thrust and edgewise
+    flight (so every branch after the iteration, bisection included, is exercised)."""
+    rng = np.random.default_rng(2)
+    cases = [(rng.choice([0.0, rng.uniform(0.0, 0.4)]), rng.uniform(-0.15, 0.15), rng.uniform(-0.004, 0.016),
+              rng.uniform(0.0, 0.17)) for _ in range(400)]
+    flags = set()
+    for a, b in zip(cases[::2], cases[1::2]):
+        got = R.solve_inflow_pair(*a, *b)
+        want = R.solve_inflow(*a) + R.solve_inflow(*b)
+        assert got == pytest.approx(want, rel=1e-14, abs=1e-16)
+        flags.update((got[3], got[7]))
+    assert {0, 1} <= flags

@@ -41,7 +41,8 @@ from .rotor import (RP_TEETER, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_COS_BW, MR_SIN_BW
                     MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_YW, MR_Z, MR_A1W,
                     MR_B1W, MR_DELTA, NMR_OUT, NTR_OUT, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU,
                     TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, flap_acceleration_increment, main_rotor,
-                    tail_rotor)
+                    main_rotor_inflow_problem, main_rotor_loads, solve_inflow_pair, tail_rotor,
+                    tail_rotor_inflow_problem, tail_rotor_loads)
 
 # ---- diagnostics layout
 COMPONENTS = ("main_rotor", "tail_rotor", "horizontal_stabilizer", "vertical_fin", "fuselage", "ground", "gravity")
@@ -111,6 +112,16 @@ def _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, 
     main_rotor(p, rho, omega, p[P.P_SHAFT_COS], p[P.P_SHAFT_SIN], uh, vh, wh, pr, qr, rr, pd, qd, rd,
                n_h, theta0, a1s, b1s, x[S.A0], x[S.A1S], x[S.B1S], x[S.A0DOT], x[S.A1SDOT], x[S.B1SDOT],
                p[P.P_MR_CW] > 0.5, diag, ge, P.P_MR, D_MRO)
+
+
+@njit
+def _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, n_h, theta0, a1s, b1s):
+    """:func:`_main_rotor_pass` up to the inflow problem (zero angular acceleration)."""
+    pr, qr, rr = x[S.P], x[S.Q], x[S.R]
+    uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
+    return main_rotor_inflow_problem(p, rho, omega, p[P.P_SHAFT_COS], p[P.P_SHAFT_SIN], uh, vh, wh, pr, qr, rr,
+                                     0.0, 0.0, 0.0, n_h, theta0, a1s, b1s, x[S.A0], x[S.A1S], x[S.B1S],
+                                     x[S.A0DOT], x[S.A1SDOT], x[S.B1SDOT], p[P.P_MR_CW] > 0.5, P.P_MR)
 
 
 @njit
@@ -287,20 +298,36 @@ def _derivatives(t, x, u, p, xdot, diag, outputs):
             ge = 0.5
     si, ci = p[P.P_SHAFT_SIN], p[P.P_SHAFT_COS]
     n_h0 = (-si * gx + ci * gz) / p[P.P_G]
-    _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, diag, ge)
+    omega_tr = p[P.P_TR_GEAR] * omega
+    tr_done = ge <= 0.0 and p[P.P_TR_DOWNWASH] < 0.5
+    if tr_done:
+        # no main-rotor wake at the tail rotor (and no ground effect on the main rotor's inflow law):
+        # the two inflows are independent and are solved side by side, so that the processor
+        # overlaps their iterations (the same steps as one after the other)
+        st_mr = _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, n_h0, theta0, a1s, b1s)
+        ut, vt, wt = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
+        st_tr = tail_rotor_inflow_problem(p, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, p[P.P_TR_TOP_FWD] > 0.5,
+                                          P.P_TR)
+        l1, n1, c1, f1, l2, n2, c2, f2 = solve_inflow_pair(st_mr[0], st_mr[1], st_mr[2], st_mr[3],
+                                                           st_tr[0], st_tr[1], st_tr[2], st_tr[3])
+        main_rotor_loads(p, rho, omega, ci, si, theta0, n_h0, st_mr, l1, n1, c1, f1, diag, P.P_MR, D_MRO)
+        tail_rotor_loads(p, theta0_tr, st_tr, l2, n2, c2, f2, diag, P.P_TR, D_TRO)
+    else:
+        _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, diag,
+                         ge)
     vi = diag[D_MRO + MR_VI]
     chi = diag[D_MRO + MR_CHI]
     cbw = diag[D_MRO + MR_COS_BW]          # hub sideslip beta_w (mirrored for a clockwise rotor)
     sbw = diag[D_MRO + MR_SIN_BW]
     pw = p[P.P_PRINTED_WEIGHTS] > 0.5
     # downwash moves the air down along the shaft: velocity relative to the air gains -v along z_H
-    # --- tail rotor (T3 with the main-rotor downwash, T4)
-    kd = downwash_ratio(chi, cbw, sbw, p, P.K_TR0, P.K_TR90, P.K_TR180, pw) * vi
-    ut, vt, wt = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
-    ut += kd * si
-    wt -= kd * ci
-    omega_tr = p[P.P_TR_GEAR] * omega
-    tail_rotor(p, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, p[P.P_TR_TOP_FWD] > 0.5, diag, P.P_TR, D_TRO)
+    # --- tail rotor (T3 with the main-rotor downwash, T4), unless solved above
+    if not tr_done:
+        kd = downwash_ratio(chi, cbw, sbw, p, P.K_TR0, P.K_TR90, P.K_TR180, pw) * vi
+        ut, vt, wt = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
+        ut += kd * si
+        wt -= kd * ci
+        tail_rotor(p, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, p[P.P_TR_TOP_FWD] > 0.5, diag, P.P_TR, D_TRO)
     _add_load(diag, D_TR, diag[D_TRO + TR_X], diag[D_TRO + TR_Y], diag[D_TRO + TR_Z], diag[D_TRO + TR_L],
               diag[D_TRO + TR_M], diag[D_TRO + TR_N], p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
     # --- horizontal stabilizer (T5/T6)

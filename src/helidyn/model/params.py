@@ -30,7 +30,7 @@ _names = [
     # main rotor
     "SHAFT_TILT", "SHAFT_COS", "SHAFT_SIN", "OMEGA0", "MR_CW",
     # tail rotor
-    "TR_GEAR", "TR_TOP_FWD",
+    "TR_GEAR", "TR_TOP_FWD", "TR_DOWNWASH",
     # horizontal stabilizer, vertical fin
     "HS_AREA", "HS_AR", "HS_CLMAX", "HS_ETA", "HS_INC", "HS_KMR",
     "VF_AREA", "VF_AR", "VF_SWEEP", "VF_CLMAX", "VF_ETA", "VF_INC", "VF_KTR", "SMOOTH_DRAG",
@@ -52,14 +52,14 @@ _names = [
 # one index per name above (test_params.py checks the two lists agree)
 (P_MASS, P_G, P_IXX, P_IYY, P_IZZ, P_IXZ, P_INV00, P_INV02, P_INV11, P_INV20, P_INV22, P_RH_X,
  P_RH_Y, P_RH_Z, P_RTR_X, P_RTR_Y, P_RTR_Z, P_RHS_X, P_RHS_Y, P_RHS_Z, P_RVF_X, P_RVF_Y, P_RVF_Z,
- P_RF_X, P_RF_Y, P_RF_Z, P_SHAFT_TILT, P_SHAFT_COS, P_SHAFT_SIN, P_OMEGA0, P_MR_CW, P_TR_GEAR, P_TR_TOP_FWD, P_HS_AREA,
+ P_RF_X, P_RF_Y, P_RF_Z, P_SHAFT_TILT, P_SHAFT_COS, P_SHAFT_SIN, P_OMEGA0, P_MR_CW, P_TR_GEAR, P_TR_TOP_FWD, P_TR_DOWNWASH, P_HS_AREA,
  P_HS_AR, P_HS_CLMAX, P_HS_ETA, P_HS_INC, P_HS_KMR, P_VF_AREA, P_VF_AR, P_VF_SWEEP, P_VF_CLMAX,
  P_VF_ETA, P_VF_INC, P_VF_KTR, P_SMOOTH_DRAG, P_D1, P_D2, P_D3, P_D4, P_D5, P_D6, P_XL0, P_XL1,
  P_Y1, P_YL1, P_YL2, P_XM1, P_XM2, P_XM3, P_XN1, P_XN2, P_LAT_SIGN, P_C1, P_C2, P_C3, P_C4, P_C5,
  P_C6, P_C7, P_C8, P_CA1S, P_CB1S, P_J, P_KE, P_TAU_E, P_TAU_T, P_G1, P_G2, P_G3, P_PMAX, P_PE0,
  P_RPM_MODE, P_DT_ISA, P_WIND_N, P_WIND_E, P_WIND_D, P_PRINTED_WEIGHTS, P_GROUND_ON, P_GE_ON,
  P_GROUND_ELEV, P_GEAR_K, P_GEAR_C, P_GEAR_MU, P_GEAR_V0, P_CP0_X, P_CP0_Y, P_CP0_Z, P_CP1_X,
- P_CP1_Y, P_CP1_Z, P_CP2_X, P_CP2_Y, P_CP2_Z, P_CP3_X, P_CP3_Y, P_CP3_Z) = range(108)
+ P_CP1_Y, P_CP1_Z, P_CP2_X, P_CP2_Y, P_CP2_Z, P_CP3_X, P_CP3_Y, P_CP3_Z) = range(109)
 P_MR = len(_names)                 # main-rotor parameter block (rotor.RP_* layout)
 P_TR = P_MR + NRP                  # tail-rotor block
 P_K = P_TR + NRP                   # downwash cubics: fuselage, HS 0/90/180, TR 0/90/180, VF 0/90/180
@@ -178,6 +178,8 @@ def build_parameters(ac, *, rpm_mode="governed", temperature_deviation=0.0, wind
                      (K_TR180, itf.tr_downwash_180), (K_VF0, itf.vf_downwash_0), (K_VF90, itf.vf_downwash_90),
                      (K_VF180, itf.vf_downwash_180)):
         p[off:off + 4] = vec
+    # main-rotor downwash at the tail rotor at all? (without it the two rotors' inflows are independent)
+    put("TR_DOWNWASH", 1.0 if np.any(p[K_TR0:K_TR180 + 4] != 0.0) else 0.0)
     p[P_SCAS_NSCHED] = 1.0                  # no SCAS: one breakpoint with zero gains
     p[P_SCAS_AUTH:P_SCAS_AUTH + 4] = np.inf
     return p

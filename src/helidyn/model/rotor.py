@@ -375,12 +375,37 @@ def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
 
 
 @njit
+def _iteration_step(lam, g, dg, d2g, exact):
+    """One damped Halley (exact curvature) or Newton step: ``(new lam, status)``, status 1 converged,
+    -1 not finite, 0 go on.  See :func:`_newton_inflow`."""
+    den = 2.0 * dg * dg - g * d2g
+    if exact and den > 0.0 and dg > 0.0:
+        step = 2.0 * g * dg / den
+        tol = 1e-6
+    else:
+        if abs(dg) < 1e-6:
+            dg = 1e-6 if dg >= 0.0 else -1e-6
+        step = g / dg
+        tol = 1e-10
+    if step > 0.05:
+        step = 0.05
+    elif step < -0.05:
+        step = -0.05
+    lam -= step
+    if not math.isfinite(lam):
+        return lam, -1
+    if abs(step) < tol * max(1.0, abs(lam)) or abs(g) < 1e-15:
+        return lam, 1
+    return lam, 0
+
+
+@njit
 def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
     """Damped Halley/Newton iteration for the inflow (step limited to 0.05); returns (lam, ok).
 
     With the exact curvature (plain momentum theory) Halley's step
     ``2 g g' / (2 g'^2 - g g'')`` converges cubically: from the starting
-    value of :func:`solve_inflow` it needs about 2.4 instead of 3.4 steps,
+    value of :func:`solve_inflow` it needs about 2.2 instead of 3.4 steps,
     and it also converges near hover in descent where Newton oscillates.
     Converged when a step is below 1e-6 (Halley: the error left is about
     K step^3 with K = O(1/(mu^2 + lam^2)) <= ~400, so <= 4e-16) or 1e-10
@@ -392,24 +417,9 @@ def _newton_inflow(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
             g, dg, d2g, exact = _momentum_residual(lam, mu, mu_z, ct0, ctl)
         else:
             g, dg, d2g, exact = _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
-        den = 2.0 * dg * dg - g * d2g
-        if exact and den > 0.0 and dg > 0.0:
-            step = 2.0 * g * dg / den
-            tol = 1e-6
-        else:
-            if abs(dg) < 1e-6:
-                dg = 1e-6 if dg >= 0.0 else -1e-6
-            step = g / dg
-            tol = 1e-10
-        if step > 0.05:
-            step = 0.05
-        elif step < -0.05:
-            step = -0.05
-        lam -= step
-        if not math.isfinite(lam):
-            return lam, False
-        if abs(step) < tol * max(1.0, abs(lam)) or abs(g) < 1e-15:
-            return lam, True
+        lam, status = _iteration_step(lam, g, dg, d2g, exact)
+        if status != 0:
+            return lam, status > 0
     return lam, abs(_inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)[0]) < 1e-10
 
 
@@ -452,15 +462,55 @@ def solve_inflow(mu, mu_z, ct0, ctl, ge=0.0):
     velocity by ``1 - ge / (1 + (mu/lam)^2)`` (Cheeseman and Bennett, ARC R&M
     3021, 1955); ``ge = 0`` is out of ground effect.
     """
+    lam, ok = _newton_inflow(_inflow_start(mu, mu_z, ct0, ctl), mu, mu_z, ct0, ctl, 0.0, ge)
+    return _inflow_finish(lam, ok, mu, mu_z, ct0, ctl, ge)
+
+
+@njit
+def solve_inflow_pair(mu1, mu_z1, ct01, ctl1, mu2, mu_z2, ct02, ctl2):
+    """Two independent inflow problems out of ground effect (the main and the tail rotor) at once.
+
+    The results are those of two :func:`solve_inflow` calls (the same steps
+    from the same starts; each problem stops when it has converged); the
+    iterations run side by side, so the processor overlaps the two chains of
+    square roots and divisions, each of which would otherwise wait for its
+    own results.  Returns ``(lam1, nu1, ct1, flag1, lam2, nu2, ct2, flag2)``.
+    """
+    lam1 = _inflow_start(mu1, mu_z1, ct01, ctl1)
+    lam2 = _inflow_start(mu2, mu_z2, ct02, ctl2)
+    st1 = 0
+    st2 = 0
+    for _ in range(80):
+        if st1 == 0:
+            g, dg, d2g, exact = _momentum_residual(lam1, mu1, mu_z1, ct01, ctl1)
+            lam1, st1 = _iteration_step(lam1, g, dg, d2g, exact)
+        if st2 == 0:
+            g, dg, d2g, exact = _momentum_residual(lam2, mu2, mu_z2, ct02, ctl2)
+            lam2, st2 = _iteration_step(lam2, g, dg, d2g, exact)
+        if st1 != 0 and st2 != 0:
+            break
+    ok1 = st1 > 0 or (st1 == 0 and abs(_inflow_residual(lam1, mu1, mu_z1, ct01, ctl1, 0.0, 0.0)[0]) < 1e-10)
+    ok2 = st2 > 0 or (st2 == 0 and abs(_inflow_residual(lam2, mu2, mu_z2, ct02, ctl2, 0.0, 0.0)[0]) < 1e-10)
+    l1, n1, c1, f1 = _inflow_finish(lam1, ok1, mu1, mu_z1, ct01, ctl1, 0.0)
+    l2, n2, c2, f2 = _inflow_finish(lam2, ok2, mu2, mu_z2, ct02, ctl2, 0.0)
+    return l1, n1, c1, f1, l2, n2, c2, f2
+
+
+@njit
+def _inflow_start(mu, mu_z, ct0, ctl):
+    """Starting value of the inflow iteration."""
     ct_est = ct0 + ctl * mu_z
     lh_est = math.sqrt(0.5 * abs(ct_est) + 1e-14)
     if ct_est > 0.0 and mu_z >= 2.0 * lh_est and mu < lh_est:
-        lam0 = mu_z                       # windmill-brake side
-    else:
-        # helicopter branch: momentum theory with the hover inflow in the root, which is the
-        # hover answer at mu = 0 and tends to Glauert's C_T/(2 mu) in fast forward flight
-        lam0 = mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh_est * lh_est)
-    lam, ok = _newton_inflow(lam0, mu, mu_z, ct0, ctl, 0.0, ge)
+        return mu_z                       # windmill-brake side
+    # helicopter branch: momentum theory with the hover inflow in the root, which is the
+    # hover answer at mu = 0 and tends to Glauert's C_T/(2 mu) in fast forward flight
+    return mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh_est * lh_est)
+
+
+@njit
+def _inflow_finish(lam, ok, mu, mu_z, ct0, ctl, ge):
+    """After the momentum-theory iteration: bisection if it failed, the vortex-ring blend, the outputs."""
     flag = 0
     if not ok:
         lam = _bisect_inflow(mu, mu_z, ct0, ctl, 0.0, ge)
@@ -524,6 +574,26 @@ def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd,
     lam, v_i (ft/s, positive down), mu, cos and sin of the hub sideslip beta_w,
     C_T, inflow flag, hub-wind a1, b1, w_H (ft/s), wake angle chi (rad),
     profile drag delta.
+
+    In two halves, :func:`main_rotor_inflow_problem` and
+    :func:`main_rotor_loads`, with the inflow solved between them, so the
+    assembly can solve the main and the tail rotor's inflow side by side
+    (:func:`solve_inflow_pair`).
+    """
+    st = main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
+                                   theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, o)
+    lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
+    main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o, oo)
+
+
+@njit
+def main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
+                              theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, o=0):
+    """First half of :func:`main_rotor` (same inputs): T1, the hub-wind quantities and the inflow problem.
+
+    Returns a tuple whose first four entries are the inflow problem
+    ``(mu, mu_z, ct0, ctl)`` of :func:`solve_inflow`; the rest carries the
+    hub-wind quantities to :func:`main_rotor_loads`.
     """
     sgn = -1.0 if cw else 1.0
     v_hub = sgn * v_hub
@@ -582,7 +652,20 @@ def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd,
     rho_a = rho * area * vr * vr
     ct0 = (f0 * tc0 - nb_sb * dd0) / rho_a
     ctl = (f0 * tc1 - nb_sb * dd1) / rho_a
-    lam, nu, ct, flag = solve_inflow(mu, mu_z, ct0, ctl, ge)
+    return (mu, mu_z, ct0, ctl, sgn, w_h, cb, sb, pw, qw, pdw, qdw, a1c, b1c, a0, a1, b1, a0d, a1d, b1d,
+            a0p, a1p, b1p, pb, qb, gam, f0, rho_a, vr)
+
+
+@njit
+def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o=0, oo=0):
+    """Second half of :func:`main_rotor`: flapping accelerations, loads (T2) and outputs from the inflow.
+
+    ``st`` is the tuple of :func:`main_rotor_inflow_problem`; ``lam, nu, ct,
+    flag`` the solution of its inflow problem.
+    """
+    (mu, mu_z, ct0, ctl, sgn, w_h, cb, sb, pw, qw, pdw, qdw, a1c, b1c, a0, a1, b1, a0d, a1d, b1d,
+     a0p, a1p, b1p, pb, qb, gam, f0, rho_a, vr) = st
+    R = rp[o + RP_R]
     a0dd, a1dd, b1dd = flap_accelerations(rp, gam, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c,
                                           n_h, a0, a1, b1, a0d, a1d, b1d, o)
     thrust = ct * rho_a
@@ -727,6 +810,21 @@ def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o
     ``u_tr..w_tr``: TR hub velocity relative to the local air (body axes,
     main-rotor downwash already added by the caller).  ``top_forward``
     evaluates the opposite sense by mirroring in the body x-y plane.
+
+    In two halves like :func:`main_rotor`: :func:`tail_rotor_inflow_problem`
+    and :func:`tail_rotor_loads`.
+    """
+    st = tail_rotor_inflow_problem(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o)
+    lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3])
+    tail_rotor_loads(rp, theta0, st, lam, nu, ct, flag, out, o, oo)
+
+
+@njit(inline='always')
+def tail_rotor_inflow_problem(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o=0):
+    """First half of :func:`tail_rotor`: T3 to TR hub-wind axes, quasi-static flapping, the inflow problem.
+
+    Returns a tuple whose first four entries are ``(mu, mu_z, ct0, ctl)`` for
+    :func:`solve_inflow`.
     """
     sgn = -1.0 if top_forward else 1.0
     w_tr = sgn * w_tr
@@ -751,7 +849,14 @@ def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o
     a1_0, b1_0, da1, db1 = tail_rotor_flapping_in_lambda(gam, k1, mu, a0, theta0, tt, pb, qb)
     tc0 = tail_rotor_forces(mu, 0.0, pb, qb, theta0, tt, k1, a0, a1_0, b1_0, 0.0)[0]
     tc1 = 0.5 + 0.5 * k1 * mu * db1
-    lam, nu, ct, flag = solve_inflow(mu, mu_z, f0 * tc0 / rho_a, f0 * tc1 / rho_a)
+    return (mu, mu_z, f0 * tc0 / rho_a, f0 * tc1 / rho_a, sgn, cb, sb, pb, qb, a1_0, b1_0, da1, db1, f0, rho_a,
+            vr, k1, tt, a0, R)
+
+
+@njit(inline='always')
+def tail_rotor_loads(rp, theta0, st, lam, nu, ct, flag, out, o=0, oo=0):
+    """Second half of :func:`tail_rotor`: flapping, forces (App. D) and T4 from the inflow solution."""
+    mu, _mu_z, _ct0, _ctl, sgn, cb, sb, pb, qb, a1_0, b1_0, da1, db1, f0, rho_a, vr, k1, tt, a0, R = st
     a1 = a1_0 + lam * da1
     b1 = b1_0 + lam * db1
     thrust = ct * rho_a
