@@ -40,8 +40,8 @@ from .scas import scas_controls
 from .rotor import (RP_TEETER, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_COS_BW, MR_SIN_BW, MR_CHI, MR_CT, MR_FLAG, MR_H, MR_L,
                     MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_YW, MR_Z, MR_A1W,
                     MR_B1W, MR_DELTA, NMR_OUT, NTR_OUT, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU,
-                    TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, flap_acceleration_increment, main_rotor,
-                    main_rotor_inflow_problem, main_rotor_loads, solve_inflow_pair, tail_rotor,
+                    TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, flap_acceleration_increment,
+                    main_rotor_inflow_problem, main_rotor_loads, solve_inflow, solve_inflow_pair, tail_rotor,
                     tail_rotor_inflow_problem, tail_rotor_loads)
 
 # ---- diagnostics layout
@@ -106,22 +106,22 @@ def _point_velocity(ua, va, wa, p, q, r, rx, ry, rz):
 
 
 @njit
-def _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, diag, ge):
-    pr, qr, rr = x[S.P], x[S.Q], x[S.R]
-    uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
-    main_rotor(p, rho, omega, p[P.P_SHAFT_COS], p[P.P_SHAFT_SIN], uh, vh, wh, pr, qr, rr, pd, qd, rd,
-               n_h, theta0, a1s, b1s, x[S.A0], x[S.A1S], x[S.B1S], x[S.A0DOT], x[S.A1SDOT], x[S.B1SDOT],
-               p[P.P_MR_CW] > 0.5, diag, ge, P.P_MR, D_MRO)
-
-
-@njit
-def _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, n_h, theta0, a1s, b1s):
-    """:func:`_main_rotor_pass` up to the inflow problem (zero angular acceleration)."""
+def _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s):
+    """The main rotor's inflow problem at its hub (rotor.main_rotor_inflow_problem)."""
     pr, qr, rr = x[S.P], x[S.Q], x[S.R]
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RH_X], p[P.P_RH_Y], p[P.P_RH_Z])
     return main_rotor_inflow_problem(p, rho, omega, p[P.P_SHAFT_COS], p[P.P_SHAFT_SIN], uh, vh, wh, pr, qr, rr,
-                                     0.0, 0.0, 0.0, n_h, theta0, a1s, b1s, x[S.A0], x[S.A1S], x[S.B1S],
+                                     pd, qd, rd, n_h, theta0, a1s, b1s, x[S.A0], x[S.A1S], x[S.B1S],
                                      x[S.A0DOT], x[S.A1SDOT], x[S.B1SDOT], p[P.P_MR_CW] > 0.5, P.P_MR)
+
+
+@njit
+def _main_rotor_pass(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, diag, ge):
+    """One evaluation of the main rotor (rotor.main_rotor) into diag[D_MRO:]."""
+    st = _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s)
+    lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
+    main_rotor_loads(p, rho, omega, p[P.P_SHAFT_COS], p[P.P_SHAFT_SIN], theta0, n_h, st, lam, nu, ct, flag, diag,
+                     P.P_MR, D_MRO)
 
 
 @njit
@@ -304,7 +304,8 @@ def _derivatives(t, x, u, p, xdot, diag, outputs):
         # no main-rotor wake at the tail rotor (and no ground effect on the main rotor's inflow law):
         # the two inflows are independent and are solved side by side, so that the processor
         # overlaps their iterations (the same steps as one after the other)
-        st_mr = _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, n_h0, theta0, a1s, b1s)
+        st_mr = _main_rotor_problem(x, p, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s,
+                                    b1s)
         ut, vt, wt = _point_velocity(ua, va, wa, pa, qa, ra, p[P.P_RTR_X], p[P.P_RTR_Y], p[P.P_RTR_Z])
         st_tr = tail_rotor_inflow_problem(p, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, p[P.P_TR_TOP_FWD] > 0.5,
                                           P.P_TR)
