@@ -18,7 +18,13 @@ Angular accelerations and the normal load factor feed the flapping equations
 once with the accelerations of a first pass (which uses zero angular
 acceleration and the gravity-only load factor), then the loads are summed
 again.  For the teetering rotor the loads do not depend on these inputs, so
-the second pass only refines the flapping accelerations.
+the second pass only refines the flapping accelerations, in closed form
+(``rotor.flap_acceleration_increment``).  Without main-rotor downwash data at
+the tail rotor (and out of ground effect) the two rotors' inflows are
+independent and are solved side by side (``rotor.solve_inflow_pair``).
+
+``derivatives_state`` is the same function without the output block, for the
+intermediate Runge-Kutta stages (bit-identical ``xdot``).
 """
 from __future__ import annotations
 

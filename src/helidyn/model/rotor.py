@@ -442,11 +442,15 @@ def _bisect_inflow(mu, mu_z, ct0, ctl, vrs_w, ge):
 def solve_inflow(mu, mu_z, ct0, ctl, ge=0.0):
     """Uniform inflow ratio from momentum theory by Newton-Raphson (App. C, model-notes 2.6).
 
+    The iteration takes Halley's step where the curvature is exact (plain
+    momentum theory) and Newton's otherwise (:func:`_newton_inflow`, docs
+    deviation D22).
+
     Solves ``lam = mu_z - C_T(lam) / (2 sqrt(mu^2 + lam^2))`` with the thrust
     coefficient linear in ``lam``: ``C_T = ct0 + ctl*lam``.  Returns
     ``(lam, nu, ct, flag)`` with ``nu`` the induced-velocity ratio (positive
     down through the disk) and ``flag``: 0 momentum theory, 1 vortex-ring
-    region (empirical treatment applied), 2 Newton failed and bisection was used.
+    region (empirical treatment applied), 2 the iteration failed and bisection was used.
 
     Vortex-ring treatment (the seed is silent; docs deviation D4): with
     ``lam_h = sqrt(C_T/2)``, ``Vz = mu_z/lam_h`` (descent positive) and
