@@ -25,7 +25,8 @@ def _rp(eps=0.0, kbeta=0.0, k1=0.0, teeter=True, mbeta=3308.9):
 def _mr(rp, u, v, w, p=0.0, q=0.0, r=0.0, theta0=0.25, a1s_c=0.0, b1s_c=0.0, a0=0.048, a1s=0.0, b1s=0.0,
         a1sd=0.0, b1sd=0.0, a0d=0.0, cw=False, omega=32.88, tilt=0.0):
     out = np.zeros(R.NMR_OUT)
-    R.main_rotor(rp, RHO0, omega, math.cos(tilt), math.sin(tilt), u, v, w, p, q, r, 0.0, 0.0, 0.0, 1.0, theta0, a1s_c, b1s_c,
+    R.main_rotor(rp, RHO0, omega, math.cos(tilt), math.sin(tilt), u, v, w, p, q, r, 0.0, 0.0, 0.0, 1.0, theta0,
+                 a1s_c, b1s_c,
                  a0, a1s, b1s, a0d, a1sd, b1sd, cw, out)
     return out
 

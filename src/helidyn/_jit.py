@@ -75,7 +75,9 @@ def cache_is_cold() -> bool:
 
 
 def njit(func=None, *, nrt=False, **kwargs):
-    """``numba.njit(cache=True, error_model="numpy", fastmath={"contract", "arcp"}, **kwargs)``, or the identity when disabled.
+    """``numba.njit(cache=True, error_model="numpy", fastmath={"contract", "arcp"}, **kwargs)``.
+
+    The identity when the compiler is disabled.
 
     Usable bare (``@njit``) or with options (``@njit(parallel=True)``).
 
