@@ -12,25 +12,13 @@ from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
 from helidyn.sim.fly import fdm_state, fly
 from helidyn.sim.recording import read_recording, replay
-
-
-class FakeClock:
-    """Time moves only when the loop sleeps (no wall-time dependence)."""
-
-    def __init__(self):
-        self.t = 0.0
-
-    def now(self):
-        return self.t
-
-    def sleep(self, dt):
-        self.t += max(dt, 0.0)
+from helidyn.sim.realtime import ManualClock
 
 
 def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):
     rec = tmp_path / "flight.csv"
     out = io.StringIO()
-    loop = fly(duration=2.0, record=rec, clock=FakeClock(), out=out)
+    loop = fly(duration=2.0, record=rec, clock=ManualClock(), out=out)
     assert loop.fault is None and loop.stats.frames == 200
     r = read_recording(rec)
     assert len(r) == 200 and r.header["metadata"]["start"] == "ground"
@@ -48,7 +36,7 @@ def test_fly_sends_flightgear_fdm_packets_on_loopback(tmp_path):
     port = rx.getsockname()[1]
     try:
         fly(start="trim", speed=100.0, altitude=500.0, duration=0.5, fg_host="127.0.0.1", fg_port=port,
-            record=tmp_path / "f.csv", status=False, clock=FakeClock())
+            record=tmp_path / "f.csv", status=False, clock=ManualClock())
         pkt = rx.recv(2048)
     finally:
         rx.close()
@@ -101,7 +89,7 @@ def test_keyboard_pause_and_reset_keys_reach_the_loop(tmp_path, monkeypatch):
         made["p"] = KeyboardPilot(heli.aircraft, initial=initial, event_source=lambda: next(it, []))
         return made["p"]
     monkeypatch.setattr(F, "_pilot", fake_pilot)
-    loop = F.fly(duration=0.2, input_kind="keyboard", record=tmp_path / "k.csv", status=False, clock=FakeClock())
+    loop = F.fly(duration=0.2, input_kind="keyboard", record=tmp_path / "k.csv", status=False, clock=ManualClock())
     assert loop.stats.paused_frames >= 2
     r = read_recording(tmp_path / "k.csv")
     assert r.segment.max() == 1                   # the reset started a new segment

@@ -10,25 +10,7 @@ from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
 from helidyn.sim.inputs import Doublet
 from helidyn.sim.integrate import rk4
-from helidyn.sim.realtime import DEFAULT_RATE_HZ, RealtimeLoop, SystemClock, every, rk4_step
-
-
-class FakeClock:
-    """Deterministic clock: time moves only when the loop sleeps or a test advances it."""
-
-    def __init__(self, t=0.0):
-        self.t = float(t)
-        self.sleeps = []
-
-    def now(self):
-        return self.t
-
-    def sleep(self, dt):
-        self.sleeps.append(dt)
-        self.t += max(dt, 0.0)
-
-    def advance(self, dt):
-        self.t += dt
+from helidyn.sim.realtime import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
 
 
 def lag(t, x, u):
@@ -38,7 +20,7 @@ def lag(t, x, u):
 
 def make(clock=None, **kw):
     kw.setdefault("rate_hz", 100.0)
-    return RealtimeLoop(lag, [0.0], [1.0], clock=clock or FakeClock(), **kw)
+    return RealtimeLoop(lag, [0.0], [1.0], clock=clock or ManualClock(), **kw)
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +33,7 @@ def hover():
 # ------------------------------------------------------------------ scheduling
 
 def test_run_steps_once_per_slot_and_sleeps_to_each_slot():
-    clock = FakeClock(t=123.0)     # an arbitrary epoch: only differences matter
+    clock = ManualClock(t=123.0)     # an arbitrary epoch: only differences matter
     calls = []
 
     def source(t, x):
@@ -90,7 +72,7 @@ def test_loop_step_is_bit_identical_to_offline_rk4(hover):
 
     x0 = hover.x.copy()
     x0[S.Q] = 0.05
-    loop = RealtimeLoop(hover.helicopter.derivatives, x0, hover.u, input_source=source, clock=FakeClock())
+    loop = RealtimeLoop(hover.helicopter.derivatives, x0, hover.u, input_source=source, clock=ManualClock())
     for _ in range(50):
         loop.step_frame()
     ref = rk4(hover.helicopter.derivatives, x0, 0.5, 0.01, u=source)
@@ -103,14 +85,14 @@ def test_loop_step_is_bit_identical_to_offline_rk4(hover):
 
 def test_step_uses_simulation_time():
     # x' = cos(t) from t0 = 5 s: x(t) = sin(t) - sin(5); wrong stage times show up at once
-    loop = RealtimeLoop(lambda t, x, u: np.array([math.cos(t)]), [0.0], [0.0], t0=5.0, clock=FakeClock())
+    loop = RealtimeLoop(lambda t, x, u: np.array([math.cos(t)]), [0.0], [0.0], t0=5.0, clock=ManualClock())
     loop.run(1.0)
     assert loop.t == pytest.approx(6.0)
     assert loop.x[0] == pytest.approx(math.sin(6.0) - math.sin(5.0), abs=1e-10)
 
 
 def test_compute_time_statistics_from_the_injected_clock():
-    clock = FakeClock()
+    clock = ManualClock()
 
     def slow(t, x, u):
         clock.advance(0.001)        # every derivative evaluation "costs" 1 ms
@@ -130,7 +112,7 @@ def test_compute_time_statistics_from_the_injected_clock():
 
 
 def test_every_frame_misses_when_compute_exceeds_the_frame():
-    clock = FakeClock()
+    clock = ManualClock()
 
     def slow(t, x, u):
         clock.advance(0.003)        # 12 ms per step at 100 Hz
@@ -149,7 +131,7 @@ def test_every_frame_misses_when_compute_exceeds_the_frame():
 # ------------------------------------------------------------------ catch-up policy
 
 def _hiccup_loop(max_catchup, stall=0.095, at_k=11):
-    clock = FakeClock()
+    clock = ManualClock()
     loop = make(clock, max_catchup=max_catchup)
 
     def hiccup(frame):
@@ -188,7 +170,7 @@ def test_large_catchup_recovers_all_time():
 # ------------------------------------------------------------------ commands
 
 def test_pause_resume_keeps_inputs_and_sinks_alive_without_catchup():
-    clock = FakeClock()
+    clock = ManualClock()
     frames = []
     n_input = [0]
 
@@ -314,7 +296,7 @@ def test_divergence_pauses_on_last_good_state_and_reset_recovers():
     def blowup(t, x, u):
         return x * x                # x = 1 / (1 - t) blows up at t = 1
 
-    loop = RealtimeLoop(blowup, [1.0], [0.0], clock=FakeClock(), names=("y",), limits=np.array([1e3]))
+    loop = RealtimeLoop(blowup, [1.0], [0.0], clock=ManualClock(), names=("y",), limits=np.array([1e3]))
     loop.run(2.0)
     assert loop.paused and loop.fault and "diverged" in loop.fault and "state y" in loop.fault
     assert loop.stats.faults == 1
@@ -331,7 +313,7 @@ def test_model_exception_is_a_fault_not_a_crash():
     def broken(t, x, u):
         raise ZeroDivisionError("bad table")
 
-    loop = RealtimeLoop(broken, [1.0], [0.0], clock=FakeClock())
+    loop = RealtimeLoop(broken, [1.0], [0.0], clock=ManualClock())
     f = loop.step_frame()
     assert f.paused and "ZeroDivisionError" in loop.fault
 
@@ -384,7 +366,7 @@ def _piloted_run(tr, rate, duration=5.0):
         return tr.u + np.array([d(t), 0.0, 0.5 * d(t - 1.0), 0.2 * d(t - 2.0), 0.0])
 
     loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=rate, input_source=source,
-                        clock=FakeClock())
+                        clock=ManualClock())
     xs = [loop.step_frame().x for _ in range(int(round(duration * rate)))]
     assert loop.fault is None
     return np.array(xs)

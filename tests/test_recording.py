@@ -9,20 +9,9 @@ from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
 from helidyn.sim.inputs import Doublet
-from helidyn.sim.realtime import RealtimeLoop
+from helidyn.sim.realtime import ManualClock, RealtimeLoop
 from helidyn.sim.recording import (FlightRecorder, Recording, header_path, helicopter_from_header,
                                    read_recording, replay)
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def now(self):
-        return self.t
-
-    def sleep(self, dt):
-        self.t += max(dt, 0.0)
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +32,7 @@ def pilot_for(tr):
 
 def fly(tr, path, seconds=2.0, **rec_kw):
     loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=100.0,
-                        input_source=pilot_for(tr), clock=FakeClock())
+                        input_source=pilot_for(tr), clock=ManualClock())
     rec = FlightRecorder.for_loop(path, loop, helicopter=tr.helicopter, trim=tr, **rec_kw)
     loop.recorder = rec
     loop.run(seconds)
@@ -114,7 +103,7 @@ def test_header_sidecar_contents(flight, hover):
 
 def test_rows_are_written_incrementally(hover, tmp_path):
     path = tmp_path / "inc.csv"
-    loop = RealtimeLoop(hover.helicopter.derivatives, hover.x, hover.u, clock=FakeClock())
+    loop = RealtimeLoop(hover.helicopter.derivatives, hover.x, hover.u, clock=ManualClock())
     rec = FlightRecorder.for_loop(path, loop, flush_every=10)
     loop.recorder = rec
     assert json.loads(header_path(path).read_text())["complete"] is False   # header exists at once
@@ -130,7 +119,7 @@ def test_rows_are_written_incrementally(hover, tmp_path):
 def test_reset_segments_replay_from_the_initial_state(hover, tmp_path):
     path = tmp_path / "reset.csv"
     loop = RealtimeLoop(hover.helicopter.derivatives, hover.x, hover.u, input_source=pilot_for(hover),
-                        clock=FakeClock())
+                        clock=ManualClock())
     rec = FlightRecorder.for_loop(path, loop, helicopter=hover.helicopter)
     loop.recorder = rec
 

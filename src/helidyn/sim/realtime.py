@@ -140,6 +140,30 @@ class SystemClock:
             time.sleep(seconds)
 
 
+class ManualClock:
+    """A clock whose time moves only when the loop sleeps or the caller advances it.
+
+    For running the real-time loop deterministically and as fast as the
+    computer allows (offline runs of piloted scripts, tests): the loop sees
+    every frame on time.  ``sleeps`` lists the waits the loop asked for.
+    """
+
+    def __init__(self, t: float = 0.0):
+        self.t = float(t)
+        self.sleeps: list[float] = []
+
+    def now(self) -> float:
+        return self.t
+
+    def sleep(self, seconds: float) -> None:
+        self.sleeps.append(seconds)
+        self.t += max(seconds, 0.0)
+
+    def advance(self, seconds: float) -> None:
+        """Let time pass without the loop (a stall, a slow frame)."""
+        self.t += seconds
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     """A read-only copy, so a sink cannot change the loop's state by accident."""
     c = np.array(a, dtype=float)
