@@ -70,9 +70,7 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
             x[i] = v                 # x[i] is not read again in this step: the new state is current
         if bad:
             return k
-    if nd > 0:
-        for i in range(nx):
-            x[i] = xs[n, i]
+    if nd > 0:                       # outputs at the last state (x holds it already)
         for i in range(nu):
             u[i] = us[n, i]
         derivatives_core(n * dt, x, u, p, k1, diag)
