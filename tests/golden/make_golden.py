@@ -1,0 +1,77 @@
+"""Record helidyn's numbers as a golden file: ``python tests/golden/make_golden.py [out.npz]``.
+
+Recorded once before the house redesign (issue 17) from the code as it then was; the acceptance test
+``test_golden`` recomputes the same quantities with today's code and requires agreement to round-off.
+Uses only the top-level public API, so that it runs unchanged across internal moves.
+
+Recorded: trims 0-160 kt every 10 kt (state, controls, power); the App. I 6-DOF and the full-order
+linear models and their eigenvalues at 0/60/100 kt; a 10 s longitudinal doublet from 60 kt bare,
+with the example SCAS, and with seeded moderate turbulence plus the SCAS; a batch of four vehicles.
+"""
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+SPEEDS_KT = tuple(range(0, 170, 10))
+LIN_SPEEDS_KT = (0, 60, 100)
+FPS_PER_KT = 1.6878098571011957
+
+
+def compute() -> dict:
+    import helidyn as hd
+
+    out: dict = {}
+    heli = hd.Helicopter()
+    trims = {}
+    for v in SPEEDS_KT:
+        tr = hd.trim(heli, airspeed=v * FPS_PER_KT)
+        trims[v] = tr
+        out[f"trim_{v}_ok"] = np.array([bool(tr.success)])
+        if tr.success:
+            out[f"trim_{v}_x"] = np.asarray(tr.x, dtype=float)
+            out[f"trim_{v}_u"] = np.asarray(tr.u, dtype=float)
+            out[f"trim_{v}_power_hp"] = np.array([float(tr.power_hp["total"])])
+    for v in LIN_SPEEDS_KT:
+        tr = trims[v]
+        lm = hd.linearize_6dof(tr)
+        out[f"lin6_{v}_F"] = np.asarray(lm.F, dtype=float)
+        out[f"lin6_{v}_G"] = np.asarray(lm.G, dtype=float)
+        ev = np.linalg.eigvals(lm.F)
+        out[f"lin6_{v}_eig"] = ev[np.lexsort((ev.imag, ev.real))]
+        lf = hd.linearize_full(tr)
+        out[f"linf_{v}_F"] = np.asarray(lf.F, dtype=float)
+        out[f"linf_{v}_G"] = np.asarray(lf.G, dtype=float)
+        out[f"modes_{v}_eig"] = np.array(sorted((complex(m.eigenvalue) for m in hd.modes(lf, airspeed=v * FPS_PER_KT)),
+                                                key=lambda z: (z.real, z.imag)))
+    tr60 = trims[60]
+    from helidyn.sim.inputs import Doublet  # the signal library (stable path: helidyn.sim.inputs)
+
+    inp = hd.ControlInputs(lon=Doublet(start=1.0, amplitude=0.5, width=1.0))
+    bare = hd.simulate(tr60, 10.0, inputs=inp)
+    out["run_bare_states"] = bare.states()
+    out["run_bare_power"] = np.asarray(bare["power_hp"])
+    heli_s = hd.Helicopter(scas="ah1g_example")
+    tr60s = hd.trim(heli_s, airspeed=60 * FPS_PER_KT)
+    scas = hd.simulate(tr60s, 10.0, inputs=inp)
+    out["run_scas_states"] = scas.states()
+    turb = hd.DrydenTurbulence(0.01, seed=7, severity="moderate", rotor_radius_ft=heli_s.aircraft.main_rotor.radius)
+    tur = hd.simulate(tr60s, 10.0, inputs=inp, turbulence=turb)
+    out["run_turb_states"] = tur.states()
+    # a batch: four vehicles from the 0/60/100/140 kt trims with a collective pulse on two
+    xs0 = np.array([trims[v].x for v in (0, 60, 100, 140)])
+    n = 300
+    ctl = np.repeat(np.array([trims[v].u for v in (0, 60, 100, 140)])[:, None, :], n + 1, axis=1)
+    ctl[1, 50:100, 1] += 0.3
+    ctl[3, 20:60, 2] -= 0.2
+    xs, dg, done = hd.batch_simulate(heli.p if hasattr(heli, "p") else heli.prm, xs0, ctl, 0.01)
+    out["batch_states"] = xs
+    out["batch_done"] = np.asarray(done)
+    return out
+
+
+if __name__ == "__main__":
+    path = sys.argv[1] if len(sys.argv) > 1 else "tests/golden/golden.npz"
+    np.savez_compressed(path, **compute())
+    print("written:", path)
