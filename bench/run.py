@@ -250,7 +250,7 @@ def _max_diff(a, b):
 def bench_simulation(rows, details, reps, tr100):
     """Real-time factor of fixed-step RK4 in steady 100 kt flight, and its step convergence."""
     from helidyn.model import state as S
-    from helidyn.sim.integrate import rk4
+    from helidyn.integrate.rk4 import rk4
 
     _section("simulation (RK4)")
     h, x0, u0 = tr100.helicopter, tr100.x, tr100.u
@@ -321,8 +321,8 @@ def bench_simulation(rows, details, reps, tr100):
                   + ", ".join(f"{q.split()[0]} {v:.2g} {q.split()[1]}" for q, v in zip(_QUANTITIES, drift)
                               if q.split()[0] in ("u", "w", "theta", "psi", "altitude")))
 
-    # The compiled loop (helidyn.sim.batch): the same RK4, bit-identical, compiled with the model.
-    from helidyn.sim.batch import batch_simulate, run_compiled
+    # The compiled loop (helidyn.integrate.batch): the same RK4, bit-identical, compiled with the model.
+    from helidyn.integrate.batch import batch_simulate, run_compiled
 
     n_steps = int(round(t_sim / 0.01))
     us = np.tile(u0, (n_steps + 1, 1))
@@ -330,7 +330,7 @@ def bench_simulation(rows, details, reps, tr100):
     times = _time_repeats(lambda: run_compiled(h.p, x0, us, 0.01), reps["sim"])
     comp = _rate_row("rtf_helidyn_compiled", f"helidyn real-time factor, compiled rk4 dt=0.01 s, steady {CRUISE_KT:.0f} kt",
                      times, t_sim, "sim s / wall s", target=">= JSBSim",
-                     note=f"helidyn.sim.batch.run_compiled (used by helidyn.sim.run.simulate); "
+                     note=f"helidyn.integrate.batch.run_compiled (used by helidyn.sim.run.simulate); "
                           f"{statistics.median(times) / n_steps * 1e6:.2f} us per step, outputs stored every step")
     rows.append(comp)
     rtf["compiled"] = comp
@@ -650,7 +650,7 @@ def main(argv=None):
     t0 = time.perf_counter()
     import helidyn.analysis.linearize  # noqa: F401
     import helidyn.analysis.trim  # noqa: F401
-    import helidyn.sim.integrate  # noqa: F401
+    import helidyn.integrate.rk4  # noqa: F401
     meta["import_seconds"] = time.perf_counter() - t0
 
     rows, details = [], {}

@@ -6,7 +6,7 @@ print 5 significant figures, so the tolerance is 0.05 %.
 """
 import pytest
 
-from helidyn.model.atmosphere import standard_atmosphere
+from helidyn.environment.atmosphere import standard_atmosphere
 
 TABLE = [  # h ft, T R, p psf, rho slug/ft3, a ft/s
     (0.0, 518.67, 2116.2, 2.3769e-3, 1116.4),

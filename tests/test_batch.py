@@ -6,8 +6,8 @@ from helidyn._jit import DISABLED
 from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
-from helidyn.sim.batch import batch_simulate, run_compiled
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.batch import batch_simulate, run_compiled
+from helidyn.integrate.rk4 import rk4
 from helidyn.units import FPS_PER_KT
 
 DT = 0.01
@@ -80,7 +80,7 @@ import numpy as np
 from numba.core.runtime import rtsys
 from helidyn.analysis.trim import trim
 from helidyn.model.helicopter import Helicopter
-from helidyn.sim.batch import run_compiled
+from helidyn.integrate.batch import run_compiled
 tr = trim(Helicopter(), airspeed=100.0)
 def allocations(n):
     us = np.tile(tr.u, (n + 1, 1))

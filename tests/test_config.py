@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from helidyn.aircraft.loader import ConfigError, as_dict, load_aircraft
-from helidyn.aircraft.schema import SECTIONS, all_params
+from helidyn.config.loader import ConfigError, as_dict, load_aircraft
+from helidyn.config.schema import SECTIONS, all_params
 
 SEED = Path(__file__).resolve().parents[2] / "shared" / "seed" / "000_da00c01139e63be9.txt"
-BUILTIN_TEXT = resources.files("helidyn.aircraft").joinpath("data", "ah1g.toml").read_text()
+BUILTIN_TEXT = resources.files("helidyn.config").joinpath("data", "ah1g.toml").read_text()
 
 
 def _write(tmp_path, text, name="heli.toml"):

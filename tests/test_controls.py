@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from helidyn.aircraft.loader import load_aircraft
+from helidyn.config.loader import load_aircraft
 from helidyn.model import rotor as R
 from helidyn.model.controls import (blade_angles, check_travel, cyclic_phasing, from_alternate_zero, from_percent,
                                     to_percent)

@@ -7,7 +7,7 @@
   use the files an earlier command wrote); arguments naming files of the repository (``src/...``,
   ``docs/...``) are resolved against the repository root.
 * The generated configuration reference in ``docs/configuration.md`` covers every key of the schema and
-  equals what :mod:`helidyn.aircraft.reference` renders now.
+  equals what :mod:`helidyn.config.reference` renders now.
 * The Bo-105 example file loads, is a hinged/hingeless rotor, documents every entry, and trims in hover
   and at 80 kt.
 """
@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 BO105 = ROOT / "src" / "helidyn" / "aircraft" / "data" / "bo105.toml"
 REPO_PREFIXES = ("src/", "docs/", "tests/")
-CLI = "import sys; from helidyn.cli import main; sys.exit(main())"
+CLI = "import sys; from helidyn.cli.main import main; sys.exit(main())"
 FENCE = re.compile(r"^(\s*)(`{3,}|~{3,})")
 TIMEOUT_S = 300  # per command: the first run after a source change compiles the model (about a minute)
 
@@ -121,8 +121,8 @@ def test_site_builds_strict(tmp_path):
 
 
 def test_configuration_reference_covers_every_key():
-    from helidyn.aircraft.reference import extract_block
-    from helidyn.aircraft.schema import SECTIONS
+    from helidyn.config.reference import extract_block
+    from helidyn.config.schema import SECTIONS
 
     block = extract_block((DOCS / "configuration.md").read_text(encoding="utf-8"))
     block = block.split("### Short names")[0]           # the alias table follows the sections
@@ -138,16 +138,16 @@ def test_configuration_reference_covers_every_key():
 
 
 def test_configuration_reference_is_up_to_date():
-    from helidyn.aircraft.reference import extract_block, generated_block
+    from helidyn.config.reference import extract_block, generated_block
 
     page = (DOCS / "configuration.md").read_text(encoding="utf-8")
     assert extract_block(page) == generated_block(), (
-        "docs/configuration.md is out of date: run python -m helidyn.aircraft.reference docs/configuration.md")
+        "docs/configuration.md is out of date: run python -m helidyn.config.reference docs/configuration.md")
 
 
 def test_reference_renders_ranges_and_defaults():
-    from helidyn.aircraft.reference import allowed_values, default_value
-    from helidyn.aircraft.schema import lookup
+    from helidyn.config.reference import allowed_values, default_value
+    from helidyn.config.schema import lookup
 
     assert allowed_values(lookup("main_rotor.hinge_offset")[1]) == "[0, 0.25]"
     assert allowed_values(lookup("main_rotor.radius")[1]) == "> 0"
@@ -172,7 +172,7 @@ def test_python_examples_compile():
 
 def test_toml_examples_are_valid():
     from helidyn.model.scas import scas_from_dict
-    from helidyn.sim.pilot import JoystickMapping
+    from helidyn.realtime.pilots import JoystickMapping
 
     scas = _blocks(DOCS / "howto" / "scas.md", "toml")
     mappings = _blocks(DOCS / "howto" / "fly.md", "toml")
@@ -185,7 +185,7 @@ def test_toml_examples_are_valid():
 
 
 def test_bo105_documents_every_entry():
-    from helidyn.aircraft.schema import SECTIONS
+    from helidyn.config.schema import SECTIONS
 
     data = tomllib.loads(BO105.read_text(encoding="utf-8"))
     for section, params in SECTIONS.items():
@@ -200,7 +200,7 @@ def test_bo105_documents_every_entry():
 
 
 def test_bo105_loads_and_trims():
-    from helidyn.aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
     from helidyn.analysis.trim import trim
     from helidyn.model.helicopter import Helicopter
     from helidyn.units import kt_to_fps

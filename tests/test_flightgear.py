@@ -1,4 +1,4 @@
-"""Tests for helidyn.sim.flightgear.
+"""Tests for helidyn.io.flightgear.
 
 The packet checks do not reuse the module's layout tables. They read and write each
 field at the byte offset given in /work/shared/reference/ecosystem.md (sections 1.2 and
@@ -18,7 +18,7 @@ import time
 import numpy as np
 import pytest
 
-from helidyn.sim import flightgear as fg
+from helidyn.io import flightgear as fg
 
 FT = 0.3048  # m per ft
 

@@ -10,9 +10,9 @@ import pytest
 
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
-from helidyn.sim.fly import fdm_state, fly
-from helidyn.sim.recording import read_recording, replay
-from helidyn.sim.realtime import ManualClock
+from helidyn.realtime.fly import fdm_state, fly
+from helidyn.realtime.recording import read_recording, replay
+from helidyn.realtime.loop import ManualClock
 
 
 def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):
@@ -45,7 +45,7 @@ def test_fly_sends_flightgear_fdm_packets_on_loopback(tmp_path):
     lon, lat, alt = struct.unpack_from(">3d", pkt, 8)
     vcas, = struct.unpack_from(">f", pkt, 68)
     assert version == 24
-    from helidyn.sim.flightgear import DEFAULT_ORIGIN
+    from helidyn.io.flightgear import DEFAULT_ORIGIN
     assert alt == pytest.approx((500.0 + DEFAULT_ORIGIN.alt_ft) * 0.3048, abs=0.05)   # m above sea level
     assert 100.0 / 1.68781 * 0.98 < vcas < 100.0 / 1.68781 * 1.02
     assert abs(np.degrees(lat) - 37.6) < 0.1 and abs(np.degrees(lon) + 122.4) < 0.1
@@ -78,8 +78,8 @@ def test_keyboard_pause_and_reset_keys_reach_the_loop(tmp_path, monkeypatch):
     """P and R on the keyboard pause and reset the real-time loop (synthetic pygame events)."""
     monkeypatch.setenv("SDL_VIDEODRIVER", "dummy")
     pygame = pytest.importorskip("pygame")
-    from helidyn.sim import fly as F
-    from helidyn.sim.pilot import KeyboardPilot
+    from helidyn.realtime import fly as F
+    from helidyn.realtime.pilots import KeyboardPilot
     events = [[], [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_p)], [], [],
               [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_p)], [], [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_r)]]
     made = {}

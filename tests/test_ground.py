@@ -8,7 +8,7 @@ from helidyn.analysis.trim import trim
 from helidyn.model import params as P
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.rk4 import rk4
 
 
 @pytest.fixture(scope="module")
@@ -99,7 +99,7 @@ def test_ground_effect_reduces_hover_power_by_a_plausible_amount():
 
 
 def test_ground_contact_needs_a_landing_gear():
-    from helidyn.aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
     ac = load_aircraft().replace({"landing_gear.stiffness": 0.0})
     with pytest.raises(ValueError, match="landing_gear"):
         Helicopter(ac, ground_contact=True)

@@ -7,7 +7,7 @@ from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import COMPONENTS, Helicopter
-from helidyn.model.turbulence import DrydenTurbulence, mean_wind_ned
+from helidyn.environment.turbulence import DrydenTurbulence, mean_wind_ned
 from helidyn.sim.run import simulate, turbulence_switch
 from helidyn.units import FPS_PER_KT
 

@@ -6,7 +6,7 @@ import pytest
 from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import COMPONENTS, Helicopter
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.rk4 import rk4
 
 
 @pytest.fixture(scope="module")

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from helidyn.sim.integrate import adaptive, rk4
+from helidyn.integrate.rk4 import adaptive, rk4
 
 
 def _osc(t, x, u):

@@ -10,7 +10,7 @@ from helidyn.analysis.modes import modes
 from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.rk4 import rk4
 from helidyn.units import FPS_PER_KT
 
 HELI = Helicopter()

@@ -13,8 +13,8 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-from helidyn.sim import flightgear as fg  # noqa: E402
-from helidyn.sim.pilot import (CONTROL_NAMES, FlightGearPilot, JoystickMapping, JoystickPilot,  # noqa: E402
+from helidyn.io import flightgear as fg  # noqa: E402
+from helidyn.realtime.pilots import (CONTROL_NAMES, FlightGearPilot, JoystickMapping, JoystickPilot,  # noqa: E402
                                JsonPilot, KeyboardPilot, MappingError, PilotSource, control_travel,
                                lever_axis, load_joystick_mapping, shape_axis)
 

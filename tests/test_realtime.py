@@ -9,8 +9,8 @@ from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
 from helidyn.sim.inputs import Doublet
-from helidyn.sim.integrate import rk4
-from helidyn.sim.realtime import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
+from helidyn.integrate.rk4 import rk4
+from helidyn.realtime.loop import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
 
 
 def lag(t, x, u):

@@ -9,8 +9,8 @@ from helidyn.analysis.trim import trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
 from helidyn.sim.inputs import Doublet
-from helidyn.sim.realtime import ManualClock, RealtimeLoop
-from helidyn.sim.recording import (FlightRecorder, Recording, header_path, helicopter_from_header,
+from helidyn.realtime.loop import ManualClock, RealtimeLoop
+from helidyn.realtime.recording import (FlightRecorder, Recording, header_path, helicopter_from_header,
                                    read_recording, replay)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from helidyn.model.rigid_body import RigidBody, euler_from_quat, inertia_tensor, dcm_body_to_ned
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.rk4 import rk4
 
 G = 32.17405
 

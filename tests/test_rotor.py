@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from helidyn.aircraft.loader import load_aircraft
+from helidyn.config.loader import load_aircraft
 from helidyn.model import rotor as R
 from helidyn.model.params import P_TR, build_parameters
 

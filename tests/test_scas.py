@@ -10,7 +10,7 @@ from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
 from helidyn.model.scas import ScasError, load_scas, scas_from_dict
 from helidyn.sim.inputs import ControlInputs, Doublet
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.rk4 import rk4
 from helidyn.sim.run import scas_switch, simulate
 from helidyn.units import FPS_PER_KT
 

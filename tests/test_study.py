@@ -22,7 +22,7 @@ pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
 
 from helidyn import study as S  # noqa: E402
-from helidyn.aircraft.loader import load_aircraft  # noqa: E402
+from helidyn.config.loader import load_aircraft  # noqa: E402
 
 
 FLAP_INERTIA = load_aircraft().main_rotor.flap_inertia
@@ -515,7 +515,7 @@ def test_output_directory_rules(serial, tmp_path):
     assert r.n_done_before == 0 and S.load_results(out).num_rows == 2
     # an aircraft file edited after the start would mix two configurations on resume
     acf = tmp_path / "ac.toml"
-    acf.write_text(resources.files("helidyn.aircraft").joinpath("data", "ah1g.toml").read_text())
+    acf.write_text(resources.files("helidyn.config").joinpath("data", "ah1g.toml").read_text())
     st3 = write(tmp_path, "[study]\nname = 'a'\naircraft = 'ac.toml'\n[[group]]\nname = 'g'\n"
                 "[group.grid]\nairspeed = [0, 40, 80]\n", "a.toml")
     o3 = tmp_path / "o3"

@@ -8,7 +8,7 @@ from helidyn.analysis.sweep import plot_sweep, sweep
 from helidyn.analysis.trim import TOL_ACCEL, TOL_ANGULAR, TOL_FLAP, TrimCondition, TrimError, trim
 from helidyn.model import state as S
 from helidyn.model.helicopter import Helicopter
-from helidyn.sim.integrate import rk4
+from helidyn.integrate.rk4 import rk4
 from helidyn.units import FPS_PER_KT
 
 HELI = Helicopter()

@@ -1,4 +1,4 @@
-"""Tests of the Dryden turbulence model (helidyn.model.turbulence; model-notes sec. 9.2).
+"""Tests of the Dryden turbulence model (helidyn.environment.turbulence; model-notes sec. 9.2).
 
 The reference for every statistical check is the closed-form MIL-F-8785C spectra written out
 below, independently of the state-space realisation.  One-sided spectra per rad/s are used,
@@ -22,8 +22,8 @@ import scipy.integrate as si
 import scipy.linalg as sl
 import scipy.signal as ss
 
-from helidyn.model import turbulence as turb
-from helidyn.model.turbulence import DrydenTurbulence, dryden_parameters
+from helidyn.environment import turbulence as turb
+from helidyn.environment.turbulence import DrydenTurbulence, dryden_parameters
 from helidyn.units import FPS_PER_KT
 
 Z_SIGMA = 4.5
@@ -440,7 +440,7 @@ def test_altitude_dependent_turbulence_uses_dryden_parameters():
 
 
 def test_rotor_size_length_defaults_to_rotor_diameter():
-    from helidyn.aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
 
     ac = load_aircraft()
     assert DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN).b_ft == 2 * ac.main_rotor.radius

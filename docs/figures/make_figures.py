@@ -166,7 +166,7 @@ def rotor_azimuth():
 
 def stations():
     """Component locations (STA, WL) of the built-in configuration files, relative to each c.g."""
-    from helidyn.aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
 
     data = HERE.parent.parent / "src" / "helidyn" / "aircraft" / "data"
     fig, axes = plt.subplots(2, 1, figsize=(12, 7.5))

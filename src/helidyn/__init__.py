@@ -9,7 +9,7 @@ __version__ = "0.1.0"
 
 _API = {
     "Helicopter": ("helidyn.model.helicopter", "Helicopter"),
-    "load_aircraft": ("helidyn.aircraft.loader", "load_aircraft"),
+    "load_aircraft": ("helidyn.config.loader", "load_aircraft"),
     "trim": ("helidyn.analysis.trim", "trim"),
     "TrimCondition": ("helidyn.analysis.trim", "TrimCondition"),
     "sweep": ("helidyn.analysis.sweep", "sweep"),
@@ -17,9 +17,9 @@ _API = {
     "linearize_full": ("helidyn.analysis.linearize", "linearize_full"),
     "modes": ("helidyn.analysis.modes", "modes"),
     "simulate": ("helidyn.sim.run", "simulate"),
-    "batch_simulate": ("helidyn.sim.batch", "batch_simulate"),
+    "batch_simulate": ("helidyn.integrate.batch", "batch_simulate"),
     "ControlInputs": ("helidyn.sim.inputs", "ControlInputs"),
-    "DrydenTurbulence": ("helidyn.model.turbulence", "DrydenTurbulence"),
+    "DrydenTurbulence": ("helidyn.environment.turbulence", "DrydenTurbulence"),
 }
 __all__ = ["__version__", *_API]
 

@@ -25,15 +25,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .analysis.linearize import derivative_table, linearize_6dof, linearize_full
-from .analysis.modes import modes
-from .analysis.sweep import plot_sweep, sweep
-from .analysis.trim import TrimCondition, trim
-from .model.helicopter import Helicopter
-from .sim.inputs import ControlInputs, Doublet
-from .sim.run import linear_response, plot_comparison, simulate
-from .units import FPS_PER_KT
+from helidyn import __version__
+from helidyn.analysis.linearize import derivative_table, linearize_6dof, linearize_full
+from helidyn.analysis.modes import modes
+from helidyn.analysis.sweep import plot_sweep, sweep
+from helidyn.analysis.trim import TrimCondition, trim
+from helidyn.model.helicopter import Helicopter
+from helidyn.sim.inputs import ControlInputs, Doublet
+from helidyn.sim.run import linear_response, plot_comparison, simulate
+from helidyn.units import FPS_PER_KT
 
 TABLE_SPEEDS_KT = (0.0, 60.0, 100.0)
 RESPONSE_SPEEDS_KT = (0.0, 60.0)

@@ -11,10 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import params as P
-from ..model import state as S
-from ..model.helicopter import Helicopter
-from ..sim.integrate import rk4
+from helidyn.model import params as P
+from helidyn.model import state as S
+from helidyn.model.helicopter import Helicopter
+from helidyn.integrate.rk4 import rk4
 
 
 @dataclass

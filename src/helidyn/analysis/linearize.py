@@ -32,10 +32,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model import params as P
-from ..model import state as S
-from ..model.helicopter import D_TOTAL
-from ..model.rigid_body import euler_from_quat, quat_from_euler
+from helidyn.model import params as P
+from helidyn.model import state as S
+from helidyn.model.helicopter import D_TOTAL
+from helidyn.model.rigid_body import euler_from_quat, quat_from_euler
 
 STATES_6DOF = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 UNITS_6DOF = ("ft/s", "ft/s", "rad/s", "rad", "ft/s", "rad/s", "rad", "rad/s")

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model.helicopter import Helicopter
-from ..units import DEG_PER_RAD, FPS_PER_KT
-from .trim import TrimCondition, TrimResult, trim
+from helidyn.model.helicopter import Helicopter
+from helidyn.units import DEG_PER_RAD, FPS_PER_KT
+from helidyn.analysis.trim import TrimCondition, TrimResult, trim
 
 CONDITION_VARIABLES = ("airspeed", "altitude", "climb_rate", "flight_path_angle", "sideslip", "turn_rate", "bank")
 AIRCRAFT_VARIABLES = {"weight": "mass.weight", "cg_station": "mass.cg_station", "cg_waterline": "mass.cg_waterline"}
@@ -134,7 +134,7 @@ def sweep(heli: Helicopter | None = None, variable="airspeed", values=(), base: 
 
 
 def _write_json(path, variable, values, rows, heli):
-    from .. import __version__
+    from helidyn import __version__
 
     tmp = path + ".tmp"
     with open(tmp, "w") as f:

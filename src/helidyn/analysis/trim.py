@@ -30,14 +30,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import root
 
-from ..model import params as P
-from ..model import state as S
-from ..model.controls import NAMES as CONTROL_NAMES
-from ..model.controls import check_travel, to_percent
-from ..model.helicopter import (D_A1W, D_B1W, D_CT, D_MU, D_P_MR, D_P_REQ, D_P_TR, D_Q, D_THETA0,
-                                D_THETA0_TR, D_A1S, D_B1S, D_TOTAL, D_TR_Q, D_TR_T, D_T, Helicopter)
-from ..model.rigid_body import quat_from_euler
-from ..units import DEG_PER_RAD, FPS_PER_KT
+from helidyn.model import params as P
+from helidyn.model import state as S
+from helidyn.model.controls import NAMES as CONTROL_NAMES
+from helidyn.model.controls import check_travel, to_percent
+from helidyn.model.helicopter import D_A1W, D_B1W, D_CT, D_MU, D_P_MR, D_P_REQ, D_P_TR, D_Q, D_THETA0, D_THETA0_TR, D_A1S, D_B1S, D_TOTAL, D_TR_Q, D_TR_T, D_T, Helicopter
+from helidyn.model.rigid_body import quat_from_euler
+from helidyn.units import DEG_PER_RAD, FPS_PER_KT
 
 # Convergence tolerances on the residuals (internal units).  Chosen far below
 # anything observable: 1e-6 ft/s^2 of acceleration is 3e-8 g; 1e-7 rad/s^2 of
@@ -166,7 +165,7 @@ def _kinematics(cond, theta, phi, beta_f, psidot):
     gam = cond.gamma
     V = cond.airspeed
     vh = np.array([V * math.cos(gam) * math.cos(beta_f), V * math.cos(gam) * math.sin(beta_f), -V * math.sin(gam)])
-    from ..model.rigid_body import dcm_body_to_ned
+    from helidyn.model.rigid_body import dcm_body_to_ned
 
     # heading frame -> body: the transpose of the body-to-heading rotation (roll and pitch only)
     vb = dcm_body_to_ned(*quat_from_euler(phi, theta, 0.0)).T @ vh
@@ -228,7 +227,7 @@ class _Problem:
         vb, rates, _ = _kinematics(self.cond, theta, phi, beta_f, psidot)
         x = np.zeros(S.NX)
         # Earth-relative body velocity = air-relative + wind (resolved in body axes)
-        from ..model.rigid_body import dcm_body_to_ned
+        from helidyn.model.rigid_body import dcm_body_to_ned
 
         q = quat_from_euler(phi, theta, self.cond.heading)
         c = dcm_body_to_ned(*q)

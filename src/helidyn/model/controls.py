@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import math
 
-from .._jit import njit
-from .rotor import flap_frequency_sq, rotor_parameters
+from helidyn._jit import njit
+from helidyn.model.rotor import flap_frequency_sq, rotor_parameters
 
 LON, COL, LAT, PED = 0, 1, 2, 3
 NAMES = ("lon", "col", "lat", "ped")

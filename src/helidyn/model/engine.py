@@ -12,7 +12,7 @@ docs deviation D8).
 """
 from __future__ import annotations
 
-from .._jit import njit
+from helidyn._jit import njit
 
 HP = 550.0
 

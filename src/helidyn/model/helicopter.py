@@ -32,23 +32,18 @@ import math
 
 import numpy as np
 
-from .._jit import njit
-from . import params as P
-from . import state as S
-from .atmosphere import atmosphere
-from .controls import blade_angles
-from .empennage import horizontal_stabilizer, vertical_fin
-from .engine import HP, engine_derivatives, engine_power
-from .fuselage import fuselage_loads
-from .interference import downwash_ratio
-from .rigid_body import dcm_elements, euler_from_quat, gravity_body
-from .scas import scas_controls
-from .rotor import (RP_TEETER, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_COS_BW, MR_SIN_BW, MR_CHI, MR_CT, MR_FLAG, MR_H, MR_L,
-                    MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_YW, MR_Z, MR_A1W,
-                    MR_B1W, MR_DELTA, NMR_OUT, NTR_OUT, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU,
-                    TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, flap_acceleration_increment,
-                    main_rotor_inflow_problem, main_rotor_loads, solve_inflow, solve_inflow_pair, tail_rotor,
-                    tail_rotor_inflow_problem, tail_rotor_loads)
+from helidyn._jit import njit
+from helidyn.model import params as P
+from helidyn.model import state as S
+from helidyn.environment.atmosphere import atmosphere
+from helidyn.model.controls import blade_angles
+from helidyn.model.empennage import horizontal_stabilizer, vertical_fin
+from helidyn.model.engine import HP, engine_derivatives, engine_power
+from helidyn.model.fuselage import fuselage_loads
+from helidyn.model.interference import downwash_ratio
+from helidyn.model.rigid_body import dcm_elements, euler_from_quat, gravity_body
+from helidyn.model.scas import scas_controls
+from helidyn.model.rotor import RP_TEETER, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_COS_BW, MR_SIN_BW, MR_CHI, MR_CT, MR_FLAG, MR_H, MR_L, MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_YW, MR_Z, MR_A1W, MR_B1W, MR_DELTA, NMR_OUT, NTR_OUT, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU, TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z, flap_acceleration_increment, main_rotor_inflow_problem, main_rotor_loads, solve_inflow, solve_inflow_pair, tail_rotor, tail_rotor_inflow_problem, tail_rotor_loads
 
 # ---- diagnostics layout
 COMPONENTS = ("main_rotor", "tail_rotor", "horizontal_stabilizer", "vertical_fin", "fuselage", "ground", "gravity")
@@ -267,7 +262,7 @@ def _derivatives(t, x, u, p, xdot, diag, outputs):
     wbv = c01 * wn + c11 * we + c21 * wd
     wbw = c02 * wn + c12 * we + c22 * wd
     ua, va, wa = x[S.U] - wbu, x[S.V] - wbv, x[S.W] - wbw
-    # gusts (optional inputs u[5:11], helidyn.model.turbulence): the air mass moves with
+    # gusts (optional inputs u[5:11], helidyn.environment.turbulence): the air mass moves with
     # (u_g, v_g, w_g) and rotates with (p_g, q_g, r_g); every component sees its local air
     # velocity (V - V_g) + (omega - omega_g) x r.  The rotor's own flapping keeps the body rates
     # (its inertial terms); the gust gradient across the disk is not modelled.
@@ -497,8 +492,8 @@ class Helicopter:
                  temperature_deviation=0.0, coriolis_hub_moments=False, smooth_drag=False,
                  printed_downwash_weights=False, ground_contact=False, ground_effect=False, ground_elevation=0.0,
                  scas=None, p=None):
-        from ..aircraft.loader import Aircraft, load_aircraft
-        from .scas import ScasConfig, load_scas
+        from helidyn.config.loader import Aircraft, load_aircraft
+        from helidyn.model.scas import ScasConfig, load_scas
 
         if aircraft is None or not isinstance(aircraft, Aircraft):
             aircraft = load_aircraft(aircraft)
@@ -535,7 +530,7 @@ class Helicopter:
         if self.scas is None:
             raise ValueError("this helicopter has no SCAS configuration (Helicopter(scas=...))")
         self.p[P.P_SCAS_ON] = 1.0 if on else 0.0
-        from .scas import CONTROLS
+        from helidyn.model.scas import CONTROLS
         for name, flag in (axes or {}).items():
             if name not in CONTROLS:
                 raise ValueError(f"unknown SCAS axis {name!r}; axes are {', '.join(CONTROLS)}")
@@ -545,7 +540,7 @@ class Helicopter:
     def state(self, *, u=0.0, v=0.0, w=0.0, p=0.0, q=0.0, r=0.0, phi=0.0, theta=0.0, psi=0.0,
               x_n=0.0, y_e=0.0, altitude=0.0, a1s=0.0, b1s=0.0, omega=None, p_gas=None):
         """A full state vector from named values (Euler angles in rad, altitude ft)."""
-        from .rigid_body import quat_from_euler
+        from helidyn.model.rigid_body import quat_from_euler
 
         x = np.zeros(S.NX)
         x[S.U], x[S.V], x[S.W], x[S.P], x[S.Q], x[S.R] = u, v, w, p, q, r
@@ -561,7 +556,7 @@ class Helicopter:
 
     def reset_ground_anchors(self, x):
         """Put the skid friction anchors under the contact points (no initial friction spring), in place."""
-        from .rigid_body import dcm_body_to_ned
+        from helidyn.model.rigid_body import dcm_body_to_ned
 
         c = dcm_body_to_ned(*(x[S.Q0:S.Q3 + 1] / np.linalg.norm(x[S.Q0:S.Q3 + 1])))
         for k in range(4):

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from .._jit import njit
+from helidyn._jit import njit
 
 
 @njit

@@ -1,6 +1,6 @@
 """The model parameter vector: configuration -> one float array for the compiled core.
 
-:func:`build_parameters` turns a validated :class:`~helidyn.aircraft.loader.Aircraft`
+:func:`build_parameters` turns a validated :class:`~helidyn.config.loader.Aircraft`
 (plus run options) into a flat ``float64`` array indexed by the ``P_*``
 constants below.  Everything the derivative function needs is computed here,
 once: positions from the c.g. in ft, the inertia tensor and its inverse, the
@@ -16,9 +16,9 @@ import math
 
 import numpy as np
 
-from ..units import G0
-from .controls import cyclic_phasing
-from .rotor import NRP, rotor_parameters
+from helidyn.units import G0
+from helidyn.model.controls import cyclic_phasing
+from helidyn.model.rotor import NRP, rotor_parameters
 
 _names = [
     # mass and inertia

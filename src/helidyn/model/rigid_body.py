@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from .._jit import njit
+from helidyn._jit import njit
 
 NRB = 13
 # Gain of the constraint term that pulls |q| back to 1 (1/s).  It leaves exact
@@ -147,7 +147,7 @@ class RigidBody:
 
     ``loads(t, x)`` returns ``(fx, fy, fz, mx, my, mz)`` in body axes (gravity
     is added by the equations).  ``derivatives(t, x)`` fits the integrators of
-    :mod:`helidyn.sim.integrate`.
+    :mod:`helidyn.integrate.rk4`.
     """
 
     def __init__(self, mass, inertia, loads=None, g=32.17405):

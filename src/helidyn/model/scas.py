@@ -48,10 +48,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .._jit import njit
-from ..units import FPS_PER_KT
-from . import params as P
-from . import state as S
+from helidyn._jit import njit
+from helidyn.units import FPS_PER_KT
+from helidyn.model import params as P
+from helidyn.model import state as S
 
 CONTROLS = ("lon", "col", "lat", "ped")
 FEEDBACK = S.FEEDBACK_STATES
@@ -264,7 +264,7 @@ def scas_from_dict(d, file="<dict>"):
 def load_scas(path):
     """Load a SCAS file (path or built-in name, e.g. ``"ah1g_example"``)."""
     if str(path) in BUILTIN:
-        text = resources.files("helidyn.aircraft").joinpath("data", BUILTIN[str(path)]).read_text()
+        text = resources.files("helidyn.config").joinpath("data", BUILTIN[str(path)]).read_text()
         label = f"<built-in {BUILTIN[str(path)]}>"
     else:
         pth = Path(path)

@@ -41,7 +41,7 @@ additions) have zero derivative when the SCAS is not engaged.
 
 Controls vector ``u``: the four cockpit controls (in) and the throttle switch;
 optionally followed by the six gust components (air-mass velocity in body
-axes, ft/s, and air-mass rotation rates, rad/s; helidyn.model.turbulence), which
+axes, ft/s, and air-mass rotation rates, rad/s; helidyn.environment.turbulence), which
 the derivative function reads when ``u`` has 11 entries.
 """
 from __future__ import annotations

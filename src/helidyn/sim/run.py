@@ -20,14 +20,14 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model import state as S
-from ..model.controls import travel_ranges
-from ..model.helicopter import D_TOTAL
-from ..model.helicopter import D_WIND_U as D_WIND_INDEX
-from ..model.helicopter import DIAG_NAMES, NDIAG, Helicopter, derivatives_core, derivatives_state
-from ..model.rigid_body import euler_from_quat
-from ..units import DEG_PER_RAD, KT_PER_FPS
-from .integrate import check_state
+from helidyn.model import state as S
+from helidyn.model.controls import travel_ranges
+from helidyn.model.helicopter import D_TOTAL
+from helidyn.model.helicopter import D_WIND_U as D_WIND_INDEX
+from helidyn.model.helicopter import DIAG_NAMES, NDIAG, Helicopter, derivatives_core, derivatives_state
+from helidyn.model.rigid_body import euler_from_quat
+from helidyn.units import DEG_PER_RAD, KT_PER_FPS
+from helidyn.integrate.rk4 import check_state
 
 OUTPUTS = ("airspeed_kt", "alpha_deg", "beta_deg", "nz", "phi_deg", "theta_deg", "psi_deg", "altitude_ft",
            "power_hp", "power_mr_hp", "torque_mr_ftlb", "thrust_lb", "tr_thrust_lb", "rotor_rpm", "a1_deg", "b1_deg",
@@ -156,8 +156,8 @@ class RunContext:
 
 def scas_switch(t, on=True, axes=None):
     """Event: engage/disengage the SCAS (all axes, or ``axes={"ped": False}``) at time ``t``."""
-    from ..model import params as P
-    from ..model.scas import CONTROLS
+    from helidyn.model import params as P
+    from helidyn.model.scas import CONTROLS
 
     def fire(ctx):
         ctx.p[P.P_SCAS_ON] = 1.0 if on else 0.0
@@ -189,18 +189,18 @@ def simulate(start, duration, *, inputs=None, helicopter: Helicopter | None = No
     Cockpit controls are clipped to their travel when ``clamp_to_travel``
     (the result's meta counts the clipped samples).
 
-    ``turbulence``: a :class:`~helidyn.model.turbulence.DrydenTurbulence`
+    ``turbulence``: a :class:`~helidyn.environment.turbulence.DrydenTurbulence`
     (its ``dt`` must equal the run's); its gusts are drawn once per step at the
     current airspeed and height above ``ground_elevation`` and held over the
     step.  ``wind``: a function ``h_agl -> (north, east, down)`` of the mean
     wind (ft/s, velocity of the air), e.g. a log profile from
-    :func:`helidyn.model.turbulence.mean_wind_ned`; evaluated once per step.
+    :func:`helidyn.environment.turbulence.mean_wind_ned`; evaluated once per step.
     ``events``: ``(t, fire)`` pairs (:func:`scas_switch`,
     :func:`turbulence_switch`) applied at the first step at or after ``t``.
     The run works on its own copy of the parameter vector.
 
     Without turbulence, wind profile and events the run uses the compiled loop
-    of :mod:`helidyn.sim.batch` (identical numbers, far faster).
+    of :mod:`helidyn.integrate.batch` (identical numbers, far faster).
     """
     if not (duration > 0 and math.isfinite(duration)):
         raise ValueError(f"duration = {duration!r} s: must be a finite number > 0")
@@ -225,7 +225,7 @@ def simulate(start, duration, *, inputs=None, helicopter: Helicopter | None = No
     n = int(round(duration / dt))
     cols = _columns()
     data = np.zeros(n + 1, dtype=[(c, "f8") for c in cols])
-    from ..model import params as P
+    from helidyn.model import params as P
 
     p = heli.p.copy()
     if turbulence is not None and abs(turbulence.dt - dt) > 1e-12 * dt:
@@ -265,7 +265,7 @@ def simulate(start, duration, *, inputs=None, helicopter: Helicopter | None = No
                 "b_ft": turbulence.b_ft, "enabled": turbulence.enabled},
             "events": [e[0] for e in events], **(meta or {})}
     if output_dir is not None:
-        from .. import __version__
+        from helidyn import __version__
 
         out = Path(output_dir)
         out.mkdir(parents=True, exist_ok=True)
@@ -285,9 +285,9 @@ def simulate(start, duration, *, inputs=None, helicopter: Helicopter | None = No
     try:
         with _StopFlag() as flag:
             if fast:
-                # compiled RK4 (helidyn.sim.batch, bit-identical to the loop below) in chunks, so
+                # compiled RK4 (helidyn.integrate.batch, bit-identical to the loop below) in chunks, so
                 # the CSV grows as the run goes and a signal stops it between chunks
-                from .batch import run_compiled
+                from helidyn.integrate.batch import run_compiled
 
                 tgrid = np.arange(n + 1) * dt
                 ctl = np.array([controls_at(ti) for ti in tgrid])
@@ -354,7 +354,7 @@ def simulate(start, duration, *, inputs=None, helicopter: Helicopter | None = No
                     if flag.stop:
                         success, message = False, f"interrupted at t = {t:.3f} s"
                         break
-                    # RK4 with the controls held over the step (helidyn.sim.integrate.rk4_step)
+                    # RK4 with the controls held over the step (helidyn.integrate.rk4.rk4_step)
                     k1[:] = xd
                     derivatives_state(t + dt / 2, x + dt / 2 * k1, u, p, k2, dg)
                     derivatives_state(t + dt / 2, x + dt / 2 * k2, u, p, k3, dg)

@@ -32,8 +32,8 @@ class Check:
 
 
 def _rotor_oracle(quick):
-    from ..model import rotor as R
-    from .blade_element import RotorCase, flap_accelerations, loads
+    from helidyn.model import rotor as R
+    from helidyn.verification.blade_element import RotorCase, flap_accelerations, loads
 
     rng = np.random.default_rng(1)
     out = []
@@ -86,8 +86,8 @@ def _rotor_oracle(quick):
 
 
 def _hover_momentum():
-    from ..analysis.trim import trim
-    from ..model.helicopter import Helicopter
+    from helidyn.analysis.trim import trim
+    from helidyn.model.helicopter import Helicopter
 
     h = Helicopter()
     r = trim(h, airspeed=0.0)
@@ -112,8 +112,8 @@ def _hover_momentum():
 
 
 def _rigid_body():
-    from ..model.rigid_body import RigidBody, inertia_tensor
-    from ..sim.integrate import rk4
+    from helidyn.model.rigid_body import RigidBody, inertia_tensor
+    from helidyn.integrate.rk4 import rk4
 
     it, ia, w3, w0 = 100.0, 40.0, 5.0, 0.3
     b = RigidBody(10.0, inertia_tensor(it, it, ia), g=0.0)
@@ -135,7 +135,7 @@ def _rigid_body():
 
 
 def _turbulence(quick):
-    from ..model.turbulence import DrydenTurbulence
+    from helidyn.environment.turbulence import DrydenTurbulence
 
     dt = 0.05
     t = DrydenTurbulence(dt, seed=11, sigmas=(5.0, 5.0, 5.0), scale_lengths=(500.0, 500.0, 500.0), b_ft=44.0)
@@ -153,13 +153,13 @@ def _turbulence(quick):
 
 
 def _linear_vs_nonlinear():
-    from ..analysis.linearize import linearize_6dof, linearize_full, residualize
-    from ..analysis.trim import trim
-    from ..model import state as S
-    from ..model.helicopter import Helicopter
-    from ..sim.inputs import ControlInputs, Doublet
-    from ..sim.run import linear_response, simulate
-    from ..units import FPS_PER_KT
+    from helidyn.analysis.linearize import linearize_6dof, linearize_full, residualize
+    from helidyn.analysis.trim import trim
+    from helidyn.model import state as S
+    from helidyn.model.helicopter import Helicopter
+    from helidyn.sim.inputs import ControlInputs, Doublet
+    from helidyn.sim.run import linear_response, simulate
+    from helidyn.units import FPS_PER_KT
 
     tr = trim(Helicopter(), airspeed=60 * FPS_PER_KT)
     inp = ControlInputs(lon=Doublet(start=0.5, amplitude=0.1, width=1.0))
@@ -180,7 +180,7 @@ def _linear_vs_nonlinear():
 
 
 def _external():
-    from ..aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
 
     ac = load_aircraft()
     k1 = ac.tail_rotor.pitch_flap_coupling
@@ -207,7 +207,7 @@ def validation_record(quick=False):
 
 
 def write_record(checks, output_dir):
-    from .. import __version__
+    from helidyn import __version__
 
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -1,7 +1,7 @@
 """Load, validate and override helicopter configuration files (TOML).
 
 A configuration file has one table per schema section (see
-:mod:`helidyn.aircraft.schema`).  Each parameter is either a bare value::
+:mod:`helidyn.config.schema`).  Each parameter is either a bare value::
 
     radius = 22.0
 
@@ -23,7 +23,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-from .schema import SECTIONS, Param, all_params, lookup
+from helidyn.config.schema import SECTIONS, Param, all_params, lookup
 
 BUILTIN = {"ah1g": "ah1g.toml", "bo105": "bo105.toml"}
 RHO_SL = 0.0023769  # slug/ft^3, sea-level standard density (reference density of the Lock number)
@@ -51,7 +51,7 @@ def _section_class(section: str):
         typ = {"float": float, "int": int, "str": str, "vector4": tuple}[prm.kind]
         fields.append((prm.key, typ))
     cls = dataclasses.make_dataclass("".join(w.title() for w in section.split("_")), fields, frozen=True)
-    cls.__doc__ = f"Parameters of the [{section}] section (see helidyn.aircraft.schema)."
+    cls.__doc__ = f"Parameters of the [{section}] section (see helidyn.config.schema)."
     return cls
 
 
@@ -73,7 +73,7 @@ class Aircraft:
     """An immutable, validated helicopter configuration.
 
     Sections are attributes (``ac.main_rotor.radius``); ``derived`` holds the
-    quantities computed once from them (:mod:`helidyn.aircraft.derived`).
+    quantities computed once from them (:mod:`helidyn.config.derived`).
     """
     name: str
     description: str
@@ -232,7 +232,7 @@ def from_dict(data: Mapping[str, Any], source: str = "<dict>", name: str = "", d
         values[section] = out
     _check_consistency(file, values)
     sections = {s: SECTION_CLASSES[s](**values[s]) for s in SECTIONS}
-    from .derived import compute_derived  # local import: derived depends on this module's classes
+    from helidyn.config.derived import compute_derived  # local import: derived depends on this module's classes
 
     ac = Aircraft(name=str(meta.get("name", name)), description=str(meta.get("description", description)),
                   source_file=source, **sections)
@@ -247,7 +247,7 @@ def load_aircraft(path: str | Path | None = None, overrides: Mapping[str, Any] |
     """
     if path is None or str(path).lower() in BUILTIN:
         fname = BUILTIN[str(path or "ah1g").lower()]
-        text = resources.files("helidyn.aircraft").joinpath("data", fname).read_text()
+        text = resources.files("helidyn.config").joinpath("data", fname).read_text()
         label = f"<built-in {fname}>"
     else:
         p = Path(path)

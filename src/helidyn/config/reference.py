@@ -1,13 +1,13 @@
 """The configuration reference, rendered from the schema as Markdown.
 
-:func:`render_reference` turns :data:`helidyn.aircraft.schema.SECTIONS` into one
+:func:`render_reference` turns :data:`helidyn.config.schema.SECTIONS` into one
 Markdown table per section: key, description, symbol, Table J-1 mnemonic, unit,
 allowed values, default, whether the parameter is in Table J-1, and the note on
 where its value comes from.  The documentation page ``docs/configuration.md``
 holds that text between :data:`BEGIN_MARKER` and :data:`END_MARKER`; the page
 is refreshed with::
 
-    python -m helidyn.aircraft.reference docs/configuration.md
+    python -m helidyn.config.reference docs/configuration.md
 
 and checked (exit code 1 when out of date, nothing written) with ``--check``.
 """
@@ -19,9 +19,9 @@ import re
 import sys
 from pathlib import Path
 
-from .schema import ALIASES, SECTIONS, Param
+from helidyn.config.schema import ALIASES, SECTIONS, Param
 
-BEGIN_MARKER = "<!-- BEGIN GENERATED CONFIGURATION REFERENCE (helidyn.aircraft.reference) -->"
+BEGIN_MARKER = "<!-- BEGIN GENERATED CONFIGURATION REFERENCE (helidyn.config.reference) -->"
 END_MARKER = "<!-- END GENERATED CONFIGURATION REFERENCE -->"
 
 SECTION_TITLES = {
@@ -158,7 +158,7 @@ def update_page(path, check: bool = False) -> bool:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m helidyn.aircraft.reference",
+    ap = argparse.ArgumentParser(prog="python -m helidyn.config.reference",
                                  description="Refresh the generated configuration reference of a page.")
     ap.add_argument("page", nargs="?", help="Markdown page with the markers; without it, print the reference")
     ap.add_argument("--check", action="store_true", help="only check; exit 1 if the page is out of date")
@@ -170,7 +170,7 @@ def main(argv=None) -> int:
     if args.check:
         if changed:
             print(f"{args.page}: the configuration reference is out of date; run "
-                  f"python -m helidyn.aircraft.reference {args.page}", file=sys.stderr)
+                  f"python -m helidyn.config.reference {args.page}", file=sys.stderr)
         return 1 if changed else 0
     print(f"{args.page}: {'updated' if changed else 'up to date'}")
     return 0

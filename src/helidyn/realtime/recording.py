@@ -26,7 +26,7 @@ as the same IEEE-754 double (at most 17 significant digits), and read back with
 :class:`float`, so the round trip is exact.  JSON floats use the same ``repr``.
 
 Replay (:func:`replay`) re-integrates the recorded controls from the recorded initial
-state with the recorded step, using :func:`helidyn.sim.integrate.rk4_step` (the loop's
+state with the recorded step, using :func:`helidyn.integrate.rk4.rk4_step` (the loop's
 own step) and the loop's time arithmetic, and compares every state bit for bit.  For a
 helicopter the model is rebuilt from the parameter vector in the header, so the replay
 does not depend on the aircraft file or options being unchanged since.
@@ -54,10 +54,10 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
-from ..model import state as S
-from .integrate import rk4_step
-from .realtime import Frame, RealtimeLoop
+from helidyn import __version__
+from helidyn.model import state as S
+from helidyn.integrate.rk4 import rk4_step
+from helidyn.realtime.loop import Frame, RealtimeLoop
 
 __all__ = [
     "FORMAT",
@@ -211,7 +211,7 @@ class FlightRecorder:
             "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
             "csv": self.path.name,
             "integrator": "classical RK4, fixed step, controls held over each step "
-                          "(helidyn.sim.integrate.rk4_step); t = t0 + k * dt",
+                          "(helidyn.integrate.rk4.rk4_step); t = t0 + k * dt",
             "rate_hz": 1.0 / self.dt,
             "dt": self.dt,
             "t0": self.t0,
@@ -263,7 +263,7 @@ class FlightRecorder:
             self._fh.flush()
 
     def record(self, frame: Frame) -> None:
-        """Record a stepped :class:`~helidyn.sim.realtime.Frame` (paused frames are skipped)."""
+        """Record a stepped :class:`~helidyn.realtime.loop.Frame` (paused frames are skipped)."""
         if frame.paused:
             return
         self.write_row(frame.segment, frame.k, frame.t, frame.u, frame.x)
@@ -370,8 +370,8 @@ def helicopter_from_header(header: Mapping[str, Any]):
     loaded from the recorded source when it is a file that still exists, else the
     built-in AH-1G is used.
     """
-    from ..aircraft.loader import load_aircraft
-    from ..model.helicopter import Helicopter
+    from helidyn.config.loader import load_aircraft
+    from helidyn.model.helicopter import Helicopter
 
     info = header.get("aircraft")
     if not info:

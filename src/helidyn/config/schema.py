@@ -5,7 +5,7 @@ algebraic symbol, FORTRAN mnemonic, unit) and says what values are allowed.
 Parameters the paper's model needs but Table J-1 does not list are marked
 ``table=False`` and carry the reasoning for their default in ``source``.
 
-The loader (:mod:`helidyn.aircraft.loader`), the typed parameter set and the
+The loader (:mod:`helidyn.config.loader`), the typed parameter set and the
 generated configuration reference all read this one list.
 """
 from __future__ import annotations

@@ -20,9 +20,9 @@ Sources
     Keyboard fallback through pygame key events: arrow keys cyclic, W/S collective,
     A/D pedals, with rate-limited motion and spring centring of cyclic and pedals.
 :class:`FlightGearPilot`
-    FlightGear's ``--native-ctrls`` packets (:class:`helidyn.sim.flightgear.ControlsReceiver`).
+    FlightGear's ``--native-ctrls`` packets (:class:`helidyn.io.flightgear.ControlsReceiver`).
 :class:`JsonPilot`
-    The JSON control protocol (:class:`helidyn.sim.flightgear.PilotJsonReceiver`).
+    The JSON control protocol (:class:`helidyn.io.flightgear.PilotJsonReceiver`).
 
 pygame is imported lazily, only by the two pygame sources, so the network sources and
 the rest of helidyn work without it.  Install it with ``pip install pygame``.
@@ -50,10 +50,9 @@ from typing import Any
 
 import numpy as np
 
-from ..model import state as S
-from ..model.controls import travel_ranges
-from .flightgear import (DEFAULT_CTRLS_PORT, DEFAULT_JSON_PORT, ControlsReceiver, FGControls,
-                         PilotJsonReceiver, TravelLimits)
+from helidyn.model import state as S
+from helidyn.model.controls import travel_ranges
+from helidyn.io.flightgear import DEFAULT_CTRLS_PORT, DEFAULT_JSON_PORT, ControlsReceiver, FGControls, PilotJsonReceiver, TravelLimits
 
 __all__ = [
     "CONTROL_NAMES",
@@ -94,7 +93,7 @@ def control_travel(aircraft: Any = None) -> np.ndarray:
 
     Rows follow :data:`CONTROL_NAMES`: lon, col, lat, ped in inches from
     :func:`helidyn.model.controls.travel_ranges`, throttle (0, 1).  ``aircraft`` is an
-    :class:`~helidyn.aircraft.loader.Aircraft`, a
+    :class:`~helidyn.config.loader.Aircraft`, a
     :class:`~helidyn.model.helicopter.Helicopter` (its aircraft is used), a (5, 2) array
     (checked and returned) or None for the built-in AH-1G.
     """
@@ -104,7 +103,7 @@ def control_travel(aircraft: Any = None) -> np.ndarray:
             raise ValueError(f"travel must be a finite (5, 2) array of (low, high) with low < high, got {tr!r}")
         return tr
     if aircraft is None:
-        from ..aircraft.loader import load_aircraft
+        from helidyn.config.loader import load_aircraft
         aircraft = load_aircraft()
     elif hasattr(aircraft, "aircraft"):  # a Helicopter
         aircraft = aircraft.aircraft
@@ -910,7 +909,7 @@ class FlightGearPilot(PilotSource):
 
 
 class JsonPilot(PilotSource):
-    """Controls from the JSON control protocol of :mod:`helidyn.sim.flightgear`.
+    """Controls from the JSON control protocol of :mod:`helidyn.io.flightgear`.
 
     Each accepted packet sets lon, col, lat, ped (inches, clamped to the travel by
     the receiver and counted in :attr:`n_clamped`) and, when present, the throttle.

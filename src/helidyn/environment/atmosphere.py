@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .._jit import njit
+from helidyn._jit import njit
 
 R_AIR = 1716.49          # ft*lb/(slug*deg R), specific gas constant of air
 GAMMA_AIR = 1.4

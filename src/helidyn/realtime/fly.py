@@ -2,11 +2,11 @@
 
 Wires the pieces together: a :class:`~helidyn.model.helicopter.Helicopter`
 with the ground extensions on (skid contact, ground effect), a start on the
-ground or from a trim, a pilot source (:mod:`helidyn.sim.pilot`: joystick,
+ground or from a trim, a pilot source (:mod:`helidyn.realtime.pilots`: joystick,
 keyboard, FlightGear's controls, the JSON protocol, or none), the
-:class:`~helidyn.sim.realtime.RealtimeLoop` at 100 Hz, FlightGear visuals
-through its native FDM protocol (:mod:`helidyn.sim.flightgear`), a live status
-line, and a recording of every frame (:mod:`helidyn.sim.recording`) that
+:class:`~helidyn.realtime.loop.RealtimeLoop` at 100 Hz, FlightGear visuals
+through its native FDM protocol (:mod:`helidyn.io.flightgear`), a live status
+line, and a recording of every frame (:mod:`helidyn.realtime.recording`) that
 ``helidyn replay`` re-simulates bit for bit.
 
 FlightGear, on the same machine, started as an external-FDM image generator::
@@ -27,15 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model import params as P
-from ..model import state as S
-from ..model.rigid_body import euler_from_quat
-from ..units import KT_PER_FPS
+from helidyn.model import params as P
+from helidyn.model import state as S
+from helidyn.model.rigid_body import euler_from_quat
+from helidyn.units import KT_PER_FPS
 
 
 def fdm_state(heli, x, u):
-    """The FlightGear state description of a model state (helidyn.sim.flightgear.FDMState)."""
-    from .flightgear import FDMState
+    """The FlightGear state description of a model state (helidyn.io.flightgear.FDMState)."""
+    from helidyn.io.flightgear import FDMState
 
     out = heli.outputs(x, u)
     phi, theta, psi = euler_from_quat(*x[S.Q0:S.Q3 + 1])
@@ -57,7 +57,7 @@ def fdm_state(heli, x, u):
 
 
 def _pilot(kind, heli, initial, mapping=None, host="127.0.0.1", port=None):
-    from . import pilot as PL
+    from helidyn.realtime import pilots as PL
 
     if kind == "none":
         fixed = np.array(initial, dtype=float)
@@ -81,12 +81,12 @@ def fly(*, heli=None, start="ground", speed=0.0, altitude=0.0, duration=math.inf
         input_kind="none", mapping=None, input_port=None, fg_host=None, fg_port=5550, origin=None,
         record=None, status=True, clock=None, out=sys.stdout):
     """Fly in real time.  Returns the loop (its ``stats``, final state) after ``duration`` s or a stop."""
-    from ..analysis.ground import on_ground
-    from ..analysis.trim import trim
-    from ..model.helicopter import Helicopter
-    from .flightgear import DEFAULT_ORIGIN, FlightGearSender
-    from .realtime import RealtimeLoop, every
-    from .recording import FlightRecorder
+    from helidyn.analysis.ground import on_ground
+    from helidyn.analysis.trim import trim
+    from helidyn.model.helicopter import Helicopter
+    from helidyn.io.flightgear import DEFAULT_ORIGIN, FlightGearSender
+    from helidyn.realtime.loop import RealtimeLoop, every
+    from helidyn.realtime.recording import FlightRecorder
 
     heli = heli or Helicopter(ground_contact=True, ground_effect=True)
     if start == "ground":

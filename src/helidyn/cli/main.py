@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .aircraft.loader import ConfigError, iter_parameters, load_aircraft
-from .units import DEG_PER_RAD, FPS_PER_KT, parse_quantity
+from helidyn.config.loader import ConfigError, iter_parameters, load_aircraft
+from helidyn.units import DEG_PER_RAD, FPS_PER_KT, parse_quantity
 
 EPILOG = """examples:
   helidyn info
@@ -37,7 +37,7 @@ class CliError(ValueError):
 
 
 def S_INDEX(name):
-    from .model.state import index
+    from helidyn.model.state import index
     return index(name)
 
 
@@ -57,7 +57,7 @@ def _parse_sets(items):
 
 
 def _helicopter(args):
-    from .model.helicopter import Helicopter
+    from helidyn.model.helicopter import Helicopter
 
     ac = load_aircraft(args.aircraft, overrides=_parse_sets(args.set))
     return Helicopter(ac, rpm_mode=args.rpm, scas=getattr(args, "scas", None))
@@ -73,7 +73,7 @@ def _q(text, kind, default_unit, name):
 
 
 def _condition(args):
-    from .analysis.trim import TrimCondition
+    from helidyn.analysis.trim import TrimCondition
 
     return TrimCondition(
         airspeed=_q(args.speed, "speed", "kt", "--speed") or 0.0,
@@ -88,7 +88,7 @@ def _condition(args):
 
 
 def _trim(args, heli=None):
-    from .analysis.trim import trim
+    from helidyn.analysis.trim import trim
 
     heli = heli or _helicopter(args)
     res = trim(heli, _condition(args))
@@ -176,7 +176,7 @@ def cmd_trim(args):
 
 def cmd_sweep(args):
     import numpy as np
-    from .analysis.sweep import AIRCRAFT_VARIABLES, plot_sweep, sweep
+    from helidyn.analysis.sweep import AIRCRAFT_VARIABLES, plot_sweep, sweep
 
     heli = _helicopter(args)
     var = args.variable
@@ -217,7 +217,7 @@ def cmd_sweep(args):
 
 
 def _linear_model(args):
-    from .analysis.linearize import linearize_6dof, linearize_full
+    from helidyn.analysis.linearize import linearize_6dof, linearize_full
 
     res = _trim(args)
     return (linearize_full(res) if args.full else linearize_6dof(res)), res
@@ -225,7 +225,7 @@ def _linear_model(args):
 
 def cmd_linearize(args):
     import numpy as np
-    from .analysis.linearize import derivative_table
+    from helidyn.analysis.linearize import derivative_table
 
     lm, res = _linear_model(args)
     np.set_printoptions(precision=5, suppress=True, linewidth=160)
@@ -255,7 +255,7 @@ def cmd_linearize(args):
         if not args.quiet:
             print(f"written: {path}, {Path(args.output) / 'linear_model.mat'}")
     if args.bode:
-        from .analysis.linearize import bode_plot
+        from helidyn.analysis.linearize import bode_plot
         pairs = []
         for item in args.bode.split(","):
             if "/" not in item:
@@ -271,7 +271,7 @@ def cmd_linearize(args):
 
 
 def cmd_modes(args):
-    from .analysis.modes import mode_table, modes
+    from helidyn.analysis.modes import mode_table, modes
 
     lm, res = _linear_model(args)
     ms = modes(lm)
@@ -291,7 +291,7 @@ _INPUT_KINDS = None
 
 def _parse_input(spec, travel):
     """'lon=doublet,amplitude=0.5,start=1,width=1' -> (control, Input)."""
-    from .sim import inputs as I
+    from helidyn.sim import inputs as I
 
     kinds = {"step": I.Step, "pulse": I.Pulse, "doublet": I.Doublet, "3211": I.MultiStep, "multistep": I.MultiStep,
              "ramp": I.Ramp, "sweep": I.Sweep, "csv": I.CsvInput}
@@ -326,9 +326,9 @@ def _parse_input(spec, travel):
 
 
 def cmd_simulate(args):
-    from .model.controls import travel_ranges
-    from .sim.inputs import ControlInputs
-    from .sim.run import simulate
+    from helidyn.model.controls import travel_ranges
+    from helidyn.sim.inputs import ControlInputs
+    from helidyn.sim.run import simulate
 
     heli = _helicopter(args)
     res = _trim(args, heli)
@@ -347,10 +347,10 @@ def cmd_simulate(args):
             print(f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True, file=sys.stderr)
     turb = wind = None
     if args.turbulence != "off":
-        from .model.turbulence import DrydenTurbulence
+        from helidyn.environment.turbulence import DrydenTurbulence
         turb = DrydenTurbulence.for_aircraft(heli.aircraft, dt, seed=args.seed, severity=args.turbulence)
     if args.wind:
-        from .model.turbulence import mean_wind_ned
+        from helidyn.environment.turbulence import mean_wind_ned
         if "@" not in args.wind:
             raise CliError(f"--wind {args.wind!r}: write SPEED@FROM, e.g. 20kt@270deg")
         spd, frm = args.wind.split("@", 1)
@@ -365,8 +365,8 @@ def cmd_simulate(args):
         print(f"simulation from {res.condition.describe()}: {hist.message}; {len(hist.t)} samples")
         print(f"written: {hist.csv_path}, {hist.json_path}")
     if args.plot:
-        from .analysis.linearize import linearize_full
-        from .sim.run import linear_response, plot_comparison
+        from helidyn.analysis.linearize import linearize_full
+        from helidyn.sim.run import linear_response, plot_comparison
         lin = linear_response(linearize_full(res), hist, inputs) if args.linear else None
         png = plot_comparison(hist, lin, Path(out) / "simulation.png", res.condition.describe())
         if not args.quiet:
@@ -375,7 +375,7 @@ def cmd_simulate(args):
 
 
 def cmd_report(args):
-    from .report import make_report
+    from helidyn.report import make_report
 
     heli = _helicopter(args)
     speeds = None
@@ -392,10 +392,10 @@ def cmd_report(args):
 def cmd_fly(args):
     import time as _time
 
-    from .aircraft.loader import load_aircraft as _load
-    from .model.helicopter import Helicopter
-    from .sim.fly import fly
-    from .sim.flightgear import DEFAULT_ORIGIN, GeodeticOrigin
+    from helidyn.config.loader import load_aircraft as _load
+    from helidyn.model.helicopter import Helicopter
+    from helidyn.realtime.fly import fly
+    from helidyn.io.flightgear import DEFAULT_ORIGIN, GeodeticOrigin
 
     ac = _load(args.aircraft, overrides=_parse_sets(args.set))
     heli = Helicopter(ac, rpm_mode=args.rpm, scas=args.scas, ground_contact=True, ground_effect=True)
@@ -422,7 +422,7 @@ def cmd_fly(args):
 
 
 def cmd_replay(args):
-    from .sim.recording import read_recording, replay
+    from helidyn.realtime.recording import read_recording, replay
 
     rec = read_recording(args.file)
     res = replay(rec)
@@ -453,9 +453,9 @@ def cmd_replay(args):
     if args.flightgear:
         import time as _time
 
-        from .sim.fly import fdm_state
-        from .sim.flightgear import FlightGearSender
-        from .sim.recording import helicopter_from_header
+        from helidyn.realtime.fly import fdm_state
+        from helidyn.io.flightgear import FlightGearSender
+        from helidyn.realtime.recording import helicopter_from_header
         h = helicopter_from_header(rec.header)
         with FlightGearSender(host=args.fg_host, port=args.fg_port) as snd:
             t0 = _time.perf_counter()
@@ -466,7 +466,7 @@ def cmd_replay(args):
 
 
 def cmd_validate(args):
-    from .verification.record import validation_record, write_record
+    from helidyn.verification.record import validation_record, write_record
 
     checks = validation_record(quick=args.quick)
     path = write_record(checks, args.output or "out/validation")
@@ -480,7 +480,7 @@ def cmd_validate(args):
 def build_parser():
     ap = argparse.ArgumentParser(prog="helidyn", description="NASA TM-84281 helicopter model (AH-1G built in).",
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG)
-    from . import __version__
+    from helidyn import __version__
     ap.add_argument("--version", action="version", version=f"helidyn {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -567,7 +567,7 @@ def build_parser():
     p.add_argument("--altitude", default="500ft", help="trim altitude with --start trim")
     p.add_argument("--input", choices=("none", "keyboard", "joystick", "flightgear", "json"), default="none",
                    help="pilot input: none (fixed controls), keyboard/joystick (pygame), FlightGear --native-ctrls, "
-                        "or the UDP/JSON protocol of helidyn.sim.flightgear")
+                        "or the UDP/JSON protocol of helidyn.io.flightgear")
     p.add_argument("--mapping", metavar="FILE", help="joystick axis/button mapping (TOML), for --input joystick")
     p.add_argument("--input-port", dest="input_port", type=int, help="UDP port for --input flightgear/json")
     p.add_argument("--fg-host", dest="fg_host", default="127.0.0.1", help="FlightGear host for the FDM packets")
@@ -615,13 +615,13 @@ def _join_negative_values(argv):
 def main(argv=None):
     if (sys.argv[1:] if argv is None else list(argv))[:1] == ["study"]:
         # large studies on Dask: helidyn study run FILE | resume DIR | summary DIR (helidyn.study)
-        from .study import main as study_main
+        from helidyn.study import main as study_main
         return study_main(argv)
     ap = build_parser()
     args = ap.parse_args(_join_negative_values(sys.argv[1:] if argv is None else list(argv)))
     if args.command == "report" and not args.output:
         args.output = "out/report"
-    from ._jit import cache_is_cold
+    from helidyn._jit import cache_is_cold
     if args.command != "info" and cache_is_cold() and not getattr(args, "quiet", False):
         print("helidyn: compiling the model (first run after install or upgrade; about 20 s, "
               "then cached)...", file=sys.stderr, flush=True)

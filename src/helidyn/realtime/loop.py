@@ -6,8 +6,8 @@ In a running frame the loop
 1. applies queued commands (pause, resume, reset, stop),
 2. samples the pilot input **once** (``input_source(t, x)``, a full control vector),
 3. advances the state by one classical RK4 step of ``derivatives(t, x, u)`` with the
-   controls held over the step (:func:`helidyn.sim.integrate.rk4_step`, the same arithmetic as
-   :func:`helidyn.sim.integrate.rk4`, so a loop run and an offline run agree bit for bit),
+   controls held over the step (:func:`helidyn.integrate.rk4.rk4_step`, the same arithmetic as
+   :func:`helidyn.integrate.rk4.rk4`, so a loop run and an offline run agree bit for bit),
 4. hands the new state to the recorder, then to each sink.
 
 A paused frame skips step 3 and the recorder: the input is still sampled (so network
@@ -67,7 +67,7 @@ Example::
 
     from helidyn.model.helicopter import Helicopter
     from helidyn.analysis.trim import trim
-    from helidyn.sim.realtime import RealtimeLoop
+    from helidyn.realtime.loop import RealtimeLoop
 
     tr = trim(Helicopter(), airspeed=0.0, altitude=100.0)
     loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=100.0,
@@ -87,9 +87,9 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..model import state as S
-from .integrate import rk4_step
-from .integrate import check_state
+from helidyn.model import state as S
+from helidyn.integrate.rk4 import rk4_step
+from helidyn.integrate.rk4 import check_state
 
 __all__ = [
     "DEFAULT_RATE_HZ",
@@ -308,7 +308,7 @@ class RealtimeLoop:
     input_source : callable, optional
         ``input_source(t, x) -> u``, called once per frame with the simulation time at
         the start of the frame (s) and a read-only copy of the state.  The sources of
-        :mod:`helidyn.sim.pilot` fit.
+        :mod:`helidyn.realtime.pilots` fit.
     sinks : iterable of callables, optional
         Each is called as ``sink(frame)`` with a :class:`Frame` after every frame.
     clock : Clock, optional
@@ -318,7 +318,7 @@ class RealtimeLoop:
         due frames are dropped and counted.
     recorder : object, optional
         Anything with ``record(frame)``, such as
-        :class:`helidyn.sim.recording.FlightRecorder`; called after each step (not in
+        :class:`helidyn.realtime.recording.FlightRecorder`; called after each step (not in
         paused frames), before the sinks.
     t0 : float
         Simulation time of ``x0``, s.

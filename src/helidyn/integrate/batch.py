@@ -1,6 +1,6 @@
 """Compiled fixed-step simulation: one vehicle or a batch of N on all cores.
 
-:func:`run_compiled` is the RK4 loop of :func:`helidyn.sim.integrate.rk4`
+:func:`run_compiled` is the RK4 loop of :func:`helidyn.integrate.rk4.rk4`
 (same arithmetic, same operation order, so identical bits) compiled with
 numba together with the model, over a precomputed control history; it
 stores the state and the model outputs (``diag``) of every step and stops a
@@ -17,15 +17,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._jit import njit
-from .._jit import _numba
-from ..model import state as S
-from ..model.helicopter import NDIAG, NDIAG_PUBLIC, derivatives_core, derivatives_state
+from helidyn._jit import njit
+from helidyn._jit import _numba
+from helidyn.model import state as S
+from helidyn.model.helicopter import NDIAG, NDIAG_PUBLIC, derivatives_core, derivatives_state
 
 prange = range if _numba is None else _numba.prange
 
 
-@njit(fastmath=False)      # the RK4 arithmetic exactly as numpy does it (helidyn.sim.integrate.rk4)
+@njit(fastmath=False)      # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
 def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
     """Integrate n steps; returns the number of steps completed (n, or the step that failed).
 

@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from .._jit import njit
+from helidyn._jit import njit
 
 # ---- rotor parameter vector layout
 RP_R, RP_A, RP_SIGMA, RP_NB, RP_CHORD, RP_EPS, RP_IBETA, RP_MBETA, RP_KBETA, RP_K1, RP_THETA_T, \

@@ -60,7 +60,7 @@ Variables (in ``fixed``, ``grid`` and ``random``):
   ``flight_path_angle`` (deg), ``sideslip`` (deg; track from heading), ``heading`` (deg),
   ``turn_rate`` (deg/s) or ``bank`` (deg), ``lateral`` ("sideslip", "wings_level",
   "ball_centred"), ``temperature_deviation`` (deg R from ISA; numbers only);
-* aircraft parameters: any key :meth:`helidyn.aircraft.loader.Aircraft.replace` takes
+* aircraft parameters: any key :meth:`helidyn.config.loader.Aircraft.replace` takes
   (``weight``, ``cg_station``, ``mass.ixx``, a Table J-1 mnemonic such as ``WAITIC``), in the
   unit of the aircraft file (lb, in, ...);
 * simulation: ``input`` (a name from ``[inputs]`` or "none"), ``turbulence`` (Dryden severity
@@ -190,7 +190,7 @@ class _Cond:
 
 
 def _conditions():
-    from .units import FPS_PER_KT, RAD_PER_DEG
+    from helidyn.units import FPS_PER_KT, RAD_PER_DEG
 
     return {
         "airspeed": _Cond("airspeed_kt", "speed", "kt", FPS_PER_KT),
@@ -300,7 +300,7 @@ def _simulate_columns(metrics):
 def _history_columns():
     """Columns of a helidyn.sim.run time history (for checking metric and history names)."""
     try:
-        from .sim.run import _columns
+        from helidyn.sim.run import _columns
         return tuple(_columns())
     except Exception:        # pragma: no cover - the run module changed; names are checked per case
         return None
@@ -390,7 +390,7 @@ def load_study(source: str | Path | Mapping | Study, base_dir: str | Path | None
         return Study(_normalise(dict(source), "<dict>", Path(base_dir or os.getcwd()).resolve()), "<dict>", None)
     text_src = str(source)
     if text_src in BUILTIN_STUDIES:
-        text = resources.files("helidyn.aircraft").joinpath("data", BUILTIN_STUDIES[text_src]).read_text()
+        text = resources.files("helidyn.config").joinpath("data", BUILTIN_STUDIES[text_src]).read_text()
         label = f"<built-in {BUILTIN_STUDIES[text_src]}>"
         bdir = Path(base_dir or os.getcwd()).resolve()
     else:
@@ -429,7 +429,7 @@ def _file_sha(path):
 
 
 def _resolve_aircraft(file, key, v, bdir):
-    from .aircraft.loader import BUILTIN, ConfigError, load_aircraft
+    from helidyn.config.loader import BUILTIN, ConfigError, load_aircraft
 
     if v is None:
         v = "ah1g"
@@ -452,7 +452,7 @@ def _resolve_aircraft(file, key, v, bdir):
 def _resolve_scas(file, key, v, bdir):
     if v is None or v == "":
         return None
-    from .model.scas import BUILTIN, load_scas
+    from helidyn.model.scas import BUILTIN, load_scas
 
     if not isinstance(v, str):
         raise StudyError(file, key, v, "a SCAS file path or built-in name (" + ", ".join(BUILTIN) + ")")
@@ -476,14 +476,14 @@ def _classify(file, key, name, inputs):
         return "cond", CONDITIONS[name]
     if name in SIM_VARIABLES:
         return "sim", name
-    from .aircraft.schema import lookup
+    from helidyn.config.schema import lookup
 
     try:
         section, prm = lookup(name)
     except KeyError:
         import difflib
 
-        from .aircraft.schema import ALIASES, all_params
+        from helidyn.config.schema import ALIASES, all_params
 
         known = list(CONDITIONS) + list(SIM_VARIABLES) + list(ALIASES) + [f"{s}.{p.key}" for s, p in all_params()]
         close = difflib.get_close_matches(name, known, n=1)
@@ -512,7 +512,7 @@ def _value(file, key, kind, info, v, inputs, check_range=True):
                 raise StudyError(file, key, v, f"a finite number ({c.unit})")
             return float(v)
         if isinstance(v, str):
-            from .units import parse_quantity
+            from helidyn.units import parse_quantity
             try:
                 return parse_quantity(v, c.kind, c.unit) / c.factor
             except ValueError as exc:
@@ -641,7 +641,7 @@ def _distribution(file, key, kind, info, spec, inputs):
 
 
 def _inputs_spec(file, data, bdir, travel):
-    from .sim.inputs import CONTROL_NAMES
+    from helidyn.sim.inputs import CONTROL_NAMES
 
     if not isinstance(data, dict):
         raise StudyError(file, "inputs", data, "a table of named input tables, e.g. [inputs.lon_doublet]")
@@ -679,7 +679,7 @@ def _inputs_spec(file, data, bdir, travel):
 
 
 def _make_input(term, travel_in):
-    from .sim import inputs as I
+    from helidyn.sim import inputs as I
 
     classes = {"step": I.Step, "pulse": I.Pulse, "doublet": I.Doublet, "3211": I.MultiStep,
                "multistep": I.MultiStep, "ramp": I.Ramp, "sweep": I.Sweep, "csv": I.CsvInput}
@@ -696,7 +696,7 @@ def _make_input(term, travel_in):
 
 def _normalise(data, file, bdir):
     """Validate the parsed TOML and return the normalised spec (see module doc)."""
-    from .model.controls import travel_ranges
+    from helidyn.model.controls import travel_ranges
 
     _check_keys(file, "", data, ("study", "inputs", "group"))
     st = data.get("study")
@@ -843,7 +843,7 @@ def _normalise(data, file, bdir):
 def _flatten_sections(table):
     """TOML reads an unquoted ``mass.weight = 8000`` as a table ``mass = {weight = 8000}``; give
     such tables (keyed by an aircraft-file section) back their dotted names."""
-    from .aircraft.schema import SECTIONS
+    from helidyn.config.schema import SECTIONS
 
     out = {}
     for k, v in table.items():
@@ -856,7 +856,7 @@ def _flatten_sections(table):
 
 
 def _group_aircraft_for_defaults(gspec):
-    from .aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
 
     return load_aircraft(gspec["aircraft"]["source"])
 
@@ -872,7 +872,7 @@ def _short_list(names, n=24):
 
 
 def _simulate_spec(file, key, t, hist_cols):
-    from .units import parse_quantity
+    from helidyn.units import parse_quantity
 
     if not isinstance(t, dict):
         raise StudyError(file, key, t, "a table with duration, dt, metrics, history")
@@ -997,7 +997,7 @@ def _pa_type(t):
 
 
 def _input_catalogue(spec):
-    from .aircraft.schema import lookup
+    from helidyn.config.schema import lookup
 
     cols = []
     for name, c in CONDITIONS.items():
@@ -1078,7 +1078,7 @@ def _aircraft(source, sha256, overrides):
     # Aircraft objects are immutable, so sharing one between the cases that use the same
     # overrides cannot change a result; it saves re-validating the configuration.  The file's
     # hash is part of the key: a long-lived worker may serve a later study after the file changed.
-    from .aircraft.loader import load_aircraft
+    from helidyn.config.loader import load_aircraft
 
     ac = load_aircraft(source)
     return ac.replace(dict(overrides)) if overrides else ac
@@ -1086,7 +1086,7 @@ def _aircraft(source, sha256, overrides):
 
 @functools.lru_cache(maxsize=16)
 def _scas(source, sha256):
-    from .model.scas import load_scas
+    from helidyn.model.scas import load_scas
 
     return load_scas(source)
 
@@ -1121,7 +1121,7 @@ def compute_case(spec: dict, case: dict) -> tuple[dict, dict | None]:
     t_case = time.perf_counter()
     stage = "aircraft"
     try:
-        from .model.helicopter import Helicopter
+        from helidyn.model.helicopter import Helicopter
 
         overrides = tuple((g["aircraft_vars"][v], vals[v]) for v in g["aircraft_vars"])
         ac = _aircraft(g["aircraft"]["source"], g["aircraft"]["sha256"], overrides)
@@ -1165,8 +1165,8 @@ def _finish(row, out, keep, success, stage, message, t_case):
 
 
 def _trim_case(heli, vals, out):
-    from .analysis.trim import TrimCondition, trim
-    from .units import DEG_PER_RAD
+    from helidyn.analysis.trim import TrimCondition, trim
+    from helidyn.units import DEG_PER_RAD
 
     internal = {}
     for name, c in CONDITIONS.items():
@@ -1212,7 +1212,7 @@ def _trim_case(heli, vals, out):
 
 
 def _linearize_case(tr, g, out):
-    from .analysis.linearize import derivative_table, linearize_6dof, linearize_full
+    from helidyn.analysis.linearize import derivative_table, linearize_6dof, linearize_full
 
     model = g["linearize"]["model"]
     lm = linearize_6dof(tr) if model == "6dof" else linearize_full(tr)
@@ -1223,7 +1223,7 @@ def _linearize_case(tr, g, out):
     for k, (v, _unit) in derivative_table(lm).items():
         out[f"deriv_{k}"] = float(v)
     if "modes" in g["compute"]:
-        from .analysis.modes import modes
+        from helidyn.analysis.modes import modes
 
         ms = modes(lm)
         out["mode_name"] = [m.name for m in ms]
@@ -1236,9 +1236,9 @@ def _linearize_case(tr, g, out):
 
 
 def _simulate_case(tr, ac, spec, g, vals, out):
-    from .model.controls import travel_ranges
-    from .sim.inputs import ControlInputs
-    from .sim.run import simulate
+    from helidyn.model.controls import travel_ranges
+    from helidyn.sim.inputs import ControlInputs
+    from helidyn.sim.run import simulate
 
     sim = g["simulate"]
     inputs = None
@@ -1251,7 +1251,7 @@ def _simulate_case(tr, ac, spec, g, vals, out):
         inputs = ControlInputs(**ctl)
     turb = None
     if vals["turbulence"] not in (None, "off"):
-        from .model.turbulence import DrydenTurbulence
+        from helidyn.environment.turbulence import DrydenTurbulence
 
         turb = DrydenTurbulence.for_aircraft(ac, sim["dt"], seed=int(vals["turbulence_seed"]),
                                              severity=vals["turbulence"])

@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..units import G0, in_to_ft
+from helidyn.units import G0, in_to_ft
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ def position(ac, sta, bl, wl):
 
 
 def compute_derived(ac) -> Derived:
-    from .loader import RHO_SL
+    from helidyn.config.loader import RHO_SL
 
     mr, tr = ac.main_rotor, ac.tail_rotor
     return Derived(

@@ -630,7 +630,7 @@ class DrydenTurbulence:
         self.v_min_fps = _positive("v_min_fps", v_min_fps, "a finite airspeed floor > 0 (ft/s)")
         if b_ft is None:
             if rotor_radius_ft is None:
-                from helidyn.aircraft.loader import load_aircraft  # only when needed
+                from helidyn.config.loader import load_aircraft  # only when needed
                 rotor_radius_ft = load_aircraft().main_rotor.radius
             self.b_ft = 2.0 * _positive("rotor_radius_ft", rotor_radius_ft,
                                         "a finite rotor radius > 0 (ft)")

@@ -137,7 +137,7 @@ __all__ = [
 # Units and constants
 # ---------------------------------------------------------------------------------------
 
-from ..units import M_PER_FT as FT_TO_M  # noqa: E402  (one conversion table: helidyn.units)
+from helidyn.units import M_PER_FT as FT_TO_M  # noqa: E402  (one conversion table: helidyn.units)
 
 WGS84_A_M = 6378137.0
 """WGS-84 semi-major axis, m."""

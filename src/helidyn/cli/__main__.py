@@ -1,0 +1,7 @@
+"""``python -m helidyn.cli``: the command line."""
+import sys
+
+from helidyn.cli.main import main
+
+if __name__ == "__main__":
+    sys.exit(main())
