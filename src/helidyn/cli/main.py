@@ -286,42 +286,13 @@ def cmd_modes(args):
     return 0
 
 
-_INPUT_KINDS = None
-
-
 def _parse_input(spec, travel):
     """'lon=doublet,amplitude=0.5,start=1,width=1' -> (control, Input)."""
-    from helidyn.sim import inputs as I
+    from helidyn.sim.inputs.spec import parse_control_input
 
-    kinds = {"step": I.Step, "pulse": I.Pulse, "doublet": I.Doublet, "3211": I.MultiStep, "multistep": I.MultiStep,
-             "ramp": I.Ramp, "sweep": I.Sweep, "csv": I.CsvInput}
-    if "=" not in spec:
-        raise CliError(f"--input {spec!r}: write CONTROL=KIND,key=value,... e.g. lon=doublet,amplitude=0.5,start=1,width=1")
-    ctl, rest = spec.split("=", 1)
-    ctl = ctl.strip()
-    if ctl not in ("lon", "col", "lat", "ped"):
-        raise CliError(f"--input {spec!r}: control {ctl!r} is not one of lon, col, lat, ped")
-    parts = [p for p in rest.split(",") if p]
-    kind = parts[0].strip().lower()
-    if kind not in kinds:
-        raise CliError(f"--input {spec!r}: input kind {kind!r} is not one of {', '.join(kinds)}")
-    kw = {}
-    for p in parts[1:]:
-        if "=" not in p:
-            raise CliError(f"--input {spec!r}: {p!r} is not key=value")
-        k, v = p.split("=", 1)
-        k = k.strip()
-        if k == "amplitude" and v.strip().endswith("%"):
-            kw["amplitude"] = float(v.strip()[:-1])
-            kw["percent_of"] = travel[ctl]
-            continue
-        try:
-            kw[k] = float(v.rstrip("insHz").strip()) if kind != "csv" or k not in ("path", "file") else v
-        except ValueError:
-            kw[k] = v.strip()
     try:
-        return ctl, kinds[kind](**kw)
-    except (TypeError, ValueError) as exc:
+        return parse_control_input(spec, travel)
+    except ValueError as exc:
         raise CliError(f"--input {spec!r}: {exc}") from None
 
 

@@ -143,6 +143,8 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from helidyn.sim.inputs.spec import KINDS, from_spec
+
 FORMAT = "helidyn-study/1"
 BUILTIN_STUDIES = {"example": "example_study.toml"}
 MAX_CASES = 1_000_000          # a typo in a range should not silently ask for a billion cases
@@ -216,7 +218,6 @@ SEVERITIES = ("off", "light", "moderate", "severe")
 COMPUTE = ("trim", "linearize", "modes", "simulate")
 DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "triangular": ("low", "mode", "high"),
                  "integers": ("low", "high"), "choice": ("values",)}
-INPUT_KINDS = ("step", "pulse", "doublet", "3211", "multistep", "ramp", "sweep", "csv")
 DEFAULT_METRICS = ("nz", "airspeed_kt", "altitude_ft", "theta_deg", "phi_deg", "p", "q", "r")
 METRIC_STATS = ("min", "max", "mean", "std", "final")
 
@@ -661,10 +662,10 @@ def _inputs_spec(file, data, bdir, travel):
             for i, it in enumerate(items):
                 k = f"{key}.{ctl}" + (f"[{i}]" if len(items) > 1 else "")
                 if not isinstance(it, dict) or "kind" not in it:
-                    raise StudyError(file, k, it, "a table with kind = one of " + ", ".join(INPUT_KINDS)
+                    raise StudyError(file, k, it, "a table with kind = one of " + ", ".join(KINDS)
                                      + " and that kind's parameters")
-                if it["kind"] not in INPUT_KINDS:
-                    raise StudyError(file, f"{k}.kind", it["kind"], "one of " + ", ".join(INPUT_KINDS))
+                if it["kind"] not in KINDS:
+                    raise StudyError(file, f"{k}.kind", it["kind"], "one of " + ", ".join(KINDS))
                 term = dict(it)
                 if term["kind"] == "csv" and isinstance(term.get("path"), str):
                     term["path"] = str((bdir / term["path"]).resolve())
@@ -679,19 +680,7 @@ def _inputs_spec(file, data, bdir, travel):
 
 
 def _make_input(term, travel_in):
-    from helidyn.sim import inputs as I
-
-    classes = {"step": I.Step, "pulse": I.Pulse, "doublet": I.Doublet, "3211": I.MultiStep,
-               "multistep": I.MultiStep, "ramp": I.Ramp, "sweep": I.Sweep, "csv": I.CsvInput}
-    kw = {k: v for k, v in term.items() if k != "kind"}
-    amp = kw.get("amplitude")
-    if isinstance(amp, str) and amp.strip().endswith("%"):
-        try:
-            kw["amplitude"] = float(amp.strip()[:-1])
-        except ValueError:
-            raise ValueError(f"amplitude = {amp!r}: write a number in inches or a percentage such as '5%'") from None
-        kw["percent_of"] = travel_in
-    return classes[term["kind"]](**kw)
+    return from_spec(term["kind"], {k: v for k, v in term.items() if k != "kind"}, travel_in)
 
 
 def _normalise(data, file, bdir):
