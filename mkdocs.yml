@@ -29,6 +29,20 @@ nav:
   - The model:
       - The paper in the code: model.md
       - Verification record: verification.md
+      - "Vector layouts: states, parameters, outputs": layout.md
+  - Equations:
+      - Overview and citation: equations/index.md
+      - "0-1: Conventions and structure": equations/conventions.md
+      - "2: Main rotor (App. C)": equations/app-c-main-rotor.md
+      - "3: Tail rotor (App. D)": equations/app-d-tail-rotor.md
+      - "4: Empennage (App. E)": equations/app-e-empennage.md
+      - "5: Fuselage (App. F)": equations/app-f-fuselage.md
+      - "6: Rotor speed and governor (App. G)": equations/app-g-rotor-speed.md
+      - "7: Controls (App. H)": equations/app-h-controls.md
+      - "8: Rigid body and linear model (App. I)": equations/app-i-rigid-body-linear.md
+      - "9: SCAS and turbulence": equations/scas-turbulence.md
+      - "10: Parameters (Table J-1)": equations/table-j1-parameters.md
+      - "11: Findings": equations/findings.md
   - Python API:
       - Overview: api/index.md
       - Aircraft: api/aircraft.md
@@ -37,6 +51,9 @@ nav:
       - Simulation: api/sim.md
       - Real-time flight: api/realtime.md
       - Units: api/units.md
+extra_javascript:
+  - javascripts/mathjax.js
+  - https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js
 markdown_extensions:
   - admonition
   - attr_list
@@ -45,6 +62,8 @@ markdown_extensions:
       permalink: true
   - pymdownx.superfences
   - pymdownx.details
+  - pymdownx.arithmatex:
+      generic: true
 plugins:
   - search
   - mkdocstrings:

@@ -10,14 +10,14 @@ from __future__ import annotations
 import math
 import re
 
+from helidyn.constants import FTLBS_PER_HP, G0  # noqa: F401 (conversions in hp and g)
+
 FT_PER_M = 1.0 / 0.3048
 M_PER_FT = 0.3048
 FPS_PER_KT = 1852.0 / 3600.0 / 0.3048      # 1.68781 ft/s per knot (exact definitions)
 KT_PER_FPS = 1.0 / FPS_PER_KT
-FTLBS_PER_HP = 550.0                       # mechanical horsepower
 IN_PER_FT = 12.0
 FPM_PER_FPS = 60.0
-G0 = 32.17405                              # standard gravity, ft/s^2 (9.80665 m/s^2)
 RAD_PER_DEG = math.pi / 180.0
 DEG_PER_RAD = 180.0 / math.pi
 RPM_PER_RADS = 60.0 / (2.0 * math.pi)

@@ -4,7 +4,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from helidyn.units import G0, in_to_ft
+from helidyn.constants import G0, RHO_SL
+from helidyn.units import in_to_ft
 
 
 @dataclass(frozen=True)
@@ -13,7 +14,7 @@ class Derived:
 
     Positions ``r_*`` are body-axis vectors from the c.g. to each component
     (x forward, y right, z down), built from STA (positive aft), BL (positive
-    right) and WL (positive up) in inches (model-notes sec. 0.3).
+    right) and WL (positive up) in inches (docs/equations sec. 0.3).
     """
     mass: float                  # slug
     disk_area: float             # ft^2
@@ -40,7 +41,6 @@ def position(ac, sta, bl, wl):
 
 
 def compute_derived(ac) -> Derived:
-    from helidyn.config.loader import RHO_SL
 
     mr, tr = ac.main_rotor, ac.tail_rotor
     return Derived(

@@ -23,10 +23,10 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
+from helidyn.constants import RHO_SL
 from helidyn.config.schema import SECTIONS, Param, all_params, lookup
 
 BUILTIN = {"ah1g": "ah1g.toml", "bo105": "bo105.toml"}
-RHO_SL = 0.0023769  # slug/ft^3, sea-level standard density (reference density of the Lock number)
 SOLIDITY_TOL = 0.01  # 1 %: Table J-1 rounds sigma to 3 significant figures (0.0651 vs 0.06511)
 LOCK_TOL = 0.01
 _META_KEYS = {"value", "unit", "symbol", "mnemonic", "name", "source", "note"}

@@ -14,10 +14,10 @@ import math
 import numpy as np
 
 from helidyn._jit import njit
+from helidyn.constants import G0
 
 R_AIR = 1716.49          # ft*lb/(slug*deg R), specific gas constant of air
 GAMMA_AIR = 1.4
-G0 = 32.17405            # ft/s^2
 R0_EARTH = 20855531.5    # ft, effective Earth radius of the standard (6,356,766 m)
 T0 = 518.67              # deg R (288.15 K)
 P0 = 2116.2166           # lb/ft^2 (101,325 Pa)

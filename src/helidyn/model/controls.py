@@ -1,6 +1,6 @@
 """Cockpit controls, gearing, rigging and cyclic phasing (Appendix H).
 
-Internal control convention (inches), the paper's sign table (model-notes 7.1):
+Internal control convention (inches), the paper's sign table (docs/equations 7.1):
 
 =========  ==================  ==============  ===============
 control    zero position       positive        produces
@@ -28,18 +28,19 @@ from __future__ import annotations
 import math
 
 from helidyn._jit import njit
-from helidyn.model.rotor import flap_frequency_sq, rotor_parameters
+from helidyn.constants import RHO_SL
+from helidyn.model.rotor.blade_constants import flap_frequency_sq, rotor_parameters
 
 LON, COL, LAT, PED = 0, 1, 2, 3
 NAMES = ("lon", "col", "lat", "ped")
 
 
-def cyclic_phasing(ac, rho=0.0023769):
+def cyclic_phasing(ac, rho=RHO_SL):
     """Gearing constants C1..C4 (rad/in) per App. H.
 
     ``phasing = "dynamic"``: from the rotor's dynamic properties so that aft
     stick gives pure aft disk tilt and right stick pure right tilt in hover
-    (model-notes 7.3, with kappa and nu from the hover flapping solution).
+    (docs/equations 7.3, with kappa and nu from the hover flapping solution).
     ``phasing = "angle"``: from the given phase angle psi_0.
     """
     c = ac.controls
@@ -97,7 +98,7 @@ def from_percent(ac, percents):
 def from_alternate_zero(ac, lon=None, lat=None, ped=None):
     """Convert inches measured from the paper's alternate zeros to the internal convention.
 
-    Alternates (model-notes 7.1): longitudinal cyclic from full forward, lateral
+    Alternates (docs/equations 7.1): longitudinal cyclic from full forward, lateral
     cyclic from full left, pedals from full left.  The paper requires both
     cyclic axes to use the same convention.
     """

@@ -7,14 +7,14 @@
     tau_T dx_T/dt = s_T - x_T,  P_E = clip(x_T P_g, 0, P_max)   (throttle on/off)
 
 The governor integrator is frozen while the throttle switch is off
-(anti-windup) (model-notes 6.1; the realization of the throttle is ours,
+(anti-windup) (docs/equations 6.1; the realization of the throttle is ours,
 docs deviation D8).
 """
 from __future__ import annotations
 
 from helidyn._jit import njit
+from helidyn.constants import FTLBS_PER_HP
 
-HP = 550.0
 
 
 @njit
@@ -33,7 +33,7 @@ def engine_derivatives(omega, omega0, p_gas, x_throttle, gov_int, q_required, th
                        polar_inertia, gain, tau_e, tau_t, g1, g2, g3, p_e0, p_max):
     """(dOmega/dt, dP_g/dt, dx_T/dt, d(gov_int)/dt) for the governed rotor-speed DOF."""
     pe = engine_power(p_gas, x_throttle, p_max)
-    q_e = HP * pe / omega
+    q_e = FTLBS_PER_HP * pe / omega
     omega_dot = (q_e - q_required) / polar_inertia
     d_omega = omega - omega0
     dwf = -(g1 * d_omega + g2 * gov_int + g3 * omega_dot)
