@@ -1,24 +1,41 @@
-"""The index constants of the parameter vector and the diagnostics agree with their name lists."""
-from helidyn.model import helicopter as H
-from helidyn.model import params as P
+"""The layouts: one declarative table (helidyn.model.layout), generated constants that are not stale."""
+import helidyn
+from helidyn.model import indices, layout
 
 
-def test_parameter_indices_match_names():
-    for i, name in enumerate(P.PARAM_NAMES):
-        assert getattr(P, "P_" + name) == i, name
-    assert P.P_MR == len(P.PARAM_NAMES)
+def test_generated_files_are_current():
+    # indices.py and docs/layout.md are generated from the table; a stale copy fails here
+    assert layout.main(["--check"]) == 0
 
 
-def test_diagnostic_indices_match_names():
-    for name in H._diag_names:
-        i = getattr(H, "D_" + name)
-        assert H.DIAG_NAMES[i] == name.lower(), name
-    assert len(H.DIAG_NAMES) == H.NDIAG_PUBLIC
+def test_constants_follow_the_table():
+    for rows in (layout.STATES, layout.PARAMETERS, layout.ROTOR_BLOCK, layout.MAIN_ROTOR_OUTPUTS,
+                 layout.TAIL_ROTOR_OUTPUTS, layout.OUTPUTS):
+        k = 0
+        for name, size, *_ in rows:
+            assert getattr(indices, name) == k, name
+            k += size
+    assert indices.NX == len(indices.STATE_NAMES) == len(indices.STATE_UNITS)
+    assert indices.NP == len(indices.PARAM_NAMES)
+    assert indices.NDIAG_PUBLIC == len(indices.OUTPUT_NAMES)
+    assert indices.NDIAG == indices.D_SCAS_WORK + 12
+    # names of single values sit at their constants
+    assert indices.STATE_NAMES[indices.X_A1S] == "a1s" and indices.STATE_NAMES[indices.X_OMEGA] == "omega"
+    assert indices.OUTPUT_NAMES[indices.D_P_REQ] == "p_req" and indices.OUTPUT_NAMES[indices.D_WIND_W] == "wind_w"
+    assert indices.PARAM_NAMES[indices.P_HS_AREA] == "HS_AREA" and indices.PARAM_NAMES[indices.P_CP0_Z + 9] == "CP3_Z"
+    assert indices.PARAM_NAMES[indices.P_MR + indices.RP_TEETER] == "MR.TEETER"
+
+
+def test_no_layout_row_is_written_twice():
+    for rows in (layout.STATES, layout.CONTROLS + layout.GUSTS, layout.PARAMETERS, layout.ROTOR_BLOCK,
+                 layout.MAIN_ROTOR_OUTPUTS, layout.TAIL_ROTOR_OUTPUTS, layout.OUTPUTS + layout.SCRATCH):
+        names = [r[0] for r in rows]
+        assert len(names) == len(set(names))
+        assert all(len(r) == 6 and r[1] >= 1 for r in rows)
 
 
 def test_top_level_api():
-    import helidyn
     for name in helidyn.__all__:
         assert getattr(helidyn, name) is not None
-    tr = helidyn.trim(helidyn.Helicopter(), airspeed=100.0)
+    tr = helidyn.trim(helidyn.load_helicopter(), airspeed=100.0)
     assert tr.success
