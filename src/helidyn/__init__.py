@@ -2,14 +2,16 @@
 
 The small public API (loaded on first use, so ``import helidyn`` stays fast)::
 
-    from helidyn import Helicopter, trim, linearize_6dof, linearize_full, modes, simulate
-    tr = trim(Helicopter(), airspeed=100.0)          # ft/s
+    from helidyn import load_helicopter, trim, linearize_6dof, linearize_full, modes, simulate
+    tr = trim(load_helicopter(), airspeed=100.0)     # ft/s
 """
 __version__ = "0.1.0"
 
 _API = {
     "Helicopter": ("helidyn.model.helicopter", "Helicopter"),
+    "load_helicopter": ("helidyn.api", "load_helicopter"),
     "load_aircraft": ("helidyn.config.loader", "load_aircraft"),
+    "load_scas": ("helidyn.config.scas", "load_scas"),
     "trim": ("helidyn.analysis.trim", "trim"),
     "TrimCondition": ("helidyn.analysis.trim", "TrimCondition"),
     "sweep": ("helidyn.analysis.sweep", "sweep"),
@@ -31,3 +33,7 @@ def __getattr__(name):
         mod, attr = _API[name]
         return getattr(importlib.import_module(mod), attr)
     raise AttributeError(f"module 'helidyn' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_API))

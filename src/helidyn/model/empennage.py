@@ -1,12 +1,12 @@
 """Empennage aerodynamics: horizontal stabilizer (HS) and vertical fin (VF).
 
 NASA TM-84281 (Talbot et al. 1982), Appendix E; equations as reconstructed in
-``model-notes.md`` section 4.  The lift and drag coefficients are the same
+``docs/equations.md`` section 4.  The lift and drag coefficients are the same
 functions for both surfaces in their own local wind axes (App. E, first
 paragraph); only the velocity components that play the roles of "angle of
 attack" and "sideslip" differ between the HS and the fin.
 
-Conventions (model-notes 0.2, 0.3): body axes x forward, y right, z down;
+Conventions (docs/equations 0.2, 0.3): body axes x forward, y right, z down;
 ft, slug, lb, s, rad.  Every force function takes the velocity of the surface
 *relative to its local air*, in body axes: the caller has already formed
 ``V_B + omega x r + V_interf`` (a rotor downwash that moves the air down

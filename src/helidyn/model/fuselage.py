@@ -1,11 +1,11 @@
 """Fuselage aerodynamics over the whole sphere of wind directions.
 
 NASA TM-84281 (Talbot et al. 1982), Appendix F; equations as reconstructed in
-``model-notes.md`` section 5.  Forces are ``q_f`` times an area (ft^2),
+``docs/equations.md`` section 5.  Forces are ``q_f`` times an area (ft^2),
 moments ``q_f`` times a volume (ft^3), with the coefficients of Table J-1
 (D1..D6, XL0, XL1, Y1, YL1, YL2, XM1, XM2, XM3, XN1, XN2).
 
-Conventions (model-notes 0.2, 0.3, 5.1): body axes x forward, y right,
+Conventions (docs/equations 0.2, 0.3, 5.1): body axes x forward, y right,
 z down; ft, slug, lb, s, rad.  The input (u, v, w) is the velocity of the
 fuselage aerodynamic reference point relative to its local air, in body
 axes, with the rotor downwash already included by the caller (T9:

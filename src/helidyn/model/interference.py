@@ -4,7 +4,7 @@ The downwash at a component is the momentum induced velocity ``v_i`` times a
 ratio given as a cubic in the wake angle ``chi`` (rad, clamped to [0, pi/2];
 the fits are not meant for the vortex-ring or windmill region), fitted at hub
 sideslip 0, +-90 and 180 deg and interpolated by |cos beta_w| / |sin beta_w|
-(model-notes 3.4; the squared weights are our default, see
+(docs/equations 3.4; the squared weights are our default, see
 :func:`downwash_ratio`).  The seed gives the fuselage cubic
 ``1.299 + 0.671 chi - 1.172 chi^2 + 0.351 chi^3`` and leaves the others to
 the user (configuration ``[interference]``).

@@ -1,4 +1,4 @@
-"""Six-degree-of-freedom flat-Earth rigid-body equations (App. I, eq. set of model-notes 8.1).
+"""Six-degree-of-freedom flat-Earth rigid-body equations (TM-84281 App. I; equations 8.1).
 
 Usable for any body: give mass, the inertia tensor, and body-axis forces and
 moments (gravity is added here from the attitude).  The attitude is a unit
@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from helidyn._jit import njit
+from helidyn.constants import G0
 
 NRB = 13
 # Gain of the constraint term that pulls |q| back to 1 (1/s).  It leaves exact
@@ -91,50 +92,83 @@ def gravity_body(q0, q1, q2, q3, g):
     return gx, gy, gz
 
 
-@njit
-def rigid_body_derivatives(x, fx, fy, fz, mx, my, mz, mass, inertia, inertia_inv, g, out):
+# offsets inside the mass-properties block (helidyn.model.layout.PARAMETERS, P_MASS .. P_INV_YZ)
+MB_MASS, MB_G, MB_IXX, MB_IYY, MB_IZZ, MB_IXY, MB_IXZ, MB_IYZ = 0, 1, 2, 3, 4, 5, 6, 7
+MB_INV_XX, MB_INV_YY, MB_INV_ZZ, MB_INV_XY, MB_INV_XZ, MB_INV_YZ = 8, 9, 10, 11, 12, 13
+NMB = 14
+
+
+def mass_properties(mass, inertia, g):
+    """The mass-properties block: mass (slug), g (ft/s^2), the moments and products of inertia
+    I_xx, I_yy, I_zz, I_xy, I_xz, I_yz (slug ft^2; the tensor's off-diagonal elements are minus the
+    products) and the six elements of the inverse tensor, in the order of the ``MB_*`` offsets.
+
+    ``inertia`` is the symmetric 3x3 tensor (:func:`inertia_tensor`); its inverse is computed once here.
+    """
+    inertia = np.asarray(inertia, dtype=float)
+    inv = np.linalg.inv(inertia)
+    return np.array([mass, g, inertia[0, 0], inertia[1, 1], inertia[2, 2], -inertia[0, 1], -inertia[0, 2],
+                     -inertia[1, 2], inv[0, 0], inv[1, 1], inv[2, 2], inv[0, 1], inv[0, 2], inv[1, 2]])
+
+
+@njit(inline='always')
+def angular_accelerations(p, q, r, mx, my, mz, mb, o):
+    """Euler's equations: body angular accelerations (rad/s^2) from the moments about the c.g. (lb ft).
+
+    ``I domega/dt = M - omega x (I omega)`` (TM-84281 App. I, rotational equations; equations 8.1),
+    with the inertia tensor and its inverse from the mass-properties block ``mb[o:o + NMB]``.
+    """
+    ixx, iyy, izz = mb[o + MB_IXX], mb[o + MB_IYY], mb[o + MB_IZZ]
+    ixy, ixz, iyz = mb[o + MB_IXY], mb[o + MB_IXZ], mb[o + MB_IYZ]
+    # h = I omega, tensor [[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]] (products stored)
+    hx = ixx * p - ixy * q - ixz * r
+    hy = iyy * q - ixy * p - iyz * r
+    hz = izz * r - ixz * p - iyz * q
+    tx = mx - (q * hz - r * hy)
+    ty = my - (r * hx - p * hz)
+    tz = mz - (p * hy - q * hx)
+    jxx, jyy, jzz = mb[o + MB_INV_XX], mb[o + MB_INV_YY], mb[o + MB_INV_ZZ]
+    jxy, jxz, jyz = mb[o + MB_INV_XY], mb[o + MB_INV_XZ], mb[o + MB_INV_YZ]
+    return (jxx * tx + jxy * ty + jxz * tz, jxy * tx + jyy * ty + jyz * tz, jxz * tx + jyz * ty + jzz * tz)
+
+
+@njit(inline='always')
+def rigid_body_derivatives(x, fx, fy, fz, mx, my, mz, mb, o, out):
     """Write the 13 rigid-body state derivatives into ``out[0:13]``.
 
-    ``x[0:13]`` rigid-body state; ``fx..mz`` body-axis external forces (lb) and
-    moments about the c.g. (lb ft), gravity excluded; ``inertia`` the 3x3
-    inertia tensor (slug ft^2; for the usual symmetric aircraft
-    ``[[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]]``) and ``inertia_inv`` its
-    inverse (computed once by the caller); ``g`` gravity (ft/s^2, 0 to switch
-    it off).  Equations (model-notes 8.1, in vector form):
+    TM-84281 App. I, nonlinear rigid-body equations (equations 8.1), flat Earth, in vector form::
 
         m (dV/dt + omega x V) = F + m g_body
         I domega/dt + omega x (I omega) = M
-        dq/dt = 1/2 q (x) (0, omega)  (+ norm-keeping term)
+        dq/dt = 1/2 q (x) (0, omega) + k (1 - |q|^2) q     (norm-keeping term, k = QUAT_NORM_GAIN)
         d(pos)/dt = C_body->ned V
+
+    ``x[0:13]`` rigid-body state (u v w ft/s, p q r rad/s, quaternion, NED position ft); ``fx..mz``
+    body-axis external forces (lb) and moments about the c.g. (lb ft), gravity excluded (added here
+    from the attitude); ``mb[o:o + NMB]`` the mass-properties block (:func:`mass_properties`; the
+    helicopter passes its parameter vector and ``P_MASS``).  This is the one implementation: the
+    helicopter's derivative calls it, and the analytic cases of the tests check it.
     """
     u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
     q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
     n2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
     nrm = math.sqrt(n2)
     e0, e1, e2, e3 = q0 / nrm, q1 / nrm, q2 / nrm, q3 / nrm
-    gx, gy, gz = gravity_body(e0, e1, e2, e3, g)
+    mass = mb[o + MB_MASS]
+    gx, gy, gz = gravity_body(e0, e1, e2, e3, mb[o + MB_G])
     out[0] = fx / mass + gx - (q * w - r * v)
     out[1] = fy / mass + gy - (r * u - p * w)
     out[2] = fz / mass + gz - (p * v - q * u)
-    # angular momentum h = I omega; I domega/dt = M - omega x h
-    hx = inertia[0, 0] * p + inertia[0, 1] * q + inertia[0, 2] * r
-    hy = inertia[1, 0] * p + inertia[1, 1] * q + inertia[1, 2] * r
-    hz = inertia[2, 0] * p + inertia[2, 1] * q + inertia[2, 2] * r
-    tx = mx - (q * hz - r * hy)
-    ty = my - (r * hx - p * hz)
-    tz = mz - (p * hy - q * hx)
-    out[3] = inertia_inv[0, 0] * tx + inertia_inv[0, 1] * ty + inertia_inv[0, 2] * tz
-    out[4] = inertia_inv[1, 0] * tx + inertia_inv[1, 1] * ty + inertia_inv[1, 2] * tz
-    out[5] = inertia_inv[2, 0] * tx + inertia_inv[2, 1] * ty + inertia_inv[2, 2] * tz
+    out[3], out[4], out[5] = angular_accelerations(p, q, r, mx, my, mz, mb, o)
     k = QUAT_NORM_GAIN * (1.0 - n2)
     out[6] = 0.5 * (-q1 * p - q2 * q - q3 * r) + k * q0
     out[7] = 0.5 * (q0 * p + q2 * r - q3 * q) + k * q1
     out[8] = 0.5 * (q0 * q - q1 * r + q3 * p) + k * q2
     out[9] = 0.5 * (q0 * r + q1 * q - q2 * p) + k * q3
-    c = dcm_body_to_ned(e0, e1, e2, e3)
-    out[10] = c[0, 0] * u + c[0, 1] * v + c[0, 2] * w
-    out[11] = c[1, 0] * u + c[1, 1] * v + c[1, 2] * w
-    out[12] = c[2, 0] * u + c[2, 1] * v + c[2, 2] * w
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_elements(e0, e1, e2, e3)
+    out[10] = c00 * u + c01 * v + c02 * w
+    out[11] = c10 * u + c11 * v + c12 * w
+    out[12] = c20 * u + c21 * v + c22 * w
 
 
 def inertia_tensor(ixx, iyy, izz, ixz=0.0, ixy=0.0, iyz=0.0):
@@ -150,7 +184,7 @@ class RigidBody:
     :mod:`helidyn.integrate.rk4`.
     """
 
-    def __init__(self, mass, inertia, loads=None, g=32.17405):
+    def __init__(self, mass, inertia, loads=None, g=G0):
         self.mass = float(mass)
         self.inertia = np.asarray(inertia, dtype=float)
         if self.mass <= 0 or not np.all(np.isfinite(self.inertia)) or self.inertia.shape != (3, 3):
@@ -160,12 +194,13 @@ class RigidBody:
         self.inertia_inv = np.linalg.inv(self.inertia)
         self.loads = loads
         self.g = float(g)
+        self.mass_block = mass_properties(self.mass, self.inertia, self.g)
 
     def derivatives(self, t, x, u=None):
         f = (0.0,) * 6 if self.loads is None else self.loads(t, x)
         out = np.empty(NRB)
-        rigid_body_derivatives(x, f[0], f[1], f[2], f[3], f[4], f[5], self.mass, self.inertia,
-                               self.inertia_inv, self.g, out)
+        rigid_body_derivatives(np.asarray(x, dtype=float), float(f[0]), float(f[1]), float(f[2]), float(f[3]),
+                               float(f[4]), float(f[5]), self.mass_block, 0, out)
         return out
 
     @staticmethod
