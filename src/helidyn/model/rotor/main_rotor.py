@@ -1,0 +1,191 @@
+"""The main rotor of TM-84281 App. C assembled: T1, flapping, inflow, hub-wind loads, T2.
+
+Transformation T1 takes the hub velocity and the body rates to hub-body and hub-wind axes
+(docs/equations 2.1); the flapping (:mod:`helidyn.model.rotor.flapping`), the inflow
+(:mod:`helidyn.model.rotor.inflow`) and the hub-wind loads (:mod:`helidyn.model.rotor.hub_loads`)
+follow; T2 takes the loads back to body axes (docs/equations 2.8).  :func:`main_rotor` does it in
+one call; :func:`main_rotor_inflow_problem` and :func:`main_rotor_loads` are its two halves, on
+either side of the inflow solution.  :func:`hub_wind_direction` (the hub sideslip of T1) serves
+the tail rotor too.
+"""
+from __future__ import annotations
+
+import math
+
+from helidyn._jit import njit
+from helidyn.model.rotor.blade_constants import lock_number
+from helidyn.model.rotor.flapping import flap_accelerations
+from helidyn.model.rotor.hub_loads import hub_wind_forces, hub_wind_moments, profile_drag_coefficient, thrust_coefficient_over_f0
+from helidyn.model.rotor.inflow import solve_inflow
+from helidyn.model.indices import MR_A0DD, MR_A1SDD, MR_A1W, MR_B1SDD, MR_B1W, MR_CHI, MR_COS_BW, MR_CT, MR_DELTA, MR_FLAG, MR_H, MR_L, MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_SIN_BW, MR_T, MR_VI, MR_WH, MR_X, MR_Y, MR_YW, MR_Z, RP_A, RP_EPS, RP_G, RP_KBETA, RP_MBETA, RP_NB, RP_PRECONE, RP_R, RP_SIGMA, RP_TEETER
+
+
+@njit
+def hub_wind_direction(u, v, vr):
+    """In-plane air velocity (u, v) in hub-body axes -> (mu, cos beta, sin beta).
+
+    beta is the hub sideslip (the angle of the hub-wind x axis from hub-body x,
+    four-quadrant: ``atan2(sin beta, cos beta)``), defined zero when the
+    in-plane velocity vanishes (TM-84281 App. C, T1; docs/equations 2.1).
+    """
+    vin = math.sqrt(u * u + v * v)
+    if vin > 1e-9:
+        return vin / vr, u / vin, v / vin
+    return vin / vr, 1.0, 0.0
+
+
+@njit
+def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
+               theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, out, ge=0.0, o=0, oo=0):
+    """Main-rotor loads and flapping accelerations (TM-84281 App. C with T1 and T2).
+
+    Inputs (body axes): hub velocity relative to the local air ``u_hub..w_hub``
+    (ft/s; the caller adds omega x r_H and any gust), body rates ``p, q, r`` and
+    angular accelerations ``pd, qd, rd``, normal load factor ``n_h``; cosine
+    and sine of the shaft tilt ``i_s`` (forward positive); blade controls ``theta0`` (root
+    collective), ``a1s_cyc``/``b1s_cyc`` = A1s/B1s (swashplate cyclic in hub-body
+    axes); flapping states in hub-body axes.  ``cw``: clockwise rotor
+    (evaluated on the mirror image, docs/equations 2.10).
+
+    Writes into ``out`` (length NMR_OUT): body-axis force and moment *about
+    the hub* (lb, lb ft; the caller transfers them to the c.g.), the
+    hub-body flapping accelerations, and diagnostics: T, H, Y (lb), Q (lb ft),
+    lam, v_i (ft/s, positive down), mu, cos and sin of the hub sideslip beta_w,
+    C_T, inflow flag, hub-wind a1, b1, w_H (ft/s), wake angle chi (rad),
+    profile drag delta.
+
+    In two halves, :func:`main_rotor_inflow_problem` and
+    :func:`main_rotor_loads`, with the inflow solved between them, so the
+    assembly can solve the main and the tail rotor's inflow side by side
+    (:func:`solve_inflow_pair`).
+    """
+    st = main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
+                                   theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, o)
+    lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
+    main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o, oo)
+
+
+@njit
+def main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
+                              theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, o=0):
+    """First half of :func:`main_rotor` (same inputs): T1, the hub-wind quantities and the inflow problem.
+
+    Returns a tuple whose first four entries are the inflow problem
+    ``(mu, mu_z, ct0, ctl)`` of :func:`solve_inflow`; the rest carries the
+    hub-wind quantities to :func:`main_rotor_loads`.
+    """
+    sgn = -1.0 if cw else 1.0
+    v_hub = sgn * v_hub
+    p = sgn * p
+    r = sgn * r
+    pd = sgn * pd
+    rd = sgn * rd
+    a1s_cyc = sgn * a1s_cyc
+    b1s = sgn * b1s
+    b1sd = sgn * b1sd
+    R = rp[o + RP_R]
+    # T1: body -> hub-body (TM-84281 App. C; docs/equations 2.1)
+    u_h = u_hub * ci + w_hub * si
+    v_h = v_hub
+    w_h = -u_hub * si + w_hub * ci
+    p_h = p * ci + r * si
+    q_h = q
+    pd_h = pd * ci + rd * si
+    qd_h = qd
+    vr = omega * R
+    mu, cb, sb = hub_wind_direction(u_h, v_h, vr)
+    mu_z = w_h / vr
+    # hub-body -> hub-wind: rates, accelerations, cyclic, flapping
+    pw = p_h * cb + q_h * sb
+    qw = -p_h * sb + q_h * cb
+    pdw = pd_h * cb + qd_h * sb
+    qdw = -pd_h * sb + qd_h * cb
+    a1c = a1s_cyc * cb - b1s_cyc * sb
+    b1c = a1s_cyc * sb + b1s_cyc * cb
+    if rp[o + RP_TEETER] > 0.5:
+        a0 = rp[o + RP_PRECONE]
+        a0d = 0.0
+    a1 = a1s * cb - b1s * sb
+    b1 = a1s * sb + b1s * cb
+    a1d = a1sd * cb - b1sd * sb
+    b1d = a1sd * sb + b1sd * cb
+    pb, qb = pw / omega, qw / omega
+    a0p, a1p, b1p = a0d / omega, a1d / omega, b1d / omega
+    gam = lock_number(rp, rho, o)
+    area = math.pi * R * R
+    f0 = rho * area * vr * vr * rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5
+    nb_sb = rp[o + RP_NB] * rp[o + RP_MBETA] / rp[o + RP_G]
+    # Thrust is linear in lam, including the coning-acceleration term -n_b S_beta a0dd
+    # (a0dd is itself linear in lam): value at lam = 0 and the lam coefficients, which are
+    # (1 - eps^2)/2 for T/F0 and Omega^2 gamma/2 (1/3 - eps/2) for a0dd (docs/equations 2.3, 2.5).
+    eps = rp[o + RP_EPS]
+    tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o)
+    tc1 = 0.5 * (1.0 - eps * eps)
+    if rp[o + RP_TEETER] > 0.5:
+        dd0 = 0.0                      # the teetering rotor has no coning degree of freedom
+        dd1 = 0.0
+    else:
+        dd0 = flap_accelerations(rp, gam, omega, mu, 0.0, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h,
+                                 a0, a1, b1, a0d, a1d, b1d, o)[0]
+        dd1 = omega * omega * 0.5 * gam * (1.0 / 3.0 - 0.5 * eps)
+    rho_a = rho * area * vr * vr
+    ct0 = (f0 * tc0 - nb_sb * dd0) / rho_a
+    ctl = (f0 * tc1 - nb_sb * dd1) / rho_a
+    return (mu, mu_z, ct0, ctl, sgn, w_h, cb, sb, pw, qw, pdw, qdw, a1c, b1c, a0, a1, b1, a0d, a1d, b1d,
+            a0p, a1p, b1p, pb, qb, gam, f0, rho_a, vr)
+
+
+@njit
+def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o=0, oo=0):
+    """Second half of :func:`main_rotor`: flapping accelerations, loads (T2) and outputs from the inflow.
+
+    ``st`` is the tuple of :func:`main_rotor_inflow_problem`; ``lam, nu, ct,
+    flag`` the solution of its inflow problem.
+    """
+    (mu, mu_z, ct0, ctl, sgn, w_h, cb, sb, pw, qw, pdw, qdw, a1c, b1c, a0, a1, b1, a0d, a1d, b1d,
+     a0p, a1p, b1p, pb, qb, gam, f0, rho_a, vr) = st
+    R = rp[o + RP_R]
+    a0dd, a1dd, b1dd = flap_accelerations(rp, gam, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c,
+                                          n_h, a0, a1, b1, a0d, a1d, b1d, o)
+    thrust = ct * rho_a
+    delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
+    hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o)
+    h_w = f0 * hh
+    y_w = f0 * yy
+    torque = f0 * R * qq
+    lw = mw = 0.0                      # exactly zero without hinge offset and flap spring (teetering)
+    if rp[o + RP_EPS] != 0.0 or rp[o + RP_KBETA] != 0.0:
+        lw, mw = hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
+                                  a1d, b1d, a1dd, b1dd, pw, qw, o)
+    # T2: hub-wind -> hub-body -> body (TM-84281 App. C; docs/equations 2.8)
+    h_h = h_w * cb + y_w * sb
+    y_h = -h_w * sb + y_w * cb
+    l_h = lw * cb - mw * sb
+    m_h = lw * sb + mw * cb
+    out[oo + MR_X] = thrust * si - h_h * ci
+    out[oo + MR_Y] = sgn * y_h
+    out[oo + MR_Z] = -thrust * ci - h_h * si
+    out[oo + MR_L] = sgn * (l_h * ci - torque * si)
+    out[oo + MR_M] = m_h
+    out[oo + MR_N] = sgn * (torque * ci + l_h * si)
+    # flapping accelerations back to hub-body axes
+    out[oo + MR_A0DD] = a0dd
+    out[oo + MR_A1SDD] = a1dd * cb + b1dd * sb
+    out[oo + MR_B1SDD] = sgn * (-a1dd * sb + b1dd * cb)
+    out[oo + MR_T] = thrust
+    out[oo + MR_H] = h_w
+    out[oo + MR_YW] = sgn * y_w
+    out[oo + MR_Q] = torque
+    out[oo + MR_LAM] = lam
+    out[oo + MR_VI] = nu * vr
+    out[oo + MR_MU] = mu
+    out[oo + MR_COS_BW] = cb
+    out[oo + MR_SIN_BW] = sgn * sb
+    out[oo + MR_CT] = ct
+    out[oo + MR_FLAG] = flag
+    out[oo + MR_A1W] = a1
+    out[oo + MR_B1W] = sgn * b1
+    out[oo + MR_WH] = w_h
+    # wake angle in hub-body axes: chi = atan2(mu, -lam), 0 in hover, 90 deg edgewise
+    out[oo + MR_CHI] = math.atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
+    out[oo + MR_DELTA] = delta
