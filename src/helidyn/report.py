@@ -28,11 +28,14 @@ import numpy as np
 from helidyn import __version__
 from helidyn.analysis.linearize import derivative_table, linearize_6dof, linearize_full
 from helidyn.analysis.modes import modes
-from helidyn.analysis.sweep import plot_sweep, sweep
+from helidyn.analysis.sweep import COLUMNS, sweep
 from helidyn.analysis.trim import TrimCondition, trim
+from helidyn.config.loader import load_aircraft
 from helidyn.model.helicopter import Helicopter
 from helidyn.sim.inputs import ControlInputs, Doublet
-from helidyn.sim.run import linear_response, plot_comparison, simulate
+from helidyn.io.plots import plot_comparison, plot_root_locus, plot_sweep
+from helidyn.io.tables import SweepWriter
+from helidyn.sim.run import linear_response, simulate
 from helidyn.units import FPS_PER_KT
 
 TABLE_SPEEDS_KT = (0.0, 60.0, 100.0)
@@ -46,43 +49,22 @@ def _png(fig_path):
     return base64.b64encode(Path(fig_path).read_bytes()).decode("ascii")
 
 
-def _root_locus(sw_speeds, eig_lists, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(8, 6))
-    cmap = plt.get_cmap("viridis")
-    vmax = max(sw_speeds) if sw_speeds else 1.0
-    for v, ev in zip(sw_speeds, eig_lists):
-        ax.scatter(np.real(ev), np.imag(ev), s=12, color=cmap(v / vmax if vmax else 0.0))
-    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
-    fig.colorbar(sm, ax=ax, label="airspeed (kt)")
-    ax.axvline(0, color="k", lw=0.8)
-    ax.axhline(0, color="k", lw=0.8)
-    ax.set_xlabel("real part (1/s)")
-    ax.set_ylabel("imaginary part (rad/s)")
-    ax.set_title("App. I 6-DOF model: eigenvalues against airspeed")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
 def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, duration=8.0, quiet=False,
                 progress=None):
     """Build the report; returns a dict of the key numbers (also written as summary.json)."""
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
-    heli = heli or Helicopter()
+    heli = heli or Helicopter(load_aircraft())
     say = (lambda *a: None) if quiet else print
     if speeds_kt is None:
         speeds_kt = np.arange(0.0, 205.0, 5.0)
     speeds = [v * FPS_PER_KT for v in speeds_kt]
     say(f"helidyn {__version__} report: {heli.aircraft.name} ({heli.aircraft.source_file})")
-    sw = sweep(heli, "airspeed", speeds, output_dir=out, name="trim_sweep", stop_on_failure=True,
-               progress=progress)
+    writer = SweepWriter(out, COLUMNS, "airspeed", speeds, name="trim_sweep")
+    try:
+        sw = sweep(heli, "airspeed", speeds, stop_on_failure=True, progress=progress, on_point=writer)
+    finally:
+        writer.close()
     good = [r for r in sw.results if r.success]
     vmax_kt = good[-1].condition.airspeed / FPS_PER_KT if good else float("nan")
     limit = next((r.message for r in sw.results if not r.success), "")
@@ -100,7 +82,7 @@ def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, dura
         spd.append(kt)
         for m in modes(lm):
             mode_rows.append({"airspeed_kt": kt, **m.as_dict()})
-    _root_locus(spd, eigs, out / "root_locus.png")
+    plot_root_locus(spd, eigs, out / "root_locus.png")
     with open(out / "modes.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(mode_rows[0]))
         w.writeheader()

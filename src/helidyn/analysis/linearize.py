@@ -27,15 +27,21 @@ scale (test_linearize.py).
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from helidyn.model import params as P
-from helidyn.model import state as S
-from helidyn.model.helicopter import D_TOTAL
+from helidyn.model import state
+from helidyn.model.indices import D_TOTAL
 from helidyn.model.rigid_body import euler_from_quat, quat_from_euler
+from helidyn.model.indices import GUST_NAMES, NU, NU_GUST, P_G, P_IXX, P_IXZ, P_IYY, P_IZZ, P_MASS, P_RPM_MODE, P_SCAS_AUTH, P_SCAS_AXIS, P_SCAS_ON, P_SCAS_TAU_ACT, P_SCAS_TAU_WO, STATE_UNITS, U_GUST, X_A0, X_A0DOT, X_A1S, X_A1SDOT, X_B1S, X_B1SDOT, X_P, X_Q, X_Q0, X_Q3, X_R, X_U, X_V, X_W
+
+if TYPE_CHECKING:
+    from helidyn.analysis.trim import TrimResult
+    from helidyn.model.helicopter import Helicopter
 
 STATES_6DOF = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 UNITS_6DOF = ("ft/s", "ft/s", "rad/s", "rad", "ft/s", "rad/s", "rad", "rad/s")
@@ -101,16 +107,6 @@ class LinearModel:
         return control.ss(self.A, self.B, np.eye(n), np.zeros((n, self.B.shape[1])),
                           states=list(self.states), inputs=list(self.controls), outputs=list(self.states))
 
-    def savemat(self, path):
-        """MATLAB file with the conventional names F, G (and A, B), state/control names and trim."""
-        from scipy.io import savemat
-
-        savemat(path, {"F": self.A, "G": self.B, "A": self.A, "B": self.B,
-                       "states": np.array(self.states, dtype=object),
-                       "controls": np.array(self.controls, dtype=object),
-                       "state_units": np.array(self.state_units, dtype=object),
-                       "x0": self.x0, "u0": self.u0, "kind": self.kind})
-
     def simulate(self, t, du):
         """Response of the perturbation states to control perturbations ``du(t)`` (n x 4), exact ZOH."""
         from scipy.signal import StateSpace, lsim
@@ -123,7 +119,7 @@ class LinearModel:
 
 def _require_zero_rates(tr):
     x = tr.x
-    rates = x[S.P:S.R + 1]
+    rates = x[X_P:X_R + 1]
     if np.max(np.abs(rates)) > 1e-9:
         raise LinearizationError(
             f"the Appendix I model needs a trim with zero angular rates (p, q, r = "
@@ -137,9 +133,9 @@ def steady_flapping(heli, x, u, tol=1e-12, max_iter=20):
     Newton iteration with a finite-difference Jacobian; returns a new state.
     """
     x = np.array(x, dtype=float)
-    x[S.A0DOT] = x[S.A1SDOT] = x[S.B1SDOT] = 0.0
-    idx = [S.A1S, S.B1S] if heli.aircraft.main_rotor.type == "teetering" else [S.A0, S.A1S, S.B1S]
-    ridx = [S.A1SDOT, S.B1SDOT] if len(idx) == 2 else [S.A0DOT, S.A1SDOT, S.B1SDOT]
+    x[X_A0DOT] = x[X_A1SDOT] = x[X_B1SDOT] = 0.0
+    idx = [X_A1S, X_B1S] if heli.aircraft.main_rotor.type == "teetering" else [X_A0, X_A1S, X_B1S]
+    ridx = [X_A1SDOT, X_B1SDOT] if len(idx) == 2 else [X_A0DOT, X_A1SDOT, X_B1SDOT]
     h = 1e-6
     for _ in range(max_iter):
         r = heli.derivatives(0.0, x, u)[ridx]
@@ -164,27 +160,31 @@ def _aero_loads(heli, x, u):
     return dg[D_TOTAL:D_TOTAL + 6]
 
 
-def linearize_6dof(tr, steps=None):
-    """The Appendix I linear model about a trim (:class:`~helidyn.analysis.trim.TrimResult`)."""
-    if not getattr(tr, "success", False):
+def _trim_point(tr: TrimResult) -> tuple[Helicopter, np.ndarray, np.ndarray]:
+    """The helicopter, state and controls of a successful trim (LinearizationError otherwise)."""
+    if not getattr(tr, "success", False) or tr.helicopter is None or tr.x is None or tr.u is None:
         raise LinearizationError("cannot linearize: the trim did not succeed (" + getattr(tr, "message", "") + ")")
+    return tr.helicopter, tr.x, tr.u
+
+
+def linearize_6dof(tr: TrimResult, steps: dict[str, float] | None = None) -> LinearModel:
+    """The Appendix I linear model about a trim (:class:`~helidyn.analysis.trim.TrimResult`)."""
+    heli, x0, u0 = _trim_point(tr)
     _require_zero_rates(tr)
-    heli = tr.helicopter
     if heli.scas_engaged:
         return _closed_loop_6dof(tr, steps)
     st = dict(STEP)
     st.update(steps or {})
-    x0, u0 = tr.x, tr.u
-    p = heli.p
-    m = p[P.P_MASS]
-    g = p[P.P_G]
-    ixx, izz, ixz = p[P.P_IXX], p[P.P_IZZ], p[P.P_IXZ]
-    iyy = p[P.P_IYY]
+    prm = heli.prm
+    m = prm[P_MASS]
+    g = prm[P_G]
+    ixx, izz, ixz = prm[P_IXX], prm[P_IZZ], prm[P_IXZ]
+    iyy = prm[P_IYY]
     gam = ixx * izz - ixz * ixz
-    phi0, th0, _ = euler_from_quat(*x0[S.Q0:S.Q3 + 1])
-    u_0, v_0, w_0 = x0[S.U], x0[S.V], x0[S.W]
+    phi0, th0, _ = euler_from_quat(*x0[X_Q0:X_Q3 + 1])
+    u_0, v_0, w_0 = x0[X_U], x0[X_V], x0[X_W]
     # columns: perturbations of u, w, q, v, p, r (aerodynamic) and of the controls
-    cols = {"u": S.U, "w": S.W, "q": S.Q, "v": S.V, "p": S.P, "r": S.R}
+    cols = {"u": X_U, "w": X_W, "q": X_Q, "v": X_V, "p": X_P, "r": X_R}
     dF = {}
     for name, k in cols.items():
         h = st[name]
@@ -255,17 +255,17 @@ def _closed_loop_6dof(tr, steps):
                                  "hold; use linearize_full() (its states include the SCAS filters)")
     from types import SimpleNamespace
 
-    pb = heli.p.copy()
-    pb[P.P_SCAS_ON] = 0.0
+    pb = heli.prm.copy()
+    pb[P_SCAS_ON] = 0.0
     bare = heli.with_parameters(pb)
     kff, kfb = sc.gains_at(tr.condition.airspeed)
     for j in range(4):
-        if heli.p[P.P_SCAS_AXIS + j] < 0.5:
+        if heli.prm[P_SCAS_AXIS + j] < 0.5:
             kff[j] = 0.0
             kfb[j] = 0.0
     u_eff = tr.u.copy()
-    u_eff[:4] = tr.u[:4] + np.clip(kff @ tr.u[:4], -heli.p[P.P_SCAS_AUTH:P.P_SCAS_AUTH + 4],
-                                   heli.p[P.P_SCAS_AUTH:P.P_SCAS_AUTH + 4])
+    u_eff[:4] = tr.u[:4] + np.clip(kff @ tr.u[:4], -heli.prm[P_SCAS_AUTH:P_SCAS_AUTH + 4],
+                                   heli.prm[P_SCAS_AUTH:P_SCAS_AUTH + 4])
     open_loop = linearize_6dof(SimpleNamespace(success=True, message="", x=tr.x, u=u_eff, helicopter=bare,
                                                condition=tr.condition), steps)
     A = open_loop.A + open_loop.B @ kfb
@@ -282,14 +282,14 @@ def full_state_names(heli):
         names += ["a0", "a1s", "b1s", "a0_dot", "a1s_dot", "b1s_dot"]
     else:
         names += ["a1s", "b1s", "a1s_dot", "b1s_dot"]
-    if heli.p[P.P_RPM_MODE] < 0.5:
+    if heli.prm[P_RPM_MODE] < 0.5:
         names += ["omega", "p_gas", "gov_int"]
     if heli.scas_engaged:
         for j, c in enumerate(("lon", "col", "lat", "ped")):
-            if heli.p[P.P_SCAS_AXIS + j] > 0.5 and heli.p[P.P_SCAS_TAU_ACT + j] > 0:
+            if heli.prm[P_SCAS_AXIS + j] > 0.5 and heli.prm[P_SCAS_TAU_ACT + j] > 0:
                 names.append(f"act_{c}")
-        for i, n in enumerate(S.FEEDBACK_STATES):
-            if heli.p[P.P_SCAS_TAU_WO + i] > 0:
+        for i, n in enumerate(state.FEEDBACK_STATES):
+            if heli.prm[P_SCAS_TAU_WO + i] > 0:
                 names.append(f"wo_{n}")
     return tuple(names)
 
@@ -298,20 +298,20 @@ def _to_model_state(heli, xr, names, x_ref):
     """Reduced (Euler-angle) vector -> full model state, around a reference state."""
     x = x_ref.copy()
     d = dict(zip(names, xr))
-    phi_r, th_r, psi_r = euler_from_quat(*x_ref[S.Q0:S.Q3 + 1])
-    x[S.Q0:S.Q3 + 1] = quat_from_euler(d["phi"], d["theta"], psi_r)
+    phi_r, th_r, psi_r = euler_from_quat(*x_ref[X_Q0:X_Q3 + 1])
+    x[X_Q0:X_Q3 + 1] = quat_from_euler(d["phi"], d["theta"], psi_r)
     for n, v in d.items():
         if n in ("phi", "theta"):
             continue
-        x[S.index(n)] = v
+        x[state.index(n)] = v
     return x
 
 
 def _reduced_derivative(heli, xr, u, names, x_ref):
     x = _to_model_state(heli, xr, names, x_ref)
     xd = heli.derivatives(0.0, x, u)
-    phi, th, _ = euler_from_quat(*x[S.Q0:S.Q3 + 1])
-    pr, qr, rr = x[S.P], x[S.Q], x[S.R]
+    phi, th, _ = euler_from_quat(*x[X_Q0:X_Q3 + 1])
+    pr, qr, rr = x[X_P], x[X_Q], x[X_R]
     out = []
     for n in names:
         if n == "theta":
@@ -319,11 +319,11 @@ def _reduced_derivative(heli, xr, u, names, x_ref):
         elif n == "phi":
             out.append(pr + (qr * math.sin(phi) + rr * math.cos(phi)) * math.tan(th))
         else:
-            out.append(xd[S.index(n)])
+            out.append(xd[state.index(n)])
     return np.array(out)
 
 
-def linearize_full(tr, steps=None, gusts=False):
+def linearize_full(tr: TrimResult, steps: dict[str, float] | None = None, gusts: bool = False) -> LinearModel:
     """Jacobian of the complete nonlinear model about a trim (any trim, turns included).
 
     States: the App. I eight, then flapping (and rates), then rotor speed,
@@ -338,11 +338,11 @@ def linearize_full(tr, steps=None, gusts=False):
         raise LinearizationError("cannot linearize: the trim did not succeed (" + getattr(tr, "message", "") + ")")
     st = dict(STEP)
     st.update(steps or {})
-    heli = tr.helicopter
+    heli, x_trim, u_trim = _trim_point(tr)
     names = full_state_names(heli)
-    x_ref = tr.x
-    phi0, th0, _ = euler_from_quat(*x_ref[S.Q0:S.Q3 + 1])
-    xr0 = np.array([th0 if n == "theta" else phi0 if n == "phi" else x_ref[S.index(n)] for n in names])
+    x_ref = x_trim
+    phi0, th0, _ = euler_from_quat(*x_ref[X_Q0:X_Q3 + 1])
+    xr0 = np.array([th0 if n == "theta" else phi0 if n == "phi" else x_ref[state.index(n)] for n in names])
     n = len(names)
     A = np.zeros((n, n))
     for j, nm in enumerate(names):
@@ -350,28 +350,28 @@ def linearize_full(tr, steps=None, gusts=False):
         xp, xm = xr0.copy(), xr0.copy()
         xp[j] += h
         xm[j] -= h
-        A[:, j] = (_reduced_derivative(heli, xp, tr.u, names, x_ref) - _reduced_derivative(heli, xm, tr.u, names, x_ref)) / (2 * h)
+        A[:, j] = (_reduced_derivative(heli, xp, u_trim, names, x_ref) - _reduced_derivative(heli, xm, u_trim, names, x_ref)) / (2 * h)
     B = np.zeros((n, 4))
     for j in range(4):
         h = st["control"]
-        up, um = tr.u.copy(), tr.u.copy()
+        up, um = u_trim.copy(), u_trim.copy()
         up[j] += h
         um[j] -= h
         B[:, j] = (_reduced_derivative(heli, xr0, up, names, x_ref) - _reduced_derivative(heli, xr0, um, names, x_ref)) / (2 * h)
-    units = tuple(dict(zip(STATES_6DOF, UNITS_6DOF)).get(nm, S.UNITS[S.index(nm)] if nm in S.INDEX else "") for nm in names)
+    units = tuple(dict(zip(STATES_6DOF, UNITS_6DOF)).get(nm, STATE_UNITS[state.index(nm)] if nm in state.INDEX else "") for nm in names)
     E = None
     if gusts:
         E = np.zeros((n, 6))
-        ug0 = np.zeros(S.NU_GUST)
-        ug0[:S.NU] = tr.u
+        ug0 = np.zeros(NU_GUST)
+        ug0[:NU] = u_trim
         for j in range(6):
             h = st["u"] if j < 3 else st["p"]
             up, um = ug0.copy(), ug0.copy()
-            up[S.U_GUST + j] += h
-            um[S.U_GUST + j] -= h
+            up[U_GUST + j] += h
+            um[U_GUST + j] -= h
             E[:, j] = (_reduced_derivative(heli, xr0, up, names, x_ref) - _reduced_derivative(heli, xr0, um, names, x_ref)) / (2 * h)
-    return LinearModel(A, B, names, units, CONTROLS, CONTROL_UNITS, xr0, tr.u[:4].copy(), "full", tr,
-                       info={"steps": st}, E=E, disturbances=S.GUST_NAMES if gusts else ())
+    return LinearModel(A, B, names, units, CONTROLS, CONTROL_UNITS, xr0, u_trim[:4].copy(), "full", tr,
+                       info={"steps": st}, E=E, disturbances=GUST_NAMES if gusts else ())
 
 
 def residualize(lm: LinearModel, keep=STATES_6DOF):
@@ -436,31 +436,3 @@ def frequency_response(lm: LinearModel, output, control, omega):
     eye = np.eye(n)
     # H(jw) = e_i^T (jw I - A)^-1 b_j, solved directly (no transfer-function polynomials)
     return np.array([np.linalg.solve(1j * w * eye - lm.A, lm.B[:, j])[i] for w in np.atleast_1d(omega)])
-
-
-def bode_plot(lm: LinearModel, pairs, path, omega=None, title=""):
-    """Bode plots (magnitude in dB of the state's unit per inch, phase in deg) of output/control pairs."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    omega = np.logspace(-2, 2, 400) if omega is None else np.asarray(omega, dtype=float)
-    fig, (am, ap) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
-    for out, ctl in pairs:
-        h = frequency_response(lm, out, ctl, omega)
-        unit = lm.state_units[lm.states.index(out)]
-        am.semilogx(omega, 20 * np.log10(np.maximum(np.abs(h), 1e-300)), label=f"{out}/{ctl} ({unit} per in)")
-        ap.semilogx(omega, np.degrees(np.unwrap(np.angle(h))), label=f"{out}/{ctl}")
-    am.set_ylabel("magnitude (dB)")
-    ap.set_ylabel("phase (deg)")
-    ap.set_xlabel("frequency (rad/s)")
-    am.legend(fontsize=8)
-    for a in (am, ap):
-        a.grid(alpha=0.3, which="both")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path

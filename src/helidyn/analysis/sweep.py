@@ -7,15 +7,12 @@ interrupted sweep keeps every point it computed.
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
-import json
 import math
-import os
-from pathlib import Path
 
 import numpy as np
 
+from helidyn.config.loader import load_aircraft
 from helidyn.model.helicopter import Helicopter
 from helidyn.units import DEG_PER_RAD, FPS_PER_KT
 from helidyn.analysis.trim import TrimCondition, TrimResult, trim
@@ -63,8 +60,6 @@ class SweepResult:
     values: list
     results: list          # TrimResult per point
     rows: list             # flat dicts (COLUMNS)
-    csv_path: str | None = None
-    json_path: str | None = None
 
     @property
     def success(self):
@@ -75,106 +70,44 @@ class SweepResult:
 
 
 def sweep(heli: Helicopter | None = None, variable="airspeed", values=(), base: TrimCondition | None = None,
-          output_dir=None, name="sweep", progress=None, stop_on_failure=False) -> SweepResult:
+          progress=None, on_point=None, stop_on_failure=False) -> SweepResult:
     """Trim at each value of ``variable`` (internal units), each starting from its neighbour.
 
     ``variable``: a :class:`TrimCondition` field (airspeed, altitude,
     climb_rate, ...) or an aircraft parameter (weight, cg_station,
-    cg_waterline).  ``output_dir``: write ``<name>.csv`` (incremental) and
-    ``<name>.json``.  ``progress(i, n, result)`` is called after each point.
+    cg_waterline).  ``progress(i, n, result)`` is called after each point, and
+    ``on_point(row, helicopter)`` with the point's flat row (:data:`COLUMNS`), e.g. a
+    :class:`helidyn.io.tables.SweepWriter` that writes CSV and JSON as the sweep goes.
     """
-    heli = heli or Helicopter()
+    heli = heli or Helicopter(load_aircraft())
     base = base or TrimCondition()
     if variable not in CONDITION_VARIABLES and variable not in AIRCRAFT_VARIABLES:
         raise ValueError(f"cannot sweep {variable!r}; allowed: {', '.join(CONDITION_VARIABLES + tuple(AIRCRAFT_VARIABLES))}")
     values = [float(v) for v in values]
     if not values or not all(math.isfinite(v) for v in values):
         raise ValueError("sweep values must be a non-empty list of finite numbers")
-    csv_path = json_path = None
-    fcsv = writer = None
-    if output_dir is not None:
-        out = Path(output_dir)
-        out.mkdir(parents=True, exist_ok=True)
-        csv_path, json_path = str(out / f"{name}.csv"), str(out / f"{name}.json")
-        fcsv = open(csv_path, "w", newline="")
-        writer = csv.DictWriter(fcsv, fieldnames=COLUMNS)
-        writer.writeheader()
-        fcsv.flush()
     results, rows = [], []
     prev = None
-    try:
-        for i, v in enumerate(values):
-            if variable in AIRCRAFT_VARIABLES:
-                ac = heli.aircraft.replace({AIRCRAFT_VARIABLES[variable]: v})
-                h = Helicopter(ac, **heli.options)
-                cond = base
-            else:
-                h = heli
-                cond = dataclasses.replace(base, **{variable: v})
-            res = trim(h, cond, guess=prev)
-            if not res.success and prev is not None and res.max_residual > 1.0:
-                res = trim(h, cond)                   # continuation failed: start afresh
-            results.append(res)
-            row = row_of(res, h.aircraft.mass.weight, h.aircraft.mass.cg_station)
-            rows.append(row)
-            if writer is not None:
-                writer.writerow({k: row.get(k, "") for k in COLUMNS})
-                fcsv.flush()
-                _write_json(json_path, variable, values, rows, h)
-            if progress is not None:
-                progress(i + 1, len(values), res)
-            if res.max_residual <= 1.0:
-                prev = res
-            if stop_on_failure and not res.success:
-                break
-    finally:
-        if fcsv is not None:
-            fcsv.close()
-    return SweepResult(variable, values, results, rows, csv_path, json_path)
-
-
-def _write_json(path, variable, values, rows, heli):
-    from helidyn import __version__
-
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump({"helidyn_version": __version__, "aircraft": heli.aircraft.name,
-                   "aircraft_source": heli.aircraft.source_file, "options": heli.options, "variable": variable,
-                   "values": values, "points": rows}, f, indent=1, default=str)
-    os.replace(tmp, path)
-
-
-def plot_sweep(res: SweepResult, path, xcol="airspeed_kt", xlabel="airspeed (kt)"):
-    """Controls (% travel), attitudes, flapping and power against the swept variable, one PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ok = np.array([r["success"] for r in res.rows], dtype=bool)
-    x = res.column(xcol)
-    fig, ax = plt.subplots(2, 2, figsize=(10, 7.5), sharex=True)
-    for k, lab in (("lon_pct", "long. cyclic"), ("col_pct", "collective"), ("lat_pct", "lat. cyclic"), ("ped_pct", "pedals")):
-        ax[0, 0].plot(x[ok], res.column(k)[ok], ".-", label=lab)
-    ax[0, 0].set_ylabel("control position (% of travel)")
-    ax[0, 0].legend(fontsize=8)
-    for k, lab in (("theta_deg", "pitch theta"), ("phi_deg", "roll phi")):
-        ax[0, 1].plot(x[ok], res.column(k)[ok], ".-", label=lab)
-    ax[0, 1].set_ylabel("attitude (deg)")
-    ax[0, 1].legend(fontsize=8)
-    for k, lab in (("a1_deg", "a1 (hub-wind, aft)"), ("b1_deg", "b1 (hub-wind)"), ("a1s_deg", "a1s (hub-body)"), ("b1s_deg", "b1s (hub-body)")):
-        ax[1, 0].plot(x[ok], res.column(k)[ok], ".-", label=lab)
-    ax[1, 0].set_ylabel("flapping (deg)")
-    ax[1, 0].legend(fontsize=8)
-    for k, lab in (("power_hp", "total"), ("power_mr_hp", "main rotor"), ("power_tr_hp", "tail rotor")):
-        ax[1, 1].plot(x[ok], res.column(k)[ok], ".-", label=lab)
-    ax[1, 1].set_ylabel("power required (hp)")
-    ax[1, 1].legend(fontsize=8)
-    for a in ax[1]:
-        a.set_xlabel(xlabel)
-    for a in ax.flat:
-        a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    for i, v in enumerate(values):
+        if variable in AIRCRAFT_VARIABLES:
+            ac = heli.aircraft.replace({AIRCRAFT_VARIABLES[variable]: v})
+            h = Helicopter(ac, **heli.options)
+            cond = base
+        else:
+            h = heli
+            cond = dataclasses.replace(base, **{variable: v})
+        res = trim(h, cond, guess=prev)
+        if not res.success and prev is not None and res.max_residual > 1.0:
+            res = trim(h, cond)                   # continuation failed: start afresh
+        results.append(res)
+        row = row_of(res, h.aircraft.mass.weight, h.aircraft.mass.cg_station)
+        rows.append(row)
+        if on_point is not None:
+            on_point(row, h)
+        if progress is not None:
+            progress(i + 1, len(values), res)
+        if res.max_residual <= 1.0:
+            prev = res
+        if stop_on_failure and not res.success:
+            break
+    return SweepResult(variable, values, results, rows)

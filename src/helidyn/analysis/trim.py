@@ -30,13 +30,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import root
 
-from helidyn.model import params as P
-from helidyn.model import state as S
 from helidyn.model.controls import NAMES as CONTROL_NAMES
 from helidyn.model.controls import check_travel, to_percent
-from helidyn.model.helicopter import D_A1W, D_B1W, D_CT, D_MU, D_P_MR, D_P_REQ, D_P_TR, D_Q, D_THETA0, D_THETA0_TR, D_A1S, D_B1S, D_TOTAL, D_TR_Q, D_TR_T, D_T, Helicopter
+from helidyn.config.loader import load_aircraft
+from helidyn.model.helicopter import Helicopter
+from helidyn.model.indices import D_A1W, D_B1W, D_CT, D_MU, D_P_MR, D_P_REQ, D_P_TR, D_Q, D_THETA0, D_THETA0_TR, D_A1S, D_B1S, D_TOTAL, D_TR_Q, D_TR_T, D_T
 from helidyn.model.rigid_body import quat_from_euler
 from helidyn.units import DEG_PER_RAD, FPS_PER_KT
+from helidyn.model.indices import NX, P_G, P_MASS, P_OMEGA0, P_PE0, P_SCAS_AUTH, P_SCAS_AXIS, P_SCAS_TAU_ACT, P_SCAS_XREF, P_WIND_D, P_WIND_E, P_WIND_N, X_A0, X_A0DOT, X_A1S, X_A1SDOT, X_ACT0, X_B1S, X_B1SDOT, X_OMEGA, X_P, X_PGAS, X_Q, X_Q0, X_Q3, X_R, X_THROTTLE, X_U, X_V, X_W, X_WO0, X_ZD
 
 # Convergence tolerances on the residuals (internal units).  Chosen far below
 # anything observable: 1e-6 ft/s^2 of acceleration is 3e-8 g; 1e-7 rad/s^2 of
@@ -178,7 +179,7 @@ class _Problem:
     def __init__(self, heli: Helicopter, cond: TrimCondition):
         # the SCAS trims at its reference: the reference follows the iterate, so work on a copy
         self.scas = heli.scas if heli.scas_engaged else None
-        self.heli = heli.with_parameters(heli.p.copy()) if self.scas is not None else heli
+        self.heli = heli.with_parameters(heli.prm.copy()) if self.scas is not None else heli
         self.cond = cond
         self.articulated = heli.aircraft.main_rotor.type != "teetering"
         self.free_phi = not (cond.lateral == "wings_level" or cond.bank is not None)
@@ -202,8 +203,8 @@ class _Problem:
             rnames.append("lateral_specific_force")
         self.rnames = rnames
         assert len(rnames) == len(names)
-        g = heli.p[P.P_G]
-        om = heli.p[P.P_OMEGA0]
+        g = heli.prm[P_G]
+        om = heli.prm[P_OMEGA0]
         scale = [1 / g, 1 / g, 1 / g, 1.0, 1.0, 1.0, 1 / om ** 2, 1 / om ** 2]
         if self.articulated:
             scale.append(1 / om ** 2)
@@ -225,22 +226,22 @@ class _Problem:
         heli = self.heli
         d, theta, phi, beta_f, psidot = self.unpack(z)
         vb, rates, _ = _kinematics(self.cond, theta, phi, beta_f, psidot)
-        x = np.zeros(S.NX)
+        x = np.zeros(NX)
         # Earth-relative body velocity = air-relative + wind (resolved in body axes)
         from helidyn.model.rigid_body import dcm_body_to_ned
 
         q = quat_from_euler(phi, theta, self.cond.heading)
         c = dcm_body_to_ned(*q)
-        wind = heli.p[[P.P_WIND_N, P.P_WIND_E, P.P_WIND_D]]
-        x[S.U:S.W + 1] = vb + c.T @ wind
-        x[S.P:S.R + 1] = rates
-        x[S.Q0:S.Q3 + 1] = q
-        x[S.ZD] = -self.cond.altitude
-        x[S.A0] = d.get("a0", heli.aircraft.main_rotor.precone)
-        x[S.A1S] = d["a1s"]
-        x[S.B1S] = d["b1s"]
-        x[S.OMEGA] = heli.p[P.P_OMEGA0]
-        x[S.THROTTLE] = 1.0
+        wind = heli.prm[[P_WIND_N, P_WIND_E, P_WIND_D]]
+        x[X_U:X_W + 1] = vb + c.T @ wind
+        x[X_P:X_R + 1] = rates
+        x[X_Q0:X_Q3 + 1] = q
+        x[X_ZD] = -self.cond.altitude
+        x[X_A0] = d.get("a0", heli.aircraft.main_rotor.precone)
+        x[X_A1S] = d["a1s"]
+        x[X_B1S] = d["b1s"]
+        x[X_OMEGA] = heli.prm[P_OMEGA0]
+        x[X_THROTTLE] = 1.0
         u = np.array([d["lon"], d["col"], d["lat"], d["ped"], 1.0])
         if self.scas is not None:
             self._scas_at_reference(x, u, theta, phi)
@@ -248,25 +249,25 @@ class _Problem:
 
     def _scas_at_reference(self, x, u, theta, phi):
         """SCAS at its reference: feedback zero, washouts settled, actuators at the feed-forward command."""
-        p = self.heli.p
-        p[P.P_SCAS_XREF:P.P_SCAS_XREF + 8] = (x[S.U], x[S.W], x[S.Q], theta, x[S.V], x[S.P], phi, x[S.R])
+        prm = self.heli.prm
+        prm[P_SCAS_XREF:P_SCAS_XREF + 8] = (x[X_U], x[X_W], x[X_Q], theta, x[X_V], x[X_P], phi, x[X_R])
         kff, _ = self.scas.gains_at(self.cond.airspeed)
         cmd = kff @ u[:4]
         for j in range(4):
-            on = p[P.P_SCAS_AXIS + j] > 0.5
-            lim = p[P.P_SCAS_AUTH + j]
-            x[S.ACT0 + j] = min(max(cmd[j], -lim), lim) if on and p[P.P_SCAS_TAU_ACT + j] > 0 else 0.0
-        x[S.WO0:S.WO0 + 8] = 0.0
+            on = prm[P_SCAS_AXIS + j] > 0.5
+            lim = prm[P_SCAS_AUTH + j]
+            x[X_ACT0 + j] = min(max(cmd[j], -lim), lim) if on and prm[P_SCAS_TAU_ACT + j] > 0 else 0.0
+        x[X_WO0:X_WO0 + 8] = 0.0
 
     def residual(self, z, scaled=True):
         self.nfev += 1
         x, u = self.build(z)
         xd, dg = self.heli.evaluate(x, u)
-        r = [xd[S.U], xd[S.V], xd[S.W], xd[S.P], xd[S.Q], xd[S.R], xd[S.A1SDOT], xd[S.B1SDOT]]
+        r = [xd[X_U], xd[X_V], xd[X_W], xd[X_P], xd[X_Q], xd[X_R], xd[X_A1SDOT], xd[X_B1SDOT]]
         if self.articulated:
-            r.append(xd[S.A0DOT])
+            r.append(xd[X_A0DOT])
         if self.cond.lateral == "ball_centred":
-            r.append(dg[D_TOTAL + 1] / self.heli.p[P.P_MASS])
+            r.append(dg[D_TOTAL + 1] / self.heli.prm[P_MASS])
         r = np.array(r)
         return r * self.scale if scaled else r
 
@@ -310,7 +311,7 @@ def trim(heli: Helicopter | None = None, condition: TrimCondition | None = None,
     ``raise_on_failure`` a failure raises :class:`TrimError`.
     """
     t_start = time.perf_counter()
-    heli = heli or Helicopter()
+    heli = heli or Helicopter(load_aircraft())
     cond = (condition or TrimCondition(**kw)).validate()
     prob = _Problem(heli, cond)
     if isinstance(guess, TrimResult):
@@ -364,16 +365,16 @@ def trim(heli: Helicopter | None = None, condition: TrimCondition | None = None,
     res.controls_percent = dict(zip(CONTROL_NAMES, to_percent(ac, u)))
     res.blade_angles_deg = {"theta0": dg[D_THETA0] * DEG_PER_RAD, "A1s": dg[D_A1S] * DEG_PER_RAD,
                             "B1s": dg[D_B1S] * DEG_PER_RAD, "theta0_tr": dg[D_THETA0_TR] * DEG_PER_RAD}
-    res.flapping_deg = {"a0": x[S.A0] * DEG_PER_RAD, "a1s": x[S.A1S] * DEG_PER_RAD, "b1s": x[S.B1S] * DEG_PER_RAD,
+    res.flapping_deg = {"a0": x[X_A0] * DEG_PER_RAD, "a1s": x[X_A1S] * DEG_PER_RAD, "b1s": x[X_B1S] * DEG_PER_RAD,
                         "a1": dg[D_A1W] * DEG_PER_RAD, "b1": dg[D_B1W] * DEG_PER_RAD, "mu": float(dg[D_MU])}
     res.attitude_deg = {"theta": theta * DEG_PER_RAD, "phi": phi * DEG_PER_RAD, "psi": cond.heading * DEG_PER_RAD}
     res.power_hp = {"main_rotor": float(dg[D_P_MR]), "tail_rotor": float(dg[D_P_TR]), "total": p_req}
     res.torque_ftlb = {"main_rotor": float(dg[D_Q]), "tail_rotor": float(dg[D_TR_Q]),
                        "thrust_lb": float(dg[D_T]), "tail_rotor_thrust_lb": float(dg[D_TR_T])}
     if res.success:
-        pnew = prob.heli.p.copy()
-        pnew[P.P_PE0] = p_req
-        x[S.PGAS] = p_req
+        pnew = prob.heli.prm.copy()
+        pnew[P_PE0] = p_req
+        x[X_PGAS] = p_req
         res.helicopter = heli.with_parameters(pnew)
         res.x, res.u = x, u
     res.seconds = time.perf_counter() - t_start

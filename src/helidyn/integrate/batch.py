@@ -1,7 +1,7 @@
 """Compiled fixed-step simulation: one vehicle or a batch of N on all cores.
 
 :func:`run_compiled` is the RK4 loop of :func:`helidyn.integrate.rk4.rk4`
-(same arithmetic, same operation order, so identical bits) compiled with
+(built from the same kernels, rk4_stage and rk4_combine, so identical bits) compiled with
 numba together with the model, over a precomputed control history; it
 stores the state and the model outputs (``diag``) of every step and stops a
 vehicle at the first non-finite or runaway state.  :func:`batch_simulate`
@@ -18,15 +18,18 @@ from __future__ import annotations
 import numpy as np
 
 from helidyn._jit import njit
+from helidyn.integrate.rk4 import rk4_combine, rk4_stage
 from helidyn._jit import _numba
-from helidyn.model import state as S
-from helidyn.model.helicopter import NDIAG, NDIAG_PUBLIC, derivatives_core, derivatives_state
+from helidyn.model import state
+from helidyn.model.helicopter import derivatives_core, derivatives_state
+from helidyn.model.indices import NDIAG, NDIAG_PUBLIC
+from helidyn.model.indices import NX
 
 prange = range if _numba is None else _numba.prange
 
 
 @njit(fastmath=False)      # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
-def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
+def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
     """Integrate n steps; returns the number of steps completed (n, or the step that failed).
 
     The intermediate stages use :func:`derivatives_state` (the same ``xdot``
@@ -47,33 +50,30 @@ def _rk4_loop(x0, us, p, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, 
             u[i] = us[k, i]
         t = k * dt
         if nd > 0:
-            derivatives_core(t, x, u, p, k1, diag)
+            derivatives_core(t, x, u, prm, k1, diag)
             for i in range(nd):
                 diags[k, i] = diag[i]
         else:                        # no outputs wanted: the first stage needs only xdot too
-            derivatives_state(t, x, u, p, k1, diag)
-        for i in range(nx):
-            xt[i] = x[i] + (0.5 * dt) * k1[i]
-        derivatives_state(t + 0.5 * dt, xt, u, p, k2, diag)
-        for i in range(nx):
-            xt[i] = x[i] + (0.5 * dt) * k2[i]
-        derivatives_state(t + 0.5 * dt, xt, u, p, k3, diag)
-        for i in range(nx):
-            xt[i] = x[i] + dt * k3[i]
-        derivatives_state(t + dt, xt, u, p, k4, diag)
+            derivatives_state(t, x, u, prm, k1, diag)
+        rk4_stage(x, k1, 0.5 * dt, xt)
+        derivatives_state(t + 0.5 * dt, xt, u, prm, k2, diag)
+        rk4_stage(x, k2, 0.5 * dt, xt)
+        derivatives_state(t + 0.5 * dt, xt, u, prm, k3, diag)
+        rk4_stage(x, k3, dt, xt)
+        derivatives_state(t + dt, xt, u, prm, k4, diag)
+        rk4_combine(x, k1, k2, k3, k4, dt, x)   # the new state is current (x[i] is read before it is written)
         bad = False
         for i in range(nx):
-            v = x[i] + (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            v = x[i]
             if not np.isfinite(v) or abs(v) > limits[i]:
                 bad = True
             xs[k + 1, i] = v
-            x[i] = v                 # x[i] is not read again in this step: the new state is current
         if bad:
             return k
     if nd > 0:                       # outputs at the last state (x holds it already)
         for i in range(nu):
             u[i] = us[n, i]
-        derivatives_core(n * dt, x, u, p, k1, diag)
+        derivatives_core(n * dt, x, u, prm, k1, diag)
         for i in range(nd):
             diags[n, i] = diag[i]
     return n
@@ -85,7 +85,7 @@ def _work(nx, nu):
             np.empty(nx), np.empty(nu))
 
 
-def run_compiled(p, x0, controls, dt, limits=None):
+def run_compiled(prm, x0, controls, dt, limits=None):
     """One vehicle: ``controls`` is (n+1, NU) or (n+1, NU_GUST) (held over each step).
 
     Returns ``(xs, diags, n_done)``: states (n+1, NX), model outputs
@@ -94,40 +94,40 @@ def run_compiled(p, x0, controls, dt, limits=None):
     """
     us = np.ascontiguousarray(controls, dtype=float)
     n = us.shape[0] - 1
-    xs = np.zeros((n + 1, S.NX))
+    xs = np.zeros((n + 1, NX))
     diags = np.zeros((n + 1, NDIAG_PUBLIC))
-    lim = S.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
-    done = _rk4_loop(np.asarray(x0, dtype=float), us, np.asarray(p, dtype=float), float(dt), n, lim, xs, diags,
-                     *_work(S.NX, us.shape[1]))
+    lim = state.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
+    done = _rk4_loop(np.asarray(x0, dtype=float), us, np.asarray(prm, dtype=float), float(dt), n, lim, xs, diags,
+                     *_work(NX, us.shape[1]))
     return xs, diags, int(done)
 
 
 @njit(parallel=True, nrt=True, fastmath=False)
-def _batch(x0s, us, ps, dt, n, limits, xs, diags, done):
+def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
     for j in prange(nveh):
         nu = us.shape[2]
-        done[j] = _rk4_loop(x0s[j], us[j], ps[j], dt, n, limits, xs[j], diags[j], np.empty(nx), np.empty(nx),
+        done[j] = _rk4_loop(x0s[j], us[j], prms[j], dt, n, limits, xs[j], diags[j], np.empty(nx), np.empty(nx),
                             np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx), np.empty(nu))
 
 
 @njit(parallel=True, nrt=True, fastmath=False)
-def _batch_states_only(x0s, us, ps, dt, n, limits, xs, done):
+def _batch_states_only(x0s, us, prms, dt, n, limits, xs, done):
     """Batch without stored outputs (a zero-width output array: the same loop, no memory for outputs)."""
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
     for j in prange(nveh):
         nu = us.shape[2]
-        done[j] = _rk4_loop(x0s[j], us[j], ps[j], dt, n, limits, xs[j], np.empty((n + 1, 0)), np.empty(nx),
+        done[j] = _rk4_loop(x0s[j], us[j], prms[j], dt, n, limits, xs[j], np.empty((n + 1, 0)), np.empty(nx),
                             np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx),
                             np.empty(nu))
 
 
-def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None, out=None):
+def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None):
     """N vehicles in parallel.
 
-    ``ps`` (N, NP) parameter vectors (or one, broadcast), ``x0s`` (N, NX),
+    ``prms`` (N, NP) parameter vectors (or one, broadcast), ``x0s`` (N, NX),
     ``controls`` (N, n+1, NU) or (N, n+1, NU_GUST).  Returns ``(xs, diags,
     done)`` with states (N, n+1, NX), outputs (N, n+1, NDIAG) (None if
     ``outputs`` is false, which saves memory for large N) and completed steps
@@ -142,14 +142,14 @@ def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None, out=None):
     if us.ndim != 3:
         raise ValueError(f"controls must be an (N, n+1, NU) array; got shape {us.shape}")
     nveh, n1 = us.shape[0], us.shape[1]
-    x0s = np.ascontiguousarray(np.broadcast_to(np.asarray(x0s, dtype=float), (nveh, S.NX)))
-    ps = np.asarray(ps, dtype=float)
-    ps = np.ascontiguousarray(np.broadcast_to(ps, (nveh, ps.shape[-1])))
-    lim = S.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
+    x0s = np.ascontiguousarray(np.broadcast_to(np.asarray(x0s, dtype=float), (nveh, NX)))
+    prms = np.asarray(prms, dtype=float)
+    prms = np.ascontiguousarray(np.broadcast_to(prms, (nveh, prms.shape[-1])))
+    lim = state.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
     if out is None:
-        xs = np.zeros((nveh, n1, S.NX))
+        xs = np.zeros((nveh, n1, NX))
     else:
-        want = (nveh, n1, S.NX)
+        want = (nveh, n1, NX)
         if not (isinstance(out, np.ndarray) and out.shape == want and out.dtype == np.float64
                 and out.flags.c_contiguous and out.flags.writeable):
             got = (f"shape {out.shape}, dtype {out.dtype}" if isinstance(out, np.ndarray) else type(out).__name__)
@@ -159,7 +159,7 @@ def batch_simulate(ps, x0s, controls, dt, outputs=True, limits=None, out=None):
     done = np.zeros(nveh, dtype=np.int64)
     if outputs:
         diags = np.zeros((nveh, n1, NDIAG_PUBLIC))
-        _batch(x0s, us, ps, float(dt), n1 - 1, lim, xs, diags, done)
+        _batch(x0s, us, prms, float(dt), n1 - 1, lim, xs, diags, done)
         return xs, diags, done
-    _batch_states_only(x0s, us, ps, float(dt), n1 - 1, lim, xs, done)
+    _batch_states_only(x0s, us, prms, float(dt), n1 - 1, lim, xs, done)
     return xs, None, done

@@ -1,9 +1,12 @@
-"""Integrators over one ``derivatives(t, x, u)`` function.
+"""The one classical Runge-Kutta integrator (fixed step), over any ``derivatives(t, x, u)``.
 
-* :func:`rk4` — fixed-step classical Runge-Kutta, for real time and for
-  reproducible runs (the same step sequence every time).
-* :func:`adaptive` — ``scipy.integrate.solve_ivp`` with error control, for
-  analysis.
+The RK4 arithmetic is written once, in the two compiled kernels :func:`rk4_stage` (a stage state
+``x + h k``) and :func:`rk4_combine` (the step ``x + dt/6 (k1 + 2 k2 + 2 k3 + k4)``).  Every RK4
+path uses them: :func:`rk4_step` and :func:`rk4` (Python, for real time, replay and analysis),
+the compiled single-vehicle loop and the compiled batch (:mod:`helidyn.integrate.batch`), and the
+Python path of :func:`helidyn.sim.run.simulate`.  They are compiled without fast-math contraction,
+so they give the same bits as the NumPy expressions they replace.  :mod:`helidyn.integrate.adaptive`
+has the error-controlled ``solve_ivp`` path.
 
 Both stop at the first non-finite or runaway state with a clear message that
 says when, which state, and the last good values, and return the time history
@@ -14,7 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
+
+from helidyn._jit import njit
 
 
 @dataclass
@@ -61,18 +65,42 @@ def _last_good(names, x):
     return ", ".join(f"{_name(names, i)}={v:.6g}" for i, v in enumerate(x))
 
 
-def rk4_step(derivatives, t, x, u, dt):
+@njit(inline="always", fastmath=False)
+def rk4_stage(x, k, h, out):
+    """``out = x + h k``: the state at which a Runge-Kutta stage is evaluated."""
+    for i in range(x.size):
+        out[i] = x[i] + h * k[i]
+
+
+@njit(inline="always", fastmath=False)
+def rk4_combine(x, k1, k2, k3, k4, dt, out):
+    """``out = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)``: the classical fourth-order step (``out`` may be ``x``)."""
+    c = dt / 6.0
+    for i in range(x.size):
+        out[i] = x[i] + c * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+def rk4_step(derivatives, t, x, u, dt, k1=None):
     """One classical Runge-Kutta step of ``dx/dt = derivatives(t, x, u)`` with ``u`` held.
 
-    Returns the state at ``t + dt`` as a new array.  :func:`rk4`, the real-time
-    loop and the replay of recordings all use this one function, so they give
-    identical bits.
+    Returns the state at ``t + dt`` as a new array.  ``k1``: the derivative at ``(t, x)`` when the
+    caller has it already (it is not evaluated again).  Built from :func:`rk4_stage` and
+    :func:`rk4_combine`, the kernels of the compiled loops, so every path gives identical bits.
     """
-    k1 = derivatives(t, x, u)
-    k2 = derivatives(t + 0.5 * dt, x + 0.5 * dt * k1, u)
-    k3 = derivatives(t + 0.5 * dt, x + 0.5 * dt * k2, u)
-    k4 = derivatives(t + dt, x + dt * k3, u)
-    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    x = np.asarray(x, dtype=float)
+    xt = np.empty_like(x)
+    if k1 is None:
+        k1 = derivatives(t, x, u)
+    rk4_stage(x, k1, 0.5 * dt, xt)
+    k2 = derivatives(t + 0.5 * dt, xt, u)
+    rk4_stage(x, k2, 0.5 * dt, xt)
+    k3 = derivatives(t + 0.5 * dt, xt, u)
+    rk4_stage(x, k3, dt, xt)
+    k4 = derivatives(t + dt, xt, u)
+    out = np.empty_like(x)
+    rk4_combine(x, np.asarray(k1, dtype=float), np.asarray(k2, dtype=float), np.asarray(k3, dtype=float),
+                np.asarray(k4, dtype=float), dt, out)
+    return out
 
 
 def rk4(derivatives, x0, t_end, dt, u=None, t0=0.0, names=(), limits=None, callback=None):
@@ -119,55 +147,3 @@ def rk4(derivatives, x0, t_end, dt, u=None, t0=0.0, names=(), limits=None, callb
         us[n] = _controls(u, t0 + n * dt, x)
     m = k_done + 1
     return SimResult(ts[:m], xs[:m], us[:m], success, message, tuple(names), nfev=4 * k_done)
-
-
-def adaptive(derivatives, x0, t_end, u=None, t0=0.0, names=(), limits=None, method="RK45",
-             rtol=1e-8, atol=1e-10, max_step=np.inf, t_eval=None):
-    """Error-controlled integration with :func:`scipy.integrate.solve_ivp`.
-
-    Controls ``u`` (constant or ``u(t, x)``) are evaluated at every stage.
-    A terminal event stops the run at a non-finite or runaway state.
-    """
-    x0 = np.array(x0, dtype=float)
-    msg = check_state(t0, x0, names, limits)
-    if msg:
-        raise ValueError("initial state is not valid: " + msg)
-    box = {"bad": None, "last": (t0, x0.copy())}
-
-    def f(t, x):
-        if not np.all(np.isfinite(x)):
-            box["bad"] = check_state(t, x, names, None)
-            return np.zeros_like(x)
-        box["last"] = (t, x.copy())
-        return derivatives(t, x, _controls(u, t, x))
-
-    def runaway(t, x):
-        if not np.all(np.isfinite(x)):
-            return -1.0
-        if limits is None:
-            return 1.0
-        return float(np.min(limits - np.abs(x)))
-
-    runaway.terminal = True
-    runaway.direction = -1
-    sol = solve_ivp(f, (t0, t_end), x0, method=method, rtol=rtol, atol=atol, max_step=max_step,
-                    t_eval=t_eval, events=runaway)
-    xs = sol.y.T
-    ts = sol.t
-    ok = sol.status == 0 and box["bad"] is None
-    if sol.status == 1 or box["bad"] is not None:
-        bad_msg = box["bad"] or check_state(sol.t_events[0][0], sol.y_events[0][0], names, limits) \
-            or "state left the valid range"
-        good = np.all(np.isfinite(xs), axis=1)
-        if limits is not None:
-            good &= np.all(np.abs(xs) <= limits, axis=1)
-        ts, xs = ts[good], xs[good]
-        tl, xl = box["last"]
-        message = f"simulation diverged: {bad_msg}; last good state at t = {tl:.4f} s: {_last_good(names, xl)}"
-        ok = False
-    elif sol.status != 0:
-        message = f"integration failed: {sol.message}"
-    else:
-        message = "completed"
-    us = np.array([_controls(u, t, x) for t, x in zip(ts, xs)]) if len(ts) else np.zeros((0, 0))
-    return SimResult(ts, xs, us, ok, message, tuple(names), nfev=sol.nfev)

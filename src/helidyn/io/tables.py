@@ -1,0 +1,128 @@
+"""Tables to files: streaming CSV (every value to 17 significant digits) and JSON metadata.
+
+Long runs write as they go: :class:`CsvStream` appends rows and flushes on request, so an interrupted
+run leaves a valid partial file.  :func:`write_json` replaces a file atomically (a reader never sees
+half a document).
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+
+def _text(v: Any) -> str:
+    return repr(float(v))
+
+
+class CsvStream:
+    """A CSV file written row by row: ``write(values)``, ``flush()``, ``close()`` (also a context manager)."""
+
+    def __init__(self, path: str, columns: Sequence[str]) -> None:
+        self.path = str(path)
+        self._f = open(self.path, "w", newline="")
+        self._w = csv.writer(self._f)
+        self._w.writerow(list(columns))
+
+    def write(self, values: Iterable[Any]) -> None:
+        self._w.writerow([_text(v) for v in values])
+
+    def flush(self) -> None:
+        self._f.flush()
+
+    def close(self) -> None:
+        if not self._f.closed:
+            self._f.close()
+
+    def __enter__(self) -> CsvStream:
+        return self
+
+    def __exit__(self, *exc: object) -> bool:
+        self.close()
+        return False
+
+
+def write_rows_csv(path: str, columns: Sequence[str], rows: Iterable[Iterable[Any]]) -> str:
+    """Write numeric rows under a header; returns ``path``."""
+    with CsvStream(path, columns) as s:
+        for r in rows:
+            s.write(r)
+    return str(path)
+
+
+class DictCsvStream:
+    """A CSV file of dict rows with fixed columns (missing keys left empty), flushed after each row."""
+
+    def __init__(self, path: str, columns: Sequence[str]) -> None:
+        self.path = str(path)
+        self.columns = list(columns)
+        self._f = open(self.path, "w", newline="")
+        self._w = csv.DictWriter(self._f, fieldnames=self.columns)
+        self._w.writeheader()
+        self._f.flush()
+
+    def write(self, row: dict) -> None:
+        self._w.writerow({k: row.get(k, "") for k in self.columns})
+        self._f.flush()
+
+    def close(self) -> None:
+        if not self._f.closed:
+            self._f.close()
+
+
+def write_dict_rows_csv(path: str, rows: Sequence[dict], columns: Sequence[str] | None = None) -> str:
+    """Write dict rows (columns: those of the first row unless given); returns ``path``."""
+    cols = list(columns) if columns is not None else list(rows[0])
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        w.writerows(rows)
+    return str(path)
+
+
+def write_json(path: str, obj: Any, *, indent: int = 1) -> str:
+    """Write ``obj`` as JSON (values JSON cannot hold written with ``str``), replacing ``path`` atomically."""
+    path = str(path)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(obj, f, indent=indent, default=str)
+    os.replace(tmp, path)
+    return path
+
+
+class SweepWriter:
+    """Writes a trim sweep as it goes: ``<name>.csv`` (a row per point) and ``<name>.json`` (metadata
+    and every point so far), for :func:`helidyn.analysis.sweep.sweep`'s ``on_point``.
+
+    Parameters
+    ----------
+    output_dir : directory (created if missing).
+    columns : the sweep's row columns (:data:`helidyn.analysis.sweep.COLUMNS`).
+    variable, values : the swept variable and its values (internal units), recorded in the JSON.
+    name : file stem.
+    """
+
+    def __init__(self, output_dir, columns: Sequence[str], variable: str, values: Sequence[float],
+                 name: str = "sweep") -> None:
+        from pathlib import Path
+
+        out = Path(output_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        self.csv_path, self.json_path = str(out / f"{name}.csv"), str(out / f"{name}.json")
+        self.variable, self.values = variable, [float(v) for v in values]
+        self.rows: list[dict] = []
+        self._csv = DictCsvStream(self.csv_path, columns)
+
+    def __call__(self, row: dict, heli: Any) -> None:
+        from helidyn import __version__
+
+        self.rows.append(row)
+        self._csv.write(row)
+        write_json(self.json_path, {"helidyn_version": __version__, "aircraft": heli.aircraft.name,
+                                    "aircraft_source": heli.aircraft.source_file, "options": heli.options,
+                                    "variable": self.variable, "values": self.values, "points": self.rows})
+
+    def close(self) -> None:
+        self._csv.close()
