@@ -27,10 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
-from helidyn.model import params as P
-from helidyn.model import state as S
+from helidyn.model import state
 from helidyn.model.rigid_body import euler_from_quat
 from helidyn.units import KT_PER_FPS
+from helidyn.model.indices import P_MASS, STATE_NAMES, X_OMEGA, X_P, X_Q, X_Q0, X_Q3, X_R, X_THROTTLE, X_U, X_V, X_W, X_XN, X_YE, X_ZD
 
 
 def fdm_state(heli, x, u):
@@ -38,22 +38,22 @@ def fdm_state(heli, x, u):
     from helidyn.io.flightgear import FDMState
 
     out = heli.outputs(x, u)
-    phi, theta, psi = euler_from_quat(*x[S.Q0:S.Q3 + 1])
-    p, q, r = x[S.P], x[S.Q], x[S.R]
+    phi, theta, psi = euler_from_quat(*x[X_Q0:X_Q3 + 1])
+    p, q, r = x[X_P], x[X_Q], x[X_R]
     # Euler-angle rates (what FlightGear's fields mean), from the body rates
     phid = p + (q * math.sin(phi) + r * math.cos(phi)) * math.tan(theta)
     thetad = q * math.cos(phi) - r * math.sin(phi)
     psid = (q * math.sin(phi) + r * math.cos(phi)) / max(math.cos(theta), 1e-6)
     xd = heli.derivatives(0.0, x, u)
-    m = heli.p[P.P_MASS]
+    m = heli.prm[P_MASS]
     # specific force at the c.g. (what an accelerometer reads), body axes
     ax, ay, az = out["total_X"] / m, out["total_Y"] / m, out["total_Z"] / m
-    return FDMState(north_ft=x[S.XN], east_ft=x[S.YE], down_ft=x[S.ZD], phi_rad=phi, theta_rad=theta,
+    return FDMState(north_ft=x[X_XN], east_ft=x[X_YE], down_ft=x[X_ZD], phi_rad=phi, theta_rad=theta,
                     psi_rad=psi, alpha_rad=out["alpha"], beta_rad=out["beta"], phi_dot_rps=phid,
                     theta_dot_rps=thetad, psi_dot_rps=psid, airspeed_kt=out["vair"] * KT_PER_FPS,
-                    v_north_fps=xd[S.XN], v_east_fps=xd[S.YE], v_down_fps=xd[S.ZD], u_fps=x[S.U], v_fps=x[S.V],
-                    w_fps=x[S.W], ax_pilot_fps2=ax, ay_pilot_fps2=ay, az_pilot_fps2=az,
-                    rotor_rpm=x[S.OMEGA] * 60.0 / (2.0 * math.pi), engine_running=x[S.THROTTLE] > 0.5)
+                    v_north_fps=xd[X_XN], v_east_fps=xd[X_YE], v_down_fps=xd[X_ZD], u_fps=x[X_U], v_fps=x[X_V],
+                    w_fps=x[X_W], ax_pilot_fps2=ax, ay_pilot_fps2=ay, az_pilot_fps2=az,
+                    rotor_rpm=x[X_OMEGA] * 60.0 / (2.0 * math.pi), engine_running=x[X_THROTTLE] > 0.5)
 
 
 def _pilot(kind, heli, initial, mapping=None, host="127.0.0.1", port=None):
@@ -83,12 +83,13 @@ def fly(*, heli=None, start="ground", speed=0.0, altitude=0.0, duration=math.inf
     """Fly in real time.  Returns the loop (its ``stats``, final state) after ``duration`` s or a stop."""
     from helidyn.analysis.ground import on_ground
     from helidyn.analysis.trim import trim
+    from helidyn.config.loader import load_aircraft
     from helidyn.model.helicopter import Helicopter
     from helidyn.io.flightgear import DEFAULT_ORIGIN, FlightGearSender
     from helidyn.realtime.loop import RealtimeLoop, every
     from helidyn.realtime.recording import FlightRecorder
 
-    heli = heli or Helicopter(ground_contact=True, ground_effect=True)
+    heli = heli or Helicopter(load_aircraft(), ground_contact=True, ground_effect=True)
     if start == "ground":
         g = on_ground(heli)
         if not g.success:
@@ -109,11 +110,11 @@ def fly(*, heli=None, start="ground", speed=0.0, altitude=0.0, duration=math.inf
     if status:
         def show(f):
             o = h.outputs(f.x, f.u)
-            phi, th, psi = (math.degrees(a) for a in euler_from_quat(*f.x[S.Q0:S.Q3 + 1]))
+            phi, th, psi = (math.degrees(a) for a in euler_from_quat(*f.x[X_Q0:X_Q3 + 1]))
             st = loop.stats
-            out.write(f"\r t {f.t:7.2f} s  alt {-f.x[S.ZD]:7.1f} ft  IAS {o['vair'] * KT_PER_FPS:5.1f} kt  "
+            out.write(f"\r t {f.t:7.2f} s  alt {-f.x[X_ZD]:7.1f} ft  IAS {o['vair'] * KT_PER_FPS:5.1f} kt  "
                       f"pitch {th:5.1f}  roll {phi:5.1f}  hdg {psi % 360:5.1f} deg  power {o['p_req']:5.0f} hp  "
-                      f"rpm {f.x[S.OMEGA] * 30 / math.pi:5.1f}  step {1e6 * st.step_time_max:4.0f} us max  "
+                      f"rpm {f.x[X_OMEGA] * 30 / math.pi:5.1f}  step {1e6 * st.step_time_max:4.0f} us max  "
                       f"misses {st.deadline_misses}{'  PAUSED' if f.paused else ''}")
             out.flush()
         sinks.append(every(max(1, int(rate_hz // 4)), show))
@@ -133,7 +134,7 @@ def fly(*, heli=None, start="ground", speed=0.0, altitude=0.0, duration=math.inf
         rec = FlightRecorder(record, x0=x0, dt=1.0 / rate_hz, u0=u0, helicopter=h, trim=tr,
                              metadata={"start": start, "input": input_kind})
     loop = RealtimeLoop(h.derivatives, x0, u0, rate_hz=rate_hz, input_source=src, sinks=sinks, clock=clock,
-                        recorder=rec, names=S.NAMES, limits=S.RUNAWAY_LIMITS)
+                        recorder=rec, names=STATE_NAMES, limits=state.RUNAWAY_LIMITS)
     try:
         loop.run(duration)
     except KeyboardInterrupt:

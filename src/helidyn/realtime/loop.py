@@ -65,11 +65,11 @@ so they are safe to call from a sink, from an input source or from another threa
 
 Example::
 
-    from helidyn.model.helicopter import Helicopter
+    from helidyn import load_helicopter
     from helidyn.analysis.trim import trim
     from helidyn.realtime.loop import RealtimeLoop
 
-    tr = trim(Helicopter(), airspeed=0.0, altitude=100.0)
+    tr = trim(load_helicopter(), airspeed=0.0, altitude=100.0)
     loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=100.0,
                         input_source=my_pilot, sinks=[my_display])
     loop.run(60.0)            # one minute, paced to time.perf_counter
@@ -87,9 +87,10 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from helidyn.model import state as S
+from helidyn.model import state
 from helidyn.integrate.rk4 import rk4_step
 from helidyn.integrate.rk4 import check_state
+from helidyn.model.indices import NX, STATE_NAMES
 
 __all__ = [
     "DEFAULT_RATE_HZ",
@@ -355,9 +356,9 @@ class RealtimeLoop:
         if not np.all(np.isfinite(self.u0)):
             raise ValueError(f"u0 = {self.u0!r} must be finite")
         if names is None:
-            names = S.NAMES if self.x0.size == S.NX else tuple(f"x[{i}]" for i in range(self.x0.size))
-        if limits is None and self.x0.size == S.NX:
-            limits = S.RUNAWAY_LIMITS
+            names = STATE_NAMES if self.x0.size == NX else tuple(f"x[{i}]" for i in range(self.x0.size))
+        if limits is None and self.x0.size == NX:
+            limits = state.RUNAWAY_LIMITS
         self.names = tuple(names)
         self.limits = None if limits is None else np.asarray(limits, dtype=float)
         msg = check_state(self.t0, self.x0, self.names, self.limits)

@@ -55,9 +55,10 @@ from typing import Any
 import numpy as np
 
 from helidyn import __version__
-from helidyn.model import state as S
 from helidyn.integrate.rk4 import rk4_step
 from helidyn.realtime.loop import Frame, RealtimeLoop
+from helidyn.model.indices import CONTROL_NAMES, CONTROL_UNITS, STATE_NAMES, STATE_UNITS
+from helidyn.model.indices import GUST_NAMES, GUST_UNITS
 
 __all__ = [
     "FORMAT",
@@ -115,7 +116,7 @@ def _helicopter_info(heli) -> dict[str, Any]:
             # informative only: the SCAS gains and engagement are in the parameter vector
             "scas": _jsonable(getattr(heli, "scas", None)),
             # may hold inf (an "unlimited" parameter): stored as the string "inf"
-            "parameters": _jsonable(_floats(heli.p))}
+            "parameters": _jsonable(_floats(heli.prm))}
 
 
 def _trim_info(tr) -> dict[str, Any]:
@@ -129,8 +130,8 @@ def _trim_info(tr) -> dict[str, Any]:
 
 def _default_controls(n: int | None) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """Names and units of a helicopter control vector of length ``n`` (5, or 11 with gusts)."""
-    names, units = tuple(S.CONTROL_NAMES), tuple(S.CONTROL_UNITS)
-    gust_names, gust_units = getattr(S, "GUST_NAMES", ()), getattr(S, "GUST_UNITS", ())
+    names, units = tuple(CONTROL_NAMES), tuple(CONTROL_UNITS)
+    gust_names, gust_units = GUST_NAMES, GUST_UNITS
     if n is None or n == len(names):
         return names, units
     if gust_names and n == len(names) + len(gust_names):
@@ -174,7 +175,7 @@ class FlightRecorder:
     """
 
     def __init__(self, path: str | os.PathLike, *, x0, dt: float, t0: float = 0.0, u0=None,
-                 state_names=S.NAMES, state_units=S.UNITS, control_names=None,
+                 state_names=STATE_NAMES, state_units=STATE_UNITS, control_names=None,
                  control_units=None, helicopter: Any = None, trim: Any = None,
                  seed: int | None = None, metadata: Mapping[str, Any] | None = None,
                  flush_every: int = 100) -> None:
@@ -382,7 +383,7 @@ def helicopter_from_header(header: Mapping[str, Any]):
     if "wind_ned" in opts:
         opts["wind_ned"] = tuple(opts["wind_ned"])
     p = np.array([float(v) for v in info["parameters"]], dtype=float)  # float("inf") reads the strings
-    return Helicopter(ac, p=p, **opts)
+    return Helicopter(ac, prm=p, **opts)
 
 
 @dataclass
