@@ -41,6 +41,7 @@ except ImportError:  # pragma: no cover - plain checkout without the editable in
     sys.path.insert(0, str(REPO / "src"))
 
 from helidyn import study as S  # noqa: E402
+from helidyn.study.executors import _cpu_count  # noqa: E402
 
 
 def workloads(scale):
@@ -100,7 +101,7 @@ def timed_run(spec, out, **kw):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--workers", type=int, default=S._cpu_count(), help="LocalCluster worker processes")
+    ap.add_argument("--workers", type=int, default=_cpu_count(), help="LocalCluster worker processes")
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions per row (median reported)")
     ap.add_argument("--scale", type=float, default=1.0, help="multiply the number of cases")
     ap.add_argument("--out", default=str(REPO / "out" / "bench" / "study_results.json"))
