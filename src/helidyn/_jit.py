@@ -10,8 +10,11 @@ debugger step through the equations and gives the same results to round-off
 Compiled functions bake in module-level constants of *other* modules (the
 state and parameter layouts), while numba checks a cache entry only against
 the function's own source file.  So the cache lives in a directory named
-after a hash of the whole package's source: any change anywhere in helidyn
-gets a fresh cache, never a stale one.  ``HELIDYN_CACHE_DIR`` overrides the
+after a hash of the source of the compiled core (:data:`CORE`: the packages
+and modules that hold compiled functions and everything they import): any
+change there gets a fresh cache, never a stale one, while an edit of the CLI,
+the studies or the docs keeps the compiled model (tests/unit/test_architecture.py
+checks that compiled code lives in CORE and imports only from it).  ``HELIDYN_CACHE_DIR`` overrides the
 parent directory (default: ``$XDG_CACHE_HOME/helidyn`` or ``~/.cache/helidyn``).
 """
 from __future__ import annotations
@@ -23,10 +26,18 @@ from pathlib import Path
 DISABLED = os.environ.get("HELIDYN_NO_JIT", "") not in ("", "0")
 
 
+#: the compiled core: these packages and modules (relative to the helidyn package) name the cache
+CORE = ("model", "environment", "integrate", "_jit.py", "constants.py", "units.py")
+
+
 def _source_hash(root=None) -> str:
     root = Path(root) if root is not None else Path(__file__).resolve().parent
     h = hashlib.sha1()
-    for f in sorted(root.rglob("*.py")):
+    files = []
+    for part in CORE:
+        p = root / part
+        files += sorted(p.rglob("*.py")) if p.is_dir() else [p]
+    for f in files:
         h.update(str(f.relative_to(root)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]

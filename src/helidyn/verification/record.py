@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from helidyn.model.indices import X_Q
 
 
 @dataclass
@@ -32,7 +33,7 @@ class Check:
 
 
 def _rotor_oracle(quick):
-    from helidyn.model import rotor as R
+    from helidyn.model import rotor
     from helidyn.verification.blade_element import RotorCase, flap_accelerations, loads
 
     rng = np.random.default_rng(1)
@@ -53,16 +54,16 @@ def _rotor_oracle(quick):
         rows = []
         for mu, c in cases:
             sig = c.n_b * c.c / (math.pi * c.R)
-            rp = R.rotor_parameters(c.R, c.a, sig, c.n_b, c.c, c.eps, c.I_beta, c.M_beta, c.K_beta, c.K1, c.theta_t,
+            rp = rotor.rotor_parameters(c.R, c.a, sig, c.n_b, c.c, c.eps, c.I_beta, c.M_beta, c.K_beta, c.K1, c.theta_t,
                                     0.0, False, g=c.g)
             om = c.Omega
-            gam = R.lock_number(rp, c.rho)
+            gam = rotor.lock_number(rp, c.rho)
             f0 = c.rho * math.pi * c.R ** 2 * (om * c.R) ** 2 * sig * c.a / 2
-            T = f0 * R.thrust_coefficient_over_f0(rp, c.mu, c.lam, c.p_w / om, c.theta0, c.B1c, c.a0, c.a1, c.b1,
+            T = f0 * rotor.thrust_coefficient_over_f0(rp, c.mu, c.lam, c.p_w / om, c.theta0, c.B1c, c.a0, c.a1, c.b1,
                                                   c.a0d / om, c.b1d / om) - c.n_b * c.M_beta / c.g * c.a0dd
-            h, y, q = R.hub_wind_forces(rp, c.mu, c.lam, c.p_w / om, c.q_w / om, c.theta0, c.A1c, c.B1c, c.delta,
+            h, y, q = rotor.hub_wind_forces(rp, c.mu, c.lam, c.p_w / om, c.q_w / om, c.theta0, c.A1c, c.B1c, c.delta,
                                         c.a0, c.a1, c.b1, c.a0d / om, c.a1d / om, c.b1d / om)
-            dd = R.flap_accelerations(rp, gam, om, c.mu, c.lam, c.p_w / om, c.q_w / om, c.pdot_w, c.qdot_w, c.theta0,
+            dd = rotor.flap_accelerations(rp, gam, om, c.mu, c.lam, c.p_w / om, c.q_w / om, c.pdot_w, c.qdot_w, c.theta0,
                                       c.A1c, c.B1c, c.n_H, c.a0, c.a1, c.b1, c.a0d, c.a1d, c.b1d)
             ref = loads(c)
             fa = flap_accelerations(c)
@@ -87,9 +88,10 @@ def _rotor_oracle(quick):
 
 def _hover_momentum():
     from helidyn.analysis.trim import trim
+    from helidyn.config.loader import load_aircraft
     from helidyn.model.helicopter import Helicopter
 
-    h = Helicopter()
+    h = Helicopter(load_aircraft())
     r = trim(h, airspeed=0.0)
     ac = h.aircraft
     out = h.outputs(r.x, r.u)
@@ -155,17 +157,17 @@ def _turbulence(quick):
 def _linear_vs_nonlinear():
     from helidyn.analysis.linearize import linearize_6dof, linearize_full, residualize
     from helidyn.analysis.trim import trim
-    from helidyn.model import state as S
+    from helidyn.config.loader import load_aircraft
     from helidyn.model.helicopter import Helicopter
     from helidyn.sim.inputs import ControlInputs, Doublet
     from helidyn.sim.run import linear_response, simulate
     from helidyn.units import FPS_PER_KT
 
-    tr = trim(Helicopter(), airspeed=60 * FPS_PER_KT)
+    tr = trim(Helicopter(load_aircraft()), airspeed=60 * FPS_PER_KT)
     inp = ControlInputs(lon=Doublet(start=0.5, amplitude=0.1, width=1.0))
     h = simulate(tr, 4.0, inputs=inp, dt=0.005)
     lin = linear_response(linearize_full(tr), h, inp)
-    peak = np.max(np.abs(h["q"] - tr.x[S.Q]))
+    peak = np.max(np.abs(h["q"] - tr.x[X_Q]))
     err = float(np.max(np.abs(lin["q"] - h["q"])) / peak)
     a = linearize_6dof(tr)
     r = residualize(linearize_full(tr))
