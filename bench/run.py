@@ -28,6 +28,7 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from helidyn.model.indices import NX, STATE_NAMES, U_LON, X_OMEGA, X_P, X_Q0, X_Q3, X_R, X_U, X_W, X_ZD
 
 REPO = Path(__file__).resolve().parent.parent
 OUT_DEFAULT = REPO / "out" / "bench" / "results.json"
@@ -116,20 +117,21 @@ def bench_model_and_analysis(rows, details, reps):
     """Derivative evaluations, trim, sweep and linearization (all in this process)."""
     from helidyn.analysis.linearize import linearize_6dof
     from helidyn.analysis.trim import trim
-    from helidyn.model import state as S
-    from helidyn.model.helicopter import NDIAG, Helicopter, derivatives_core
+    from helidyn import load_helicopter
+    from helidyn.model.helicopter import derivatives_core
+    from helidyn.model.indices import NDIAG
     from helidyn.units import kt_to_fps
 
     _section("trim, sweep, linearization")
     v_cruise = kt_to_fps(CRUISE_KT)
 
     t0 = time.perf_counter()
-    heli = Helicopter()
+    heli = load_helicopter()
     t_heli = time.perf_counter() - t0
-    rows.append(_time_row("helicopter_construct_first", "Helicopter() construction, first in process",
+    rows.append(_time_row("helicopter_construct_first", "load_helicopter() construction, first in process",
                           [t_heli], note="loads and derives the built-in AH-1G aircraft file"))
-    rows.append(_time_row("helicopter_construct", "Helicopter() construction, warm",
-                          _time_repeats(Helicopter, reps["short"])))
+    rows.append(_time_row("helicopter_construct", "load_helicopter() construction, warm",
+                          _time_repeats(load_helicopter, reps["short"])))
 
     # First trim in this process: the compiled model core is loaded from the numba
     # cache (or compiled, if the cache is missing or stale) inside this call.
@@ -184,8 +186,8 @@ def bench_model_and_analysis(rows, details, reps):
     # ---- derivative evaluations at the 100 kt trim
     _section("derivative evaluations")
     h = tr100.helicopter
-    x, u, p = tr100.x.copy(), tr100.u.copy(), h.p
-    xd, dg = np.empty(S.NX), np.empty(NDIAG)
+    x, u, p = tr100.x.copy(), tr100.u.copy(), h.prm
+    xd, dg = np.empty(NX), np.empty(NDIAG)
     n_calls = reps["evals"]
 
     def core_loop():
@@ -230,14 +232,13 @@ _QUANTITIES = ("u ft/s", "v ft/s", "w ft/s", "p deg/s", "q deg/s", "r deg/s",
 
 def _helidyn_history(res):
     """Comparable quantities (see _QUANTITIES) from a helidyn SimResult."""
-    from helidyn.model import state as S
     from helidyn.model.rigid_body import euler_from_quat
     from helidyn.units import RPM_PER_RADS
 
     x = res.x
-    eul = np.degrees(np.array([euler_from_quat(*q) for q in x[:, S.Q0:S.Q3 + 1]]))
-    return np.column_stack([x[:, S.U:S.W + 1], np.degrees(x[:, S.P:S.R + 1]), eul, -x[:, S.ZD],
-                            x[:, S.OMEGA] * RPM_PER_RADS])
+    eul = np.degrees(np.array([euler_from_quat(*q) for q in x[:, X_Q0:X_Q3 + 1]]))
+    return np.column_stack([x[:, X_U:X_W + 1], np.degrees(x[:, X_P:X_R + 1]), eul, -x[:, X_ZD],
+                            x[:, X_OMEGA] * RPM_PER_RADS])
 
 
 def _max_diff(a, b):
@@ -249,7 +250,6 @@ def _max_diff(a, b):
 
 def bench_simulation(rows, details, reps, tr100):
     """Real-time factor of fixed-step RK4 in steady 100 kt flight, and its step convergence."""
-    from helidyn.model import state as S
     from helidyn.integrate.rk4 import rk4
 
     _section("simulation (RK4)")
@@ -264,15 +264,15 @@ def bench_simulation(rows, details, reps, tr100):
     def doublet(t, x):
         uu = u0.copy()
         if 1.0 - 1e-6 <= t < 2.0 - 1e-6:
-            uu[S.U_LON] += amp
+            uu[U_LON] += amp
         elif 2.0 - 1e-6 <= t < 3.0 - 1e-6:
-            uu[S.U_LON] -= amp
+            uu[U_LON] -= amp
         return uu
 
     t_conv = 10.0
     hist = {}
     for dt in (0.02, 0.01, 0.005):
-        r = rk4(h.derivatives, x0, t_conv, dt, u=doublet, names=S.NAMES)
+        r = rk4(h.derivatives, x0, t_conv, dt, u=doublet, names=STATE_NAMES)
         if not r.success:
             raise SystemExit(f"convergence run at dt={dt} failed: {r.message}")
         hist[dt] = _helidyn_history(r)
@@ -301,7 +301,7 @@ def bench_simulation(rows, details, reps, tr100):
         box = {}
 
         def run(dt=dt):
-            box["r"] = rk4(h.derivatives, x0, t_sim, dt, u=u0, names=S.NAMES)
+            box["r"] = rk4(h.derivatives, x0, t_sim, dt, u=u0, names=STATE_NAMES)
 
         times = _time_repeats(run, reps["sim"])
         r = box["r"]
@@ -326,8 +326,8 @@ def bench_simulation(rows, details, reps, tr100):
 
     n_steps = int(round(t_sim / 0.01))
     us = np.tile(u0, (n_steps + 1, 1))
-    run_compiled(h.p, x0, us[:11], 0.01)                       # compile / load the cache
-    times = _time_repeats(lambda: run_compiled(h.p, x0, us, 0.01), reps["sim"])
+    run_compiled(h.prm, x0, us[:11], 0.01)                       # compile / load the cache
+    times = _time_repeats(lambda: run_compiled(h.prm, x0, us, 0.01), reps["sim"])
     comp = _rate_row("rtf_helidyn_compiled", f"helidyn real-time factor, compiled rk4 dt=0.01 s, steady {CRUISE_KT:.0f} kt",
                      times, t_sim, "sim s / wall s", target=">= JSBSim",
                      note=f"helidyn.integrate.batch.run_compiled (used by helidyn.sim.run.simulate); "
@@ -338,11 +338,11 @@ def bench_simulation(rows, details, reps, tr100):
         nb = 200
         x0s = np.tile(x0, (nveh, 1))
         ub = np.tile(u0, (nveh, nb + 1, 1))
-        batch_simulate(h.p, x0s[:1], ub[:1, :3], 0.01, outputs=False)
+        batch_simulate(h.prm, x0s[:1], ub[:1, :3], 0.01, outputs=False)
         # Three untimed full-size runs first: the first runs after a large allocation pay for the
         # operating system's first touch of fresh memory (and the thread pool's start), up to 40 %
         # at N = 1000 here; a long study runs in the steady state measured after them.
-        times = _time_repeats(lambda: batch_simulate(h.p, x0s, ub, 0.01, outputs=False),
+        times = _time_repeats(lambda: batch_simulate(h.prm, x0s, ub, 0.01, outputs=False),
                               max(3, reps["sim"]), warmup=3)
         rows.append(_rate_row(f"batch_{nveh}", f"batch throughput, N = {nveh} (prange on all cores, {nb} steps)",
                               times, nveh * nb, "vehicle-steps / s",
@@ -351,7 +351,7 @@ def bench_simulation(rows, details, reps, tr100):
                               note="every state stored; a fresh output array per call"))
         if nveh == 1000:
             buf = np.empty((nveh, nb + 1, x0.size))
-            times = _time_repeats(lambda: batch_simulate(h.p, x0s, ub, 0.01, outputs=False, out=buf),
+            times = _time_repeats(lambda: batch_simulate(h.prm, x0s, ub, 0.01, outputs=False, out=buf),
                                   max(3, reps["sim"]), warmup=3)
             rows.append(_rate_row("batch_1000_reused", "batch throughput, N = 1000, reused output buffer (out=)",
                                   times, nveh * nb, "vehicle-steps / s", target=">= 1,000,000", floor=1e6,
@@ -575,14 +575,14 @@ def bench_cli(rows, details, reps):
 
     # Stand-in for `helidyn trim` until it exists: a fresh interpreter that
     # imports helidyn, builds the AH-1G and trims it at 100 kt.
-    code = ("from helidyn.model.helicopter import Helicopter; from helidyn.analysis.trim import trim; "
+    code = ("from helidyn import load_helicopter; from helidyn.analysis.trim import trim; "
             "from helidyn.units import kt_to_fps; "
-            f"r = trim(Helicopter(), airspeed=kt_to_fps({CRUISE_KT}), altitude={ALTITUDE_FT}); "
+            f"r = trim(load_helicopter(), airspeed=kt_to_fps({CRUISE_KT}), altitude={ALTITUDE_FT}); "
             "import sys; sys.exit(0 if r.success else 1)")
     cmd = [sys.executable, "-c", code]
     t1, rc1, _ = _run_cli(cmd)
     warm = [_run_cli(cmd)[0] for _ in range(reps["cli"])]
-    rows.append(_time_row("api_trim_fresh_process", "fresh `python -c` import + Helicopter() + trim 100 kt",
+    rows.append(_time_row("api_trim_fresh_process", "fresh `python -c` import + load_helicopter() + trim 100 kt",
                           warm, unit="s", scale=1.0,
                           target="" if has_trim else "<= 2 s",
                           limit=None if has_trim else 2.0,

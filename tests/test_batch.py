@@ -4,32 +4,32 @@ import pytest
 
 from helidyn._jit import DISABLED
 from helidyn.analysis.trim import trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
+from helidyn import load_helicopter
 from helidyn.integrate.batch import batch_simulate, run_compiled
 from helidyn.integrate.rk4 import rk4
 from helidyn.units import FPS_PER_KT
+from helidyn.model.indices import NU, NU_GUST, NX, U_GUST, U_LAT, U_LON
 
 DT = 0.01
 
 
 @pytest.fixture(scope="module")
 def trims():
-    h = Helicopter()
+    h = load_helicopter()
     return [trim(h, airspeed=v * FPS_PER_KT) for v in (0.0, 60.0, 120.0)]
 
 
 def _controls(tr, n, amp):
     us = np.tile(tr.u, (n + 1, 1))
-    us[20:45, S.U_LON] += amp
-    us[45:70, S.U_LAT] -= amp
+    us[20:45, U_LON] += amp
+    us[45:70, U_LAT] -= amp
     return us
 
 
 def test_compiled_loop_is_bit_identical_to_the_python_rk4(trims):
     for tr in trims:
         us = _controls(tr, 300, 0.2)
-        xs, dg, done = run_compiled(tr.helicopter.p, tr.x, us, DT)
+        xs, dg, done = run_compiled(tr.helicopter.prm, tr.x, us, DT)
         ref = rk4(tr.helicopter.derivatives, tr.x, 300 * DT, DT, u=lambda t, x: us[int(round(t / DT))])
         assert done == 300 and np.array_equal(xs, ref.x)
         # outputs of the compiled loop are the model's outputs at each stored state
@@ -43,10 +43,10 @@ def test_batch_equals_single_vehicle_runs(trims):
     n = 200
     ps, x0s, uss = [], [], []
     for k, tr in enumerate(trims * 2):
-        u = np.zeros((n + 1, S.NU_GUST))
-        u[:, :S.NU] = _controls(tr, n, 0.1 * (k + 1))
-        u[:, S.U_GUST:] = rng.normal(0.0, [1.0, 1.0, 1.0, 0.01, 0.01, 0.01], size=(n + 1, 6)) * (k % 2)
-        ps.append(tr.helicopter.p)
+        u = np.zeros((n + 1, NU_GUST))
+        u[:, :NU] = _controls(tr, n, 0.1 * (k + 1))
+        u[:, U_GUST:] = rng.normal(0.0, [1.0, 1.0, 1.0, 0.01, 0.01, 0.01], size=(n + 1, 6)) * (k % 2)
+        ps.append(tr.helicopter.prm)
         x0s.append(tr.x)
         uss.append(u)
     xb, db, done = batch_simulate(np.array(ps), np.array(x0s), np.array(uss), DT)
@@ -62,8 +62,8 @@ def test_divergent_vehicle_stops_alone(trims):
     tr = trims[1]
     good = _controls(tr, 400, 0.1)
     bad = good.copy()
-    bad[10:, S.U_LAT] += 50.0            # far beyond travel: the aircraft rolls over and diverges
-    xb, _, done = batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), np.array([good, bad]), DT, outputs=False)
+    bad[10:, U_LAT] += 50.0            # far beyond travel: the aircraft rolls over and diverges
+    xb, _, done = batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), np.array([good, bad]), DT, outputs=False)
     assert done[0] == 400 and done[1] < 400
     assert np.all(np.isfinite(xb[1, :done[1] + 1]))
 
@@ -79,13 +79,13 @@ def test_no_allocation_inside_the_compiled_step_loop():
 import numpy as np
 from numba.core.runtime import rtsys
 from helidyn.analysis.trim import trim
-from helidyn.model.helicopter import Helicopter
+from helidyn import load_helicopter
 from helidyn.integrate.batch import run_compiled
-tr = trim(Helicopter(), airspeed=100.0)
+tr = trim(load_helicopter(), airspeed=100.0)
 def allocations(n):
     us = np.tile(tr.u, (n + 1, 1))
     before = rtsys.get_allocation_stats()
-    run_compiled(tr.helicopter.p, tr.x, us, 0.01)
+    run_compiled(tr.helicopter.prm, tr.x, us, 0.01)
     return rtsys.get_allocation_stats().alloc - before.alloc
 allocations(5)
 print(allocations(100), allocations(1000))
@@ -100,12 +100,12 @@ def test_batch_into_a_reused_output_buffer(trims):
     gets one clear message naming the shape it needs."""
     tr = trims[1]
     us = np.array([_controls(tr, 50, 0.1), _controls(tr, 50, -0.1)])
-    ref, _, _ = batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, outputs=False)
-    buf = np.full((2, 51, S.NX), np.nan)
+    ref, _, _ = batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), us, DT, outputs=False)
+    buf = np.full((2, 51, NX), np.nan)
     for _ in range(2):                       # reused: the second run overwrites the first
-        xs, _, done = batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, outputs=False, out=buf)
+        xs, _, done = batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), us, DT, outputs=False, out=buf)
         assert xs is buf and np.all(done == 50) and np.array_equal(buf, ref)
     with pytest.raises(ValueError, match=r"shape \(2, 51, 43\).*got shape \(2, 50, 43\)"):
-        batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, out=np.zeros((2, 50, S.NX)))
+        batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), us, DT, out=np.zeros((2, 50, NX)))
     with pytest.raises(ValueError, match="got shape .* dtype float32"):
-        batch_simulate(tr.helicopter.p, np.array([tr.x, tr.x]), us, DT, out=np.zeros((2, 51, S.NX), np.float32))
+        batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), us, DT, out=np.zeros((2, 51, NX), np.float32))

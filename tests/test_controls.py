@@ -5,10 +5,12 @@ import numpy as np
 import pytest
 
 from helidyn.config.loader import load_aircraft
-from helidyn.model import rotor as R
+from helidyn.model import rotor
 from helidyn.model.controls import (blade_angles, check_travel, cyclic_phasing, from_alternate_zero, from_percent,
                                     to_percent)
-from helidyn.model.params import P_MR, build_parameters
+from helidyn.model.params import build_parameters
+from helidyn.model.indices import P_MR
+from helidyn.model.indices import NRP
 
 AH1G = load_aircraft()
 HINGELESS = AH1G.replace({"main_rotor.type": "articulated", "main_rotor.hinge_offset": 0.08,
@@ -18,12 +20,12 @@ HINGELESS = AH1G.replace({"main_rotor.type": "articulated", "main_rotor.hinge_of
 def _hover_steady_flapping(ac, a1c, b1c):
     """Steady a0, a1, b1 at hover (mu = 0, no rates) from the rotor's flapping equation."""
     p = build_parameters(ac)
-    rp = p[P_MR:P_MR + R.NRP]
+    rp = p[P_MR:P_MR + NRP]
     gam = ac.main_rotor.lock_number
     om = ac.main_rotor.omega
 
     def res(z):
-        return np.array(R.flap_accelerations(rp, gam, om, 0.0, -0.05, 0.0, 0.0, 0.0, 0.0, 0.25, a1c, b1c, 1.0,
+        return np.array(rotor.flap_accelerations(rp, gam, om, 0.0, -0.05, 0.0, 0.0, 0.0, 0.0, 0.25, a1c, b1c, 1.0,
                                              z[0], z[1], z[2], 0.0, 0.0, 0.0))
     z0 = np.array([ac.main_rotor.precone, 0.0, 0.0])
     J = np.column_stack([(res(z0 + d) - res(z0 - d)) / 2e-6 for d in np.eye(3) * 1e-6])

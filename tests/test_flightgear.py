@@ -1,4 +1,4 @@
-"""Tests for helidyn.io.flightgear.
+"""Tests for helidyn.io.flightgear, helidyn.io.geodetic and helidyn.io.pilot_json.
 
 The packet checks do not reuse the module's layout tables. They read and write each
 field at the byte offset given in /work/shared/reference/ecosystem.md (sections 1.2 and
@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from helidyn.io import flightgear as fg
+from helidyn.io import pilot_json as pj
 
 FT = 0.3048  # m per ft
 
@@ -462,23 +463,23 @@ def test_controls_receiver_keeps_newest_and_counts_malformed():
 
 # --- JSON control protocol -----------------------------------------------------------
 
-LIMITS = fg.TravelLimits(lon=(-5.0, 5.0), col=(0.0, 10.0), lat=(-4.0, 4.0), ped=(-3.0, 3.0))
+LIMITS = pj.TravelLimits(lon=(-5.0, 5.0), col=(0.0, 10.0), lat=(-4.0, 4.0), ped=(-3.0, 3.0))
 
 
 def test_json_valid_and_clamped():
-    r = fg.decode_pilot_json(b'{"lon": 1.5, "col": 4, "lat": -0.25, "ped": 0.0}', LIMITS)
+    r = pj.decode_pilot_json(b'{"lon": 1.5, "col": 4, "lat": -0.25, "ped": 0.0}', LIMITS)
     assert r.error_kind is None and r.message is None
     assert (r.command.lon, r.command.col, r.command.lat, r.command.ped) == (1.5, 4.0, -0.25, 0.0)
     assert r.command.throttle is None and r.command.clamped == ()
     assert r.command.as_array().tolist() == [1.5, 4.0, -0.25, 0.0]
 
-    r = fg.decode_pilot_json('{"lon": 9, "col": -1, "lat": 4, "ped": -3.5, "throttle": 2}', LIMITS)
+    r = pj.decode_pilot_json('{"lon": 9, "col": -1, "lat": 4, "ped": -3.5, "throttle": 2}', LIMITS)
     c = r.command
     assert (c.lon, c.col, c.lat, c.ped, c.throttle) == (5.0, 0.0, 4.0, -3.0, 1.0)
     assert c.clamped == ("lon", "col", "ped", "throttle")  # lat = 4 is exactly the limit
 
-    assert fg.decode_pilot_json(fg.encode_pilot_json(0.5, 1.0, -1.0, 2.0, throttle=0), LIMITS).command == \
-        fg.PilotCommand(0.5, 1.0, -1.0, 2.0, throttle=0.0)
+    assert pj.decode_pilot_json(pj.encode_pilot_json(0.5, 1.0, -1.0, 2.0, throttle=0), LIMITS).command == \
+        pj.PilotCommand(0.5, 1.0, -1.0, 2.0, throttle=0.0)
 
 
 BASE = '"lon": 1, "col": 2, "lat": 3, "ped": 0'
@@ -506,10 +507,10 @@ BASE = '"lon": 1, "col": 2, "lat": 3, "ped": 0'
     (b"[" * 2000 + b"]" * 2000, "bad_json"),  # deep nesting within the size limit
 ])
 def test_json_malformed_rejected_by_kind(payload, kind):
-    r = fg.decode_pilot_json(payload, LIMITS)
+    r = pj.decode_pilot_json(payload, LIMITS)
     assert r.command is None
     assert r.error_kind == kind, r.message
-    assert kind in fg.JSON_ERROR_KINDS and r.message
+    assert kind in pj.JSON_ERROR_KINDS and r.message
 
 
 def test_json_decoder_never_raises_on_fuzz():
@@ -528,13 +529,13 @@ def test_json_decoder_never_raises_on_fuzz():
                 data.insert(i, rng.choice(alphabet))
             else:
                 data[min(i, len(data) - 1)] = rng.choice(alphabet)
-        r = fg.decode_pilot_json(bytes(data), LIMITS)
+        r = pj.decode_pilot_json(bytes(data), LIMITS)
         if r.command is None:
-            assert r.error_kind in fg.JSON_ERROR_KINDS
+            assert r.error_kind in pj.JSON_ERROR_KINDS
         else:
             accepted += 1
             c = r.command
-            for name in fg.CONTROL_NAMES:
+            for name in pj.CONTROL_NAMES:
                 lo, hi = getattr(LIMITS, name)
                 assert lo <= getattr(c, name) <= hi
     assert accepted > 0  # mutations sometimes leave a valid packet; those must decode
@@ -542,25 +543,25 @@ def test_json_decoder_never_raises_on_fuzz():
 
 def test_travel_limits_validation():
     with pytest.raises(ValueError, match="col"):
-        fg.TravelLimits(lon=(-1, 1), col=(5, 5), lat=(-1, 1), ped=(-1, 1))
+        pj.TravelLimits(lon=(-1, 1), col=(5, 5), lat=(-1, 1), ped=(-1, 1))
     with pytest.raises(ValueError, match="ped"):
-        fg.TravelLimits(lon=(-1, 1), col=(0, 5), lat=(-1, 1), ped=(-1, float("inf")))
+        pj.TravelLimits(lon=(-1, 1), col=(0, 5), lat=(-1, 1), ped=(-1, float("inf")))
     with pytest.raises(ValueError, match="keys"):
-        fg.TravelLimits.from_mapping({"lon": (-1, 1), "col": (0, 1), "lat": (-1, 1)})
+        pj.TravelLimits.from_mapping({"lon": (-1, 1), "col": (0, 1), "lat": (-1, 1)})
     with pytest.raises(ValueError, match="lon"):
-        fg.encode_pilot_json(float("nan"), 0, 0, 0)
+        pj.encode_pilot_json(float("nan"), 0, 0, 0)
 
 
 def test_json_receiver_loopback_counts():
     limits = {"lon": (-5.0, 5.0), "col": (0.0, 10.0), "lat": (-4.0, 4.0), "ped": (-3.0, 3.0)}
-    with fg.PilotJsonReceiver(limits, host="127.0.0.1", port=0) as rx, \
+    with pj.PilotJsonReceiver(limits, host="127.0.0.1", port=0) as rx, \
             socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
         dest = ("127.0.0.1", rx.port)
         tx.sendto(json.dumps({"lon": 1, "col": 2, "lat": 3, "ped": 0}).encode(), dest)
         tx.sendto(b"{oops", dest)
         tx.sendto(b'{"lon": 1, "col": 2, "lat": 3, "ped": 0, "x": 1}', dest)
         tx.sendto(b'{"lon": NaN, "col": 2, "lat": 3, "ped": 0}', dest)
-        tx.sendto(fg.encode_pilot_json(7.0, 2.0, 0.0, -1.0), dest)  # clamped, and newest valid
+        tx.sendto(pj.encode_pilot_json(7.0, 2.0, 0.0, -1.0), dest)  # clamped, and newest valid
         latest = []
 
         def drained():

@@ -6,13 +6,14 @@ import subprocess
 import sys
 
 import numpy as np
+
+from helidyn import load_helicopter
 import pytest
 
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
 from helidyn.realtime.fly import fdm_state, fly
 from helidyn.realtime.recording import read_recording, replay
 from helidyn.realtime.loop import ManualClock
+from helidyn.model.indices import X_R, X_U
 
 
 def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):
@@ -26,7 +27,7 @@ def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):
     assert res.identical
     assert "alt" in out.getvalue() and "rpm" in out.getvalue()
     # on the skids with fixed controls nothing moves
-    assert np.max(np.abs(r.x[:, S.U:S.R + 1])) < 1e-3
+    assert np.max(np.abs(r.x[:, X_U:X_R + 1])) < 1e-3
 
 
 def test_fly_sends_flightgear_fdm_packets_on_loopback(tmp_path):
@@ -53,7 +54,7 @@ def test_fly_sends_flightgear_fdm_packets_on_loopback(tmp_path):
 
 def test_fdm_state_fields():
     from helidyn.analysis.trim import trim
-    tr = trim(Helicopter(), airspeed=120.0, altitude=1000.0)
+    tr = trim(load_helicopter(), airspeed=120.0, altitude=1000.0)
     st = fdm_state(tr.helicopter, tr.x, tr.u)
     assert st.airspeed_kt == pytest.approx(120.0 / 1.68781, rel=1e-4)
     assert st.rotor_rpm == pytest.approx(32.88 * 60 / (2 * np.pi))

@@ -5,24 +5,26 @@ import pytest
 
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import COMPONENTS, Helicopter
-from helidyn.environment.turbulence import DrydenTurbulence, mean_wind_ned
+from helidyn import load_helicopter
+from helidyn.model.indices import COMPONENTS
+from helidyn.environment.turbulence import DrydenTurbulence
+from helidyn.environment.wind import mean_wind_ned
 from helidyn.sim.run import simulate, turbulence_switch
 from helidyn.units import FPS_PER_KT
+from helidyn.model.indices import GUST_NAMES, NU, NU_GUST, U_GUST, X_Q, X_Q0, X_U, X_W
 
 KT = FPS_PER_KT
 
 
 @pytest.fixture(scope="module")
 def tr80():
-    return trim(Helicopter(), airspeed=80 * KT)
+    return trim(load_helicopter(), airspeed=80 * KT)
 
 
 def _gust_u(tr, g):
-    u = np.zeros(S.NU_GUST)
-    u[:S.NU] = tr.u
-    u[S.U_GUST:] = g
+    u = np.zeros(NU_GUST)
+    u[:NU] = tr.u
+    u[U_GUST:] = g
     return u
 
 
@@ -32,7 +34,7 @@ def test_velocity_gust_equals_the_opposite_aircraft_velocity_at_every_component(
     h = tr80.helicopter
     g = np.array([3.0, -2.0, 4.0, 0.0, 0.0, 0.0])
     x = tr80.x.copy()
-    x[S.U:S.W + 1] -= g[:3]
+    x[X_U:X_W + 1] -= g[:3]
     a = h.breakdown(tr80.x, _gust_u(tr80, g))
     b = h.breakdown(x, tr80.u)
     for comp in COMPONENTS[:-1]:
@@ -48,7 +50,7 @@ def test_rate_gust_enters_the_local_velocities_but_not_the_inertial_terms(tr80):
     qg = 0.05
     a = h.breakdown(tr80.x, _gust_u(tr80, [0, 0, 0, 0, qg, 0]))
     x = tr80.x.copy()
-    x[S.Q] -= qg
+    x[X_Q] -= qg
     b = h.breakdown(x, tr80.u)
     # (to 1e-4: the main rotor keeps the body rate in its flapping equation, so its inflow -- and the
     # downwash these components sit in -- differs by the rotor's small q-sensitivity)
@@ -56,7 +58,7 @@ def test_rate_gust_enters_the_local_velocities_but_not_the_inertial_terms(tr80):
         assert np.allclose(a[comp], b[comp], rtol=1e-4, atol=1e-6), comp
     assert abs(a["horizontal_stabilizer"][2] - h.breakdown(tr80.x, tr80.u)["horizontal_stabilizer"][2]) > 1.0
     xd_gust = h.derivatives(0.0, tr80.x, _gust_u(tr80, [0, 0, 0, 0, qg, 0]))
-    assert xd_gust[S.Q0] == h.derivatives(0.0, tr80.x, tr80.u)[S.Q0]          # kinematics use body rates
+    assert xd_gust[X_Q0] == h.derivatives(0.0, tr80.x, tr80.u)[X_Q0]          # kinematics use body rates
 
 
 def test_zero_intensity_has_no_effect_at_all(tr80):
@@ -93,7 +95,7 @@ def test_log_profile_wind_enters_the_air_relative_velocity(tr80):
 
 def test_disturbance_input_matrix(tr80):
     lm = linearize_full(tr80, gusts=True)
-    assert lm.E.shape == (len(lm.states), 6) and lm.disturbances == S.GUST_NAMES
+    assert lm.E.shape == (len(lm.states), 6) and lm.disturbances == GUST_NAMES
     # a velocity gust acts exactly like minus the velocity columns on the aerodynamic rows
     for j, name in enumerate(("u", "v", "w")):
         col = lm.A[:, lm.index(name)].copy()

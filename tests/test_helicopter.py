@@ -4,14 +4,16 @@ import numpy as np
 import pytest
 
 from helidyn.analysis.trim import trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import COMPONENTS, Helicopter
+from helidyn.model import state
+from helidyn import load_helicopter
+from helidyn.model.indices import COMPONENTS
 from helidyn.integrate.rk4 import rk4
+from helidyn.model.indices import NX, P_TR_DOWNWASH, STATE_NAMES, U_COL, U_LON, U_THROTTLE, X_A1S, X_B1S, X_OMEGA, X_P, X_Q, X_R, X_U, X_V, X_W
 
 
 @pytest.fixture(scope="module")
 def hover():
-    res = trim(Helicopter(), airspeed=0.0, altitude=0.0)
+    res = trim(load_helicopter(), airspeed=0.0, altitude=0.0)
     assert res.success, res.message
     return res
 
@@ -40,7 +42,7 @@ def test_control_signs_at_hover_follow_appendix_h(hover):
         du[k] = 0.1
         r_pos = rk4(h.derivatives, x, 0.3, 0.002, u=u + du)
         r_neg = rk4(h.derivatives, x, 0.3, 0.002, u=u - du)
-        rate = r_pos.x[-1, S.P + (axis - 3)] - r_neg.x[-1, S.P + (axis - 3)]
+        rate = r_pos.x[-1, X_P + (axis - 3)] - r_neg.x[-1, X_P + (axis - 3)]
         assert sign * rate > 0, f"control {k} gives the wrong rate sign"
     dz = _delta(h, x, u, 2, np.array([0, 0.1, 0, 0, 0]))
     assert dz < 0                               # collective up -> -Z
@@ -63,15 +65,15 @@ def test_free_flight_near_hover_stays_finite_and_sensible(hover):
     """5 s from a hand-disturbed near-hover state: no NaN, accelerations bounded."""
     h = hover.helicopter
     x = hover.x.copy()
-    x[S.U] += 2.0
-    x[S.V] -= 1.0
-    x[S.Q] += 0.02
-    res = rk4(h.derivatives, x, 5.0, 0.005, u=hover.u, names=S.NAMES, limits=S.RUNAWAY_LIMITS)
+    x[X_U] += 2.0
+    x[X_V] -= 1.0
+    x[X_Q] += 0.02
+    res = rk4(h.derivatives, x, 5.0, 0.005, u=hover.u, names=STATE_NAMES, limits=state.RUNAWAY_LIMITS)
     assert res.success, res.message
     acc = np.array([h.derivatives(0, xi, hover.u) for xi in res.x[::50]])
-    assert np.all(np.abs(acc[:, S.U:S.W + 1]) < 20.0)        # < 0.6 g
-    assert np.all(np.abs(acc[:, S.P:S.R + 1]) < 2.0)         # rad/s^2
-    assert abs(res.x[-1, S.OMEGA] - h.aircraft.main_rotor.omega) < 1.0
+    assert np.all(np.abs(acc[:, X_U:X_W + 1]) < 20.0)        # < 0.6 g
+    assert np.all(np.abs(acc[:, X_P:X_R + 1]) < 2.0)         # rad/s^2
+    assert abs(res.x[-1, X_OMEGA] - h.aircraft.main_rotor.omega) < 1.0
 
 
 def _airframe_held(h):
@@ -89,9 +91,9 @@ def test_governor_droop_and_recovery(hover):
     h = hover.helicopter
     om0 = h.aircraft.main_rotor.omega
     u = hover.u.copy()
-    u[S.U_COL] += 0.5
+    u[U_COL] += 0.5
     res = rk4(_airframe_held(h), hover.x, 20.0, 0.01, u=u)
-    om = res.x[:, S.OMEGA]
+    om = res.x[:, X_OMEGA]
     droop = om0 - om.min()
     assert droop > 0.05                                 # droops (about 1 %)
     assert abs(om[-1] - om0) < 0.01 * droop             # recovered to 1 % of the droop
@@ -103,9 +105,9 @@ def test_governor_droop_and_recovery(hover):
 def test_throttle_off_rotor_speed_decays(hover):
     h = hover.helicopter
     u = hover.u.copy()
-    u[S.U_THROTTLE] = 0.0
+    u[U_THROTTLE] = 0.0
     res = rk4(_airframe_held(h), hover.x, 3.0, 0.01, u=u)
-    om = res.x[:, S.OMEGA]
+    om = res.x[:, X_OMEGA]
     assert om[-1] < om[0] - 1.0 and np.all(np.diff(om[50:]) < 0)
 
 
@@ -113,23 +115,23 @@ def test_constant_rpm_mode_matches_an_ideal_governor(hover):
     """In the 9-DOF mode rotor speed is exactly constant; with the 10-DOF model at
     trim the governed speed stays put, and the airframe states agree."""
     h10 = hover.helicopter
-    h9 = Helicopter(rpm_mode="constant")
+    h9 = load_helicopter(rpm_mode="constant")
     u = hover.u.copy()
-    u[S.U_LON] += 0.05
+    u[U_LON] += 0.05
     r10 = rk4(h10.derivatives, hover.x, 1.0, 0.005, u=u)
     r9 = rk4(h9.derivatives, hover.x, 1.0, 0.005, u=u)
-    assert np.all(r9.x[:, S.OMEGA] == hover.x[S.OMEGA])
+    assert np.all(r9.x[:, X_OMEGA] == hover.x[X_OMEGA])
     # rotor speed varies slightly in 10-DOF; the body response agrees to the size of that effect
-    dom = np.max(np.abs(r10.x[:, S.OMEGA] - hover.x[S.OMEGA])) / hover.x[S.OMEGA]
+    dom = np.max(np.abs(r10.x[:, X_OMEGA] - hover.x[X_OMEGA])) / hover.x[X_OMEGA]
     assert dom < 5e-3
-    assert np.allclose(r10.x[:, S.Q], r9.x[:, S.Q], atol=0.05 * np.max(np.abs(r9.x[:, S.Q])) + 1e-6)
+    assert np.allclose(r10.x[:, X_Q], r9.x[:, X_Q], atol=0.05 * np.max(np.abs(r9.x[:, X_Q])) + 1e-6)
 
 
 def test_compiled_and_python_paths_agree(hover):
     import subprocess
     import sys
-    code = ("import numpy as np\nfrom helidyn.analysis.trim import trim\nfrom helidyn.model.helicopter import Helicopter\n"
-            "r = trim(Helicopter(), airspeed=100.0)\nx = r.x.copy(); x[3] += 0.1; x[15] += 0.01\n"
+    code = ("import numpy as np\nfrom helidyn.analysis.trim import trim\nfrom helidyn import load_helicopter\n"
+            "r = trim(load_helicopter(), airspeed=100.0)\nx = r.x.copy(); x[3] += 0.1; x[15] += 0.01\n"
             "print(repr(list(r.helicopter.derivatives(0.0, x, r.u))))")
     out = {}
     for flag in ("0", "1"):
@@ -152,21 +154,22 @@ def test_state_derivative_without_outputs_is_bit_identical(aircraft, options):
     Random states around a 60 kt trim (rates, attitudes, flapping, rotor speed,
     SCAS filter states and a low altitude for the ground paths all perturbed).
     """
-    from helidyn.model.helicopter import NDIAG, derivatives_core, derivatives_state
+    from helidyn.model.helicopter import derivatives_core, derivatives_state
+    from helidyn.model.indices import NDIAG
     from helidyn.units import FPS_PER_KT
 
-    h = Helicopter(aircraft, **options)
+    h = load_helicopter(aircraft, **options)
     tr = trim(h, airspeed=60 * FPS_PER_KT, altitude=30.0)
     assert tr.success, tr.message
     rng = np.random.default_rng(3)
     for _ in range(200):
-        x = tr.x + rng.normal(0.0, 1.0, S.NX) * np.r_[[5.0, 5.0, 5.0, 0.2, 0.2, 0.2], [0.02] * 4,
+        x = tr.x + rng.normal(0.0, 1.0, NX) * np.r_[[5.0, 5.0, 5.0, 0.2, 0.2, 0.2], [0.02] * 4,
                                                        [10.0, 10.0, 8.0], [0.01] * 6, [1.0, 5.0, 0.01, 0.01],
-                                                       [0.05] * (S.NX - 23)]
+                                                       [0.05] * (NX - 23)]
         u = np.r_[tr.u, rng.normal(0.0, 3.0, 6) * (rng.random() < 0.5)]
-        xa, xb = np.empty(S.NX), np.empty(S.NX)
-        derivatives_core(0.0, x, u, h.p, xa, np.empty(NDIAG))
-        derivatives_state(0.0, x, u, h.p, xb, np.full(NDIAG, np.nan))
+        xa, xb = np.empty(NX), np.empty(NX)
+        derivatives_core(0.0, x, u, h.prm, xa, np.empty(NDIAG))
+        derivatives_state(0.0, x, u, h.prm, xb, np.full(NDIAG, np.nan))
         assert np.array_equal(xa, xb, equal_nan=True)
 
 
@@ -174,20 +177,19 @@ def test_side_by_side_inflow_equals_one_rotor_after_the_other(hover):
     """Without main-rotor downwash data at the tail rotor (the built-in aircraft) the two inflows are
     solved side by side; forcing the sequential path (the flag set, the downwash fits still zero)
     gives the same derivative to round-off, over random states around hover and 100 kt."""
-    from helidyn.model import params as P
     from helidyn.units import FPS_PER_KT
 
-    h = Helicopter()
-    assert h.p[P.P_TR_DOWNWASH] == 0.0
-    p_seq = h.p.copy()
-    p_seq[P.P_TR_DOWNWASH] = 1.0
-    h_seq = Helicopter(p=p_seq)
+    h = load_helicopter()
+    assert h.prm[P_TR_DOWNWASH] == 0.0
+    p_seq = h.prm.copy()
+    p_seq[P_TR_DOWNWASH] = 1.0
+    h_seq = load_helicopter(prm=p_seq)
     rng = np.random.default_rng(8)
     for tr in (hover, trim(h, airspeed=100 * FPS_PER_KT)):
         for _ in range(100):
             x = tr.x.copy()
             x[:6] += rng.normal(0.0, 1.0, 6) * [5.0, 5.0, 5.0, 0.2, 0.2, 0.2]
-            x[S.A1S:S.B1S + 1] += rng.normal(0.0, 0.01, 2)
+            x[X_A1S:X_B1S + 1] += rng.normal(0.0, 0.01, 2)
             a = h.derivatives(0.0, x, tr.u)
             b = h_seq.derivatives(0.0, x, tr.u)
             assert np.allclose(a, b, rtol=1e-11, atol=1e-11)

@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from helidyn.integrate.rk4 import adaptive, rk4
+from helidyn.integrate.adaptive import adaptive
+from helidyn.integrate.rk4 import rk4
 
 
 def _osc(t, x, u):

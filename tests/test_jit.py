@@ -1,4 +1,4 @@
-"""The numba cache is keyed by the whole package's source, so it can never be stale."""
+"""The numba cache is keyed by the source of the compiled core, so it can never be stale."""
 import shutil
 from pathlib import Path
 
@@ -6,15 +6,27 @@ import helidyn
 from helidyn import _jit
 
 
-def test_cache_directory_follows_every_source_file(tmp_path):
+def test_cache_directory_follows_every_source_file_of_the_core(tmp_path):
     src = Path(helidyn.__file__).parent
     copy = tmp_path / "helidyn"
     shutil.copytree(src, copy, ignore=shutil.ignore_patterns("__pycache__"))
     h0 = _jit._source_hash(copy)
     assert h0 == _jit._source_hash(src)
-    # a change in the state layout (not in the file of the compiled function) changes the key
-    f = copy / "model" / "state.py"
+    # a change in the generated layout (not in the file of the compiled function) changes the key
+    f = copy / "model" / "indices.py"
     f.write_text(f.read_text() + "\n# layout change\n")
-    assert _jit._source_hash(copy) != h0
+    h1 = _jit._source_hash(copy)
+    assert h1 != h0
+    # and so does a change in the constants, the units or the integrator
+    for rel in ("constants.py", "units.py", "integrate/rk4.py", "environment/atmosphere.py"):
+        f = copy / rel
+        f.write_text(f.read_text() + "\n# change\n")
+        h2 = _jit._source_hash(copy)
+        assert h2 != h1, rel
+        h1 = h2
+    # an application module holds no compiled code: editing it keeps the compiled model
+    f = copy / "cli" / "main.py"
+    f.write_text(f.read_text() + "\n# change\n")
+    assert _jit._source_hash(copy) == h1
     if _jit.CACHE_DIR is not None:
         assert _jit.CACHE_DIR.endswith(h0)

@@ -8,12 +8,12 @@ from helidyn.analysis.linearize import (LinearizationError, STEP, derivative_tab
                                         linearize_full, residualize)
 from helidyn.analysis.modes import modes
 from helidyn.analysis.trim import trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
+from helidyn.model import state
+from helidyn import load_helicopter
 from helidyn.integrate.rk4 import rk4
 from helidyn.units import FPS_PER_KT
 
-HELI = Helicopter()
+HELI = load_helicopter()
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_small_input_linear_matches_nonlinear(trims, kt, axis, tol):
     du[:, axis] = np.where((res.t >= 0.5) & (res.t < 1.5), amp, np.where((res.t >= 1.5) & (res.t < 2.5), -amp, 0.0))
     y = lf.simulate(res.t, du)
     for group in (("u", "v", "w"), ("p", "q", "r")):
-        nl = {n: res.x[:, S.index(n)] - tr.x[S.index(n)] for n in group}
+        nl = {n: res.x[:, state.index(n)] - tr.x[state.index(n)] for n in group}
         peak = max(np.max(np.abs(v)) for v in nl.values())
         for n in group:
             err = np.max(np.abs(y[:, lf.index(n)] - nl[n]))
@@ -127,7 +127,8 @@ def test_modes_have_names_and_characteristics(trims):
 
 def test_statespace_and_savemat(trims, tmp_path):
     lm = linearize_6dof(trims[60])
-    lm.savemat(tmp_path / "lin.mat")
+    from helidyn.io.matfile import save_linear_model
+    save_linear_model(lm, tmp_path / "lin.mat")
     from scipy.io import loadmat
     d = loadmat(tmp_path / "lin.mat")
     assert np.allclose(d["F"], lm.A) and np.allclose(d["G"], lm.B)
@@ -137,7 +138,8 @@ def test_statespace_and_savemat(trims, tmp_path):
 
 
 def test_frequency_response_and_bode(trims, tmp_path):
-    from helidyn.analysis.linearize import bode_plot, frequency_response
+    from helidyn.analysis.linearize import frequency_response
+    from helidyn.io.plots import bode_plot
     lm = linearize_6dof(trims[60])
     # at low frequency the pitch-rate response to a longitudinal step tends to the DC gain -C A^-1 B
     h = frequency_response(lm, "q", "lon", [1e-6])

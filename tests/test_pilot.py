@@ -13,7 +13,7 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-from helidyn.io import flightgear as fg  # noqa: E402
+from helidyn.io import pilot_json as pj  # noqa: E402
 from helidyn.realtime.pilots import (CONTROL_NAMES, FlightGearPilot, JoystickMapping, JoystickPilot,  # noqa: E402
                                JsonPilot, KeyboardPilot, MappingError, PilotSource, control_travel,
                                lever_axis, load_joystick_mapping, shape_axis)
@@ -445,7 +445,7 @@ def test_flightgear_out_of_range_clamped_malformed_counted(udp):
                     lambda p, u: p.receiver.n_valid == 1)
         assert np.array_equal(u, [5.0, 9.0, 5.0, -3.0, 1.0]) and pilot.n_clamped == 4
         bad = [b"\x00" * 100, ctrls_packet(version=26), ctrls_packet(aileron=float("nan")),
-               fg.encode_pilot_json(0, 0, 0, 0)]
+               pj.encode_pilot_json(0, 0, 0, 0)]
         u2 = deliver(pilot, udp, bad, lambda p, u: p.n_malformed == 4)
         assert np.array_equal(u2, u) and within_travel(u2)
         assert pilot.receiver.errors == {"size": 2, "version": 1, "value": 1}
@@ -453,10 +453,10 @@ def test_flightgear_out_of_range_clamped_malformed_counted(udp):
 
 def test_json_pilot_clamps_counts_and_keeps_throttle(udp):
     with JsonPilot(port=0, initial=TRIM) as pilot:
-        u = deliver(pilot, udp, [fg.encode_pilot_json(1.0, 4.0, -0.5, 0.25)],
+        u = deliver(pilot, udp, [pj.encode_pilot_json(1.0, 4.0, -0.5, 0.25)],
                     lambda p, u: p.receiver.n_valid == 1)
         assert np.array_equal(u, [1.0, 4.0, -0.5, 0.25, 1.0])          # throttle kept at 1
-        u = deliver(pilot, udp, [fg.encode_pilot_json(99.0, -3.0, 0.0, 0.0, throttle=0)],
+        u = deliver(pilot, udp, [pj.encode_pilot_json(99.0, -3.0, 0.0, 0.0, throttle=0)],
                     lambda p, u: p.receiver.n_valid == 2)
         assert np.array_equal(u, [5.0, 0.0, 0.0, 0.0, 0.0]) and pilot.n_clamped == 1
         bad = [b"{not json", b'{"lon": 1, "col": 2, "lat": 3}', b'{"lon": NaN, "col": 2, "lat": 3, "ped": 0}',

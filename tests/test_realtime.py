@@ -2,15 +2,17 @@
 import math
 
 import numpy as np
+
+from helidyn import load_helicopter
 import pytest
 
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
+from helidyn.model import state
 from helidyn.sim.inputs import Doublet
 from helidyn.integrate.rk4 import rk4
 from helidyn.realtime.loop import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
+from helidyn.model.indices import NX, X_A1S, X_A1SDOT, X_P, X_Q
 
 
 def lag(t, x, u):
@@ -25,7 +27,7 @@ def make(clock=None, **kw):
 
 @pytest.fixture(scope="module")
 def hover():
-    tr = trim(Helicopter(), airspeed=0.0, altitude=100.0)
+    tr = trim(load_helicopter(), airspeed=0.0, altitude=100.0)
     assert tr.success, tr.message
     return tr
 
@@ -71,14 +73,14 @@ def test_loop_step_is_bit_identical_to_offline_rk4(hover):
         return hover.u + np.array([d(t), 0.0, -d(t - 0.2), 0.0, 0.0])
 
     x0 = hover.x.copy()
-    x0[S.Q] = 0.05
+    x0[X_Q] = 0.05
     loop = RealtimeLoop(hover.helicopter.derivatives, x0, hover.u, input_source=source, clock=ManualClock())
     for _ in range(50):
         loop.step_frame()
     ref = rk4(hover.helicopter.derivatives, x0, 0.5, 0.01, u=source)
     # both must really have flown 50 steps (a fault would leave both at x0 and "agree")
     assert ref.success and loop.fault is None and loop.k == 50 and len(ref.t) == 51
-    assert np.ptp(ref.x[:, S.Q]) > 0.01 and np.ptp(ref.x[:, S.A1SDOT]) > 0.1
+    assert np.ptp(ref.x[:, X_Q]) > 0.01 and np.ptp(ref.x[:, X_A1SDOT]) > 0.1
     assert np.array_equal(loop.x, ref.x[-1])
     assert loop.t == ref.t[-1]
 
@@ -377,7 +379,7 @@ def test_100hz_is_converged_against_200hz(hover):
     a = _piloted_run(hover, 100.0)
     b = _piloted_run(hover, 200.0)[1::2]        # the same instants t = 0.01, 0.02, ...
     c = _piloted_run(hover, 400.0)[3::4]
-    assert a.shape == b.shape == (500, S.NX)
+    assert a.shape == b.shape == (500, NX)
     tol = {"u": 1e-4, "v": 1e-4, "w": 1e-4,                 # ft/s
            "p": 2e-5, "q": 2e-5, "r": 2e-5,                 # rad/s
            "q0": 1e-6, "q1": 1e-6, "q2": 1e-6, "q3": 1e-6,  # quaternion
@@ -386,14 +388,14 @@ def test_100hz_is_converged_against_200hz(hover):
            "a1s_dot": 5e-3, "b1s_dot": 5e-3,                # rad/s
            "omega": 1e-4, "p_gas": 1e-2}                    # rad/s, hp
     for name, tl in tol.items():
-        i = S.INDEX[name]
+        i = state.INDEX[name]
         diff = np.max(np.abs(a[:, i] - b[:, i]))
         assert diff < tl, f"{name}: 100 Hz and 200 Hz differ by {diff:.3g} (tolerance {tl:g})"
     # the inputs really excited the aircraft (otherwise agreement would prove nothing)
-    assert np.ptp(a[:, S.P]) > 0.02 and np.ptp(a[:, S.A1SDOT]) > 0.3
+    assert np.ptp(a[:, X_P]) > 0.02 and np.ptp(a[:, X_A1SDOT]) > 0.3
     # and the difference shrinks by about 2^4 per halving of the step: RK4 is in its
     # asymptotic range at 100 Hz, not merely stable
-    i = S.A1S
+    i = X_A1S
     ratio = np.max(np.abs(a[:, i] - b[:, i])) / np.max(np.abs(b[:, i] - c[:, i]))
     assert 10.0 < ratio < 25.0
 

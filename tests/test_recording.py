@@ -2,21 +2,22 @@
 import json
 
 import numpy as np
+
+from helidyn import load_helicopter
 import pytest
 
 import helidyn
 from helidyn.analysis.trim import trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
 from helidyn.sim.inputs import Doublet
 from helidyn.realtime.loop import ManualClock, RealtimeLoop
 from helidyn.realtime.recording import (FlightRecorder, Recording, header_path, helicopter_from_header,
                                    read_recording, replay)
+from helidyn.model.indices import CONTROL_NAMES, GUST_NAMES, NX, STATE_NAMES, X_A1SDOT, X_Q
 
 
 @pytest.fixture(scope="module")
 def hover():
-    tr = trim(Helicopter(), airspeed=0.0, altitude=100.0)
+    tr = trim(load_helicopter(), airspeed=0.0, altitude=100.0)
     assert tr.success, tr.message
     return tr
 
@@ -53,7 +54,7 @@ def test_replay_of_2s_hover_flight_is_bit_for_bit(flight, hover):
     assert len(rec) == 200 and rec.k[-1] == 200 and np.all(rec.segment == 0)
     assert np.array_equal(rec.x[-1], loop.x)            # the file holds the loop's exact bits
     # the flight left trim: agreement below is not agreement of constant numbers
-    assert np.ptp(rec.x[:, S.Q]) > 0.02 and np.ptp(rec.x[:, S.A1SDOT]) > 0.1
+    assert np.ptp(rec.x[:, X_Q]) > 0.02 and np.ptp(rec.x[:, X_A1SDOT]) > 0.1
     res = replay(rec)                                   # model rebuilt from the header
     assert res.identical, res.first_mismatch
     assert res.rows == 200 and res.n_mismatched_rows == 0 and res.max_abs_diff == 0.0
@@ -90,15 +91,15 @@ def test_header_sidecar_contents(flight, hover):
     assert h["helidyn_version"] == helidyn.__version__
     assert h["rate_hz"] == 100.0 and h["dt"] == 0.01 and h["seed"] == 42
     assert h["aircraft"]["name"] == "AH-1G"
-    assert np.array_equal([float(v) for v in h["aircraft"]["parameters"]], hover.helicopter.p)
+    assert np.array_equal([float(v) for v in h["aircraft"]["parameters"]], hover.helicopter.prm)
     assert h["trim"]["success"] and h["trim"]["condition"]["airspeed"] == 0.0
     assert np.array_equal(h["trim"]["u"], hover.u) and np.array_equal(h["x0"], hover.x)
-    assert h["state_names"] == list(S.NAMES) and h["control_names"] == list(S.CONTROL_NAMES)
+    assert h["state_names"] == list(STATE_NAMES) and h["control_names"] == list(CONTROL_NAMES)
     assert h["columns"][:8] == ["segment", "k", "t", "ctl_lon", "ctl_col", "ctl_lat", "ctl_ped", "ctl_throttle"]
     assert h["complete"] and h["rows"] == 200 and h["loop_stats"]["steps"] == 200
     assert h["metadata"] == {"pilot": "test"}
     heli = helicopter_from_header(h)
-    assert np.array_equal(heli.p, hover.helicopter.p) and heli.options == hover.helicopter.options
+    assert np.array_equal(heli.prm, hover.helicopter.prm) and heli.options == hover.helicopter.options
 
 
 def test_rows_are_written_incrementally(hover, tmp_path):
@@ -161,26 +162,26 @@ def test_recorder_validation_and_misuse(tmp_path):
     with pytest.raises(ValueError):
         FlightRecorder(tmp_path / "a.csv", x0=np.zeros(3), dt=0.01)           # 3 states, 23 names
     with pytest.raises(ValueError):
-        FlightRecorder(tmp_path / "b.csv", x0=np.zeros(S.NX), dt=0.0)
-    rec = FlightRecorder(tmp_path / "c.csv", x0=np.zeros(S.NX), dt=0.01)
+        FlightRecorder(tmp_path / "b.csv", x0=np.zeros(NX), dt=0.0)
+    rec = FlightRecorder(tmp_path / "c.csv", x0=np.zeros(NX), dt=0.01)
     with pytest.raises(ValueError):
-        rec.write_row(0, 1, 0.01, np.zeros(4), np.zeros(S.NX))
+        rec.write_row(0, 1, 0.01, np.zeros(4), np.zeros(NX))
     rec.close()
     with pytest.raises(ValueError, match="closed"):
-        rec.write_row(0, 1, 0.01, np.zeros(5), np.zeros(S.NX))
+        rec.write_row(0, 1, 0.01, np.zeros(5), np.zeros(NX))
 
 
 def test_control_columns_follow_the_control_vector(tmp_path):
-    rec = FlightRecorder(tmp_path / "a.csv", x0=np.zeros(S.NX), dt=0.01, u0=np.zeros(5))
-    assert rec.columns[3:8] == ["ctl_" + n for n in S.CONTROL_NAMES]
+    rec = FlightRecorder(tmp_path / "a.csv", x0=np.zeros(NX), dt=0.01, u0=np.zeros(5))
+    assert rec.columns[3:8] == ["ctl_" + n for n in CONTROL_NAMES]
     rec.close()
-    if hasattr(S, "GUST_NAMES"):       # the optional gust inputs of the model's control vector
-        n = len(S.CONTROL_NAMES) + len(S.GUST_NAMES)
-        rec = FlightRecorder(tmp_path / "b.csv", x0=np.zeros(S.NX), dt=0.01, u0=np.zeros(n))
-        assert rec.columns[3:3 + n] == ["ctl_" + c for c in S.CONTROL_NAMES + S.GUST_NAMES]
+    if GUST_NAMES:       # the optional gust inputs of the model's control vector
+        n = len(CONTROL_NAMES) + len(GUST_NAMES)
+        rec = FlightRecorder(tmp_path / "b.csv", x0=np.zeros(NX), dt=0.01, u0=np.zeros(n))
+        assert rec.columns[3:3 + n] == ["ctl_" + c for c in CONTROL_NAMES + GUST_NAMES]
         rec.close()
     with pytest.raises(ValueError, match="give control_names"):
-        FlightRecorder(tmp_path / "c.csv", x0=np.zeros(S.NX), dt=0.01, u0=np.zeros(7))
+        FlightRecorder(tmp_path / "c.csv", x0=np.zeros(NX), dt=0.01, u0=np.zeros(7))
 
 
 def test_replay_refuses_gaps(flight):

@@ -21,7 +21,8 @@ import pytest
 
 from helidyn.verification.blade_element import RotorCase, flap_accelerations, loads
 
-from helidyn.model import rotor as R
+from helidyn.model import rotor
+from helidyn.model.indices import RP_SIGMA
 
 RNG = np.random.default_rng(20261212)
 MAX_ERR = {}   # (output, mu, eps) -> largest relative discrepancy, printed by the summary test
@@ -29,7 +30,7 @@ MAX_ERR = {}   # (output, mu, eps) -> largest relative discrepancy, printed by t
 
 def _rp(case):
     sigma = case.n_b * case.c / (math.pi * case.R)
-    return R.rotor_parameters(case.R, case.a, sigma, case.n_b, case.c, case.eps, case.I_beta, case.M_beta,
+    return rotor.rotor_parameters(case.R, case.a, sigma, case.n_b, case.c, case.eps, case.I_beta, case.M_beta,
                               case.K_beta, case.K1, case.theta_t, 0.0, False, blade_mass=0.0, g=case.g)
 
 
@@ -37,18 +38,18 @@ def closed_form(case):
     """The helidyn closed forms evaluated at an oracle case (hub-wind inputs)."""
     rp = _rp(case)
     om = case.Omega
-    gam = R.lock_number(rp, case.rho)
+    gam = rotor.lock_number(rp, case.rho)
     pb, qb = case.p_w / om, case.q_w / om
     a0p, a1p, b1p = case.a0d / om, case.a1d / om, case.b1d / om
-    dd = R.flap_accelerations(rp, gam, om, case.mu, case.lam, pb, qb, case.pdot_w, case.qdot_w, case.theta0,
+    dd = rotor.flap_accelerations(rp, gam, om, case.mu, case.lam, pb, qb, case.pdot_w, case.qdot_w, case.theta0,
                               case.A1c, case.B1c, case.n_H, case.a0, case.a1, case.b1, case.a0d, case.a1d, case.b1d)
-    f0 = case.rho * math.pi * case.R ** 2 * (om * case.R) ** 2 * rp[R.RP_SIGMA] * case.a / 2
-    tc = R.thrust_coefficient_over_f0(rp, case.mu, case.lam, pb, case.theta0, case.B1c, case.a0, case.a1, case.b1,
+    f0 = case.rho * math.pi * case.R ** 2 * (om * case.R) ** 2 * rp[RP_SIGMA] * case.a / 2
+    tc = rotor.thrust_coefficient_over_f0(rp, case.mu, case.lam, pb, case.theta0, case.B1c, case.a0, case.a1, case.b1,
                                       a0p, b1p)
     T = f0 * tc - case.n_b * case.M_beta / case.g * case.a0dd
-    h, y, q = R.hub_wind_forces(rp, case.mu, case.lam, pb, qb, case.theta0, case.A1c, case.B1c, case.delta,
+    h, y, q = rotor.hub_wind_forces(rp, case.mu, case.lam, pb, qb, case.theta0, case.A1c, case.B1c, case.delta,
                                 case.a0, case.a1, case.b1, a0p, a1p, b1p)
-    lw, mw = R.hub_wind_moments(rp, case.rho, om, case.mu, case.lam, pb, qb, case.theta0, case.A1c, case.B1c,
+    lw, mw = rotor.hub_wind_moments(rp, case.rho, om, case.mu, case.lam, pb, qb, case.theta0, case.A1c, case.B1c,
                                 case.a0, case.a1, case.b1, a0p, a1p, b1p, case.a1d, case.b1d, case.a1dd,
                                 case.b1dd, case.p_w, case.q_w)
     return {"T": T, "H": f0 * h, "Y": f0 * y, "Q": f0 * case.R * q, "L_w": lw, "M_w": mw,
@@ -130,8 +131,8 @@ def test_tail_rotor_quasi_static_limit_matches_the_oracle():
                      lam=-0.02, p_w=0.2, q_w=-0.3, theta0=0.15, a0=0.02618)
     a0, a1, b1 = steady_flapping(case, fix_a0=True)
     rp = _rp(case)
-    gam = R.lock_number(rp, case.rho)
-    a1c, b1c = R.tail_rotor_flapping(gam, case.K1, case.mu, case.a0, case.theta0, 0.0, case.lam,
+    gam = rotor.lock_number(rp, case.rho)
+    a1c, b1c = rotor.tail_rotor_flapping(gam, case.K1, case.mu, case.a0, case.theta0, 0.0, case.lam,
                                      case.p_w / case.Omega, case.q_w / case.Omega)
     assert a1c == pytest.approx(a1, abs=1e-9) and b1c == pytest.approx(b1, abs=1e-9)
 
@@ -156,11 +157,11 @@ def test_single_blade_rotating_frame_simulation_matches_tip_path_plane_steady_so
     from helidyn.verification.blade_element import single_blade_time_history
     case = RotorCase(mu=mu, lam=-0.02, theta0=0.2, B1c=0.03, A1c=-0.01, p_w=0.05, q_w=-0.04)
     rp = _rp(case)
-    gam = R.lock_number(rp, case.rho)
+    gam = rotor.lock_number(rp, case.rho)
     om = case.Omega
 
     def resid(z):
-        return np.array(R.flap_accelerations(rp, gam, om, mu, case.lam, case.p_w / om, case.q_w / om, 0.0, 0.0,
+        return np.array(rotor.flap_accelerations(rp, gam, om, mu, case.lam, case.p_w / om, case.q_w / om, 0.0, 0.0,
                                              case.theta0, case.A1c, case.B1c, 1.0, z[0], z[1], z[2], 0.0, 0.0, 0.0))
     z = np.array([0.05, 0.0, 0.0])
     for _ in range(5):            # the steady equations are linear: one Newton step is exact

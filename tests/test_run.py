@@ -13,15 +13,16 @@ import pytest
 
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
-from helidyn.model.helicopter import Helicopter
+from helidyn import load_helicopter
 from helidyn.sim.inputs import ControlInputs, Doublet, Step
-from helidyn.sim.run import linear_response, plot_comparison, simulate
+from helidyn.io.plots import plot_comparison
+from helidyn.sim.run import linear_response, simulate
 from helidyn.units import FPS_PER_KT
 
 
 @pytest.fixture(scope="module")
 def tr60():
-    return trim(Helicopter(), airspeed=60 * FPS_PER_KT)
+    return trim(load_helicopter(), airspeed=60 * FPS_PER_KT)
 
 
 def test_history_columns_and_outputs(tr60, tmp_path):
@@ -47,7 +48,7 @@ def test_history_columns_and_outputs(tr60, tmp_path):
 
 def test_controls_clipped_to_travel(tr60):
     h = simulate(tr60, 1.0, inputs=ControlInputs(col=Step(start=0.2, amplitude=50.0)), dt=0.01)
-    assert np.max(h["u_col"]) == Helicopter().aircraft.controls.col_travel
+    assert np.max(h["u_col"]) == load_helicopter().aircraft.controls.col_travel
     assert h.meta["clipped_control_samples"] == 81          # samples at t = 0.20 ... 1.00 s
 
 
@@ -65,7 +66,7 @@ def test_bad_arguments(tr60):
         simulate(tr60, -1.0)
     with pytest.raises(ValueError, match="dt"):
         simulate(tr60, 1.0, dt=0.0)
-    bad = trim(Helicopter(), airspeed=300 * FPS_PER_KT)
+    bad = trim(load_helicopter(), airspeed=300 * FPS_PER_KT)
     with pytest.raises(ValueError, match="failed trim"):
         simulate(bad, 1.0)
 
@@ -82,9 +83,9 @@ def test_linear_overlay_and_plot(tr60, tmp_path):
 def test_interrupting_a_long_run_leaves_a_valid_partial_csv(tmp_path):
     code = textwrap.dedent(f"""
         from helidyn.analysis.trim import trim
-        from helidyn.model.helicopter import Helicopter
+        from helidyn import load_helicopter
         from helidyn.sim.run import simulate
-        tr = trim(Helicopter(), airspeed=100.0)
+        tr = trim(load_helicopter(), airspeed=100.0)
         print("started", flush=True)
         h = simulate(tr, 3000.0, dt=0.01, output_dir={str(tmp_path)!r}, name="long", flush_every=10)
         print(h.message, flush=True)

@@ -5,14 +5,13 @@ import pytest
 
 from helidyn.analysis.linearize import LinearizationError, linearize_6dof, linearize_full, residualize
 from helidyn.analysis.trim import trim
-from helidyn.model import params as P
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
-from helidyn.model.scas import ScasError, load_scas, scas_from_dict
+from helidyn import load_helicopter
+from helidyn.config.scas import ScasError, load_scas, scas_from_dict
 from helidyn.sim.inputs import ControlInputs, Doublet
 from helidyn.integrate.rk4 import rk4
 from helidyn.sim.run import scas_switch, simulate
 from helidyn.units import FPS_PER_KT
+from helidyn.model.indices import NX, P_SCAS_XREF, X_ACT0, X_P, X_Q, X_U, X_V
 
 KT = FPS_PER_KT
 # a full-state feedback (no filters) touching every state column and every control row, plus a cross-feed
@@ -26,8 +25,8 @@ NOFILTER = scas_from_dict({"scas": {
 
 
 def test_closed_loop_linear_model_equals_f_plus_g_k():
-    bare = trim(Helicopter(), airspeed=60 * KT)
-    aug = trim(Helicopter(scas=NOFILTER), airspeed=60 * KT)
+    bare = trim(load_helicopter(), airspeed=60 * KT)
+    aug = trim(load_helicopter(scas=NOFILTER), airspeed=60 * KT)
     assert aug.success, aug.message
     lb = linearize_6dof(bare)
     la = linearize_6dof(aug)
@@ -50,21 +49,21 @@ def test_closed_loop_linear_model_equals_f_plus_g_k():
 
 
 def test_nonlinear_small_input_agrees_with_the_closed_loop_model():
-    aug = trim(Helicopter(scas=NOFILTER), airspeed=60 * KT)
+    aug = trim(load_helicopter(scas=NOFILTER), airspeed=60 * KT)
     la = linearize_full(aug)
     inp = ControlInputs(lon=Doublet(start=0.5, amplitude=0.1, width=0.5))
     h = simulate(aug, 4.0, inputs=inp, dt=0.005)
     du = np.array([inp(t) for t in h.t])
     y = la.simulate(h.t, du)
-    nl = h["q"] - aug.x[S.Q]
+    nl = h["q"] - aug.x[X_Q]
     assert np.max(np.abs(y[:, la.index("q")] - nl)) < 0.05 * np.max(np.abs(nl))
 
 
 def test_example_scas_damps_the_aircraft_and_is_labelled_as_an_example():
     sc = load_scas("ah1g_example")
     assert "example" in sc.name.lower() and sc.has_filters
-    bare = linearize_full(trim(Helicopter(), airspeed=100 * KT))
-    aug = linearize_full(trim(Helicopter(scas=sc), airspeed=100 * KT))
+    bare = linearize_full(trim(load_helicopter(), airspeed=100 * KT))
+    aug = linearize_full(trim(load_helicopter(scas=sc), airspeed=100 * KT))
     assert {"act_lon", "act_lat", "act_ped", "wo_r"} <= set(aug.states)
     assert np.max(bare.eigenvalues().real) > np.max(aug.eigenvalues().real) - 1e-3
 
@@ -73,18 +72,18 @@ def test_example_scas_damps_the_aircraft_and_is_labelled_as_an_example():
         return next(m for m in modes(lm) if m.name.startswith("Dutch roll"))
     assert dutch(aug).zeta > dutch(bare).zeta + 0.1
     with pytest.raises(LinearizationError, match="use linearize_full"):
-        linearize_6dof(trim(Helicopter(scas=sc), airspeed=100 * KT))
+        linearize_6dof(trim(load_helicopter(scas=sc), airspeed=100 * KT))
 
 
 def test_scas_off_reproduces_the_bare_aircraft_exactly():
-    bare = trim(Helicopter(), airspeed=80 * KT)
-    aug = trim(Helicopter(scas="ah1g_example"), airspeed=80 * KT)
-    h_off = aug.helicopter.with_parameters(aug.helicopter.p.copy()).engage_scas(False)
+    bare = trim(load_helicopter(), airspeed=80 * KT)
+    aug = trim(load_helicopter(scas="ah1g_example"), airspeed=80 * KT)
+    h_off = aug.helicopter.with_parameters(aug.helicopter.prm.copy()).engage_scas(False)
     x = bare.x.copy()
-    x[S.Q] += 0.1
-    x[S.V] += 2.0
-    assert np.array_equal(h_off.derivatives(0.0, x, bare.u)[:S.ACT0], bare.helicopter.derivatives(0.0, x, bare.u)[:S.ACT0])
-    assert np.all(h_off.derivatives(0.0, x, bare.u)[S.ACT0:] == 0.0)
+    x[X_Q] += 0.1
+    x[X_V] += 2.0
+    assert np.array_equal(h_off.derivatives(0.0, x, bare.u)[:X_ACT0], bare.helicopter.derivatives(0.0, x, bare.u)[:X_ACT0])
+    assert np.all(h_off.derivatives(0.0, x, bare.u)[X_ACT0:] == 0.0)
     # the augmented trim equals the bare one (no feed-forward in the example)
     assert np.allclose(aug.u, bare.u, atol=1e-9)
 
@@ -95,39 +94,39 @@ def test_schedule_interpolates_and_clamps():
     assert sc.gains_at(50 * KT)[1][0, 2] == pytest.approx(-4.5)
     assert sc.gains_at(300 * KT)[1][0, 2] == -4.0
     # the compiled core uses the same schedule: compare its feedback command with the table
-    h = Helicopter(scas=sc)
+    h = load_helicopter(scas=sc)
     tr = trim(h, airspeed=0.0)
     for v_kt in (0.0, 30.0, 100.0, 150.0):
         x = tr.x.copy()
-        x[S.U] = v_kt * KT
-        x[S.Q] = tr.x[S.Q] + 0.01
-        p = tr.helicopter.p.copy()
-        p[P.P_SCAS_XREF:P.P_SCAS_XREF + 8] = 0.0
-        p[P.P_SCAS_XREF] = x[S.U]
+        x[X_U] = v_kt * KT
+        x[X_Q] = tr.x[X_Q] + 0.01
+        p = tr.helicopter.prm.copy()
+        p[P_SCAS_XREF:P_SCAS_XREF + 8] = 0.0
+        p[P_SCAS_XREF] = x[X_U]
         from helidyn.model.scas import scas_controls
-        xd = np.zeros(S.NX)
+        xd = np.zeros(NX)
         d = scas_controls(x, tr.u, p, v_kt * KT, 0.0, 0.0, xd, np.zeros(12))
         kff, kfb = sc.gains_at(v_kt * KT)
         e = np.zeros(8)
-        e[2] = x[S.Q]
+        e[2] = x[X_Q]
         expect = tr.u[:4] + kff @ tr.u[:4] + kfb @ e
         assert np.allclose(d, expect, atol=1e-12)
 
 
 def test_authority_limits_saturate():
     sc = load_scas("ah1g_example")
-    tr = trim(Helicopter(scas=sc), airspeed=60 * KT)
+    tr = trim(load_helicopter(scas=sc), airspeed=60 * KT)
     x = tr.x.copy()
-    x[S.Q] += 2.0                       # a large pitch rate: command -6 * 2 = -12 in, limit 1 in
+    x[X_Q] += 2.0                       # a large pitch rate: command -6 * 2 = -12 in, limit 1 in
     xd = tr.helicopter.derivatives(0.0, x, tr.u)
     tau = sc.actuator_tau[0]
-    assert xd[S.ACT0] == pytest.approx((-1.0 - x[S.ACT0]) / tau)
-    x[S.ACT0] = -1.0                    # at the limit the actuator stays there
-    assert tr.helicopter.derivatives(0.0, x, tr.u)[S.ACT0] == pytest.approx(0.0, abs=1e-12)
+    assert xd[X_ACT0] == pytest.approx((-1.0 - x[X_ACT0]) / tau)
+    x[X_ACT0] = -1.0                    # at the limit the actuator stays there
+    assert tr.helicopter.derivatives(0.0, x, tr.u)[X_ACT0] == pytest.approx(0.0, abs=1e-12)
 
 
 def test_run_time_switching():
-    tr = trim(Helicopter(scas="ah1g_example"), airspeed=60 * KT)
+    tr = trim(load_helicopter(scas="ah1g_example"), airspeed=60 * KT)
     inp = ControlInputs(lat=Doublet(start=0.2, amplitude=0.2, width=0.25))
     a = simulate(tr, 2.0, inputs=inp, dt=0.01)
     b = simulate(tr, 2.0, inputs=inp, dt=0.01, events=[scas_switch(1.0, False)])
@@ -136,11 +135,11 @@ def test_run_time_switching():
     assert not np.allclose(a["p"][k + 20:], b["p"][k + 20:])             # different after it
     assert np.all(np.diff(b["act_lat"][k + 1:]) == 0.0)                  # disengaged: actuator frozen
     x = tr.x.copy()
-    x[S.P] += 0.2
+    x[X_P] += 0.2
     on = rk4(tr.helicopter.derivatives, x, 2.0, 0.01, u=tr.u)
-    off_heli = tr.helicopter.with_parameters(tr.helicopter.p.copy()).engage_scas(True, axes={"lat": False})
+    off_heli = tr.helicopter.with_parameters(tr.helicopter.prm.copy()).engage_scas(True, axes={"lat": False})
     off = rk4(off_heli.derivatives, x, 2.0, 0.01, u=tr.u)
-    assert abs(on.x[-1, S.P]) < abs(off.x[-1, S.P])      # the roll damper reduces the roll rate
+    assert abs(on.x[-1, X_P]) < abs(off.x[-1, X_P])      # the roll damper reduces the roll rate
 
 
 @pytest.mark.parametrize("d,msg", [

@@ -22,6 +22,8 @@ pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
 
 from helidyn import study as S  # noqa: E402
+from helidyn.study import compute as study_compute  # noqa: E402
+from helidyn.study.executors import _failure_row  # noqa: E402
 from helidyn.config.loader import load_aircraft  # noqa: E402
 
 
@@ -351,7 +353,7 @@ def test_cluster_results_identical_to_serial(serial, client, tmp_path):
     assert run.n_failed == 4 and S.load_results(tmp_path / "dist").column("success").to_pylist().count(False) == 4
     # both worker processes took part (the batches of 2 cases were spread over the cluster)
     assert run.batch_size == 2
-    assert sum(1 for n in client.run(lambda: len(S._CONTEXTS)).values() if n > 0) == 2
+    assert sum(1 for n in client.run(lambda: len(study_compute._CONTEXTS)).values() if n > 0) == 2
 
 
 def test_stop_after_n_then_resume_on_cluster(serial, client, tmp_path):
@@ -486,7 +488,7 @@ def test_worker_lost_cases_are_computed_again(tmp_path, warm):
     S.run_study(p, out, scheduler="inprocess", progress=False, summary=False)
     st = S.load_study(p)
     c = st.cases()[2].to_dict()
-    lost = S._failure_row(st.spec, c, "worker", "KilledWorker: attempted to run task on 3 workers")
+    lost = _failure_row(st.spec, c, "worker", "KilledWorker: attempted to run task on 3 workers")
     lost["session"] = 0
     pq.write_table(pa.Table.from_pylist([lost], schema=st.schema()), out / "results" / "part-000099.parquet")
     t = S.load_results(out)

@@ -4,27 +4,29 @@ import math
 import numpy as np
 import pytest
 
-from helidyn.analysis.sweep import plot_sweep, sweep
+from helidyn.analysis.sweep import COLUMNS, sweep
+from helidyn.io.plots import plot_sweep
+from helidyn.io.tables import SweepWriter
 from helidyn.analysis.trim import TOL_ACCEL, TOL_ANGULAR, TOL_FLAP, TrimCondition, TrimError, trim
-from helidyn.model import state as S
-from helidyn.model.helicopter import Helicopter
+from helidyn import load_helicopter
 from helidyn.integrate.rk4 import rk4
 from helidyn.units import FPS_PER_KT
+from helidyn.model.indices import X_A1S, X_A1SDOT, X_B1S, X_B1SDOT, X_GOVINT, X_OMEGA, X_P, X_PGAS, X_R, X_U, X_W
 
-HELI = Helicopter()
+HELI = load_helicopter()
 KT = FPS_PER_KT
 
 
 def _check_equilibrium(res):
     h = res.helicopter
     xd = h.derivatives(0.0, res.x, res.u)
-    assert np.all(np.abs(xd[S.U:S.W + 1]) <= TOL_ACCEL)
-    assert np.all(np.abs(xd[S.P:S.R + 1]) <= TOL_ANGULAR)
-    assert np.all(np.abs(xd[[S.A1SDOT, S.B1SDOT]]) <= TOL_FLAP)
-    assert np.all(xd[[S.A1S, S.B1S]] == 0.0)            # flapping rates zero
+    assert np.all(np.abs(xd[X_U:X_W + 1]) <= TOL_ACCEL)
+    assert np.all(np.abs(xd[X_P:X_R + 1]) <= TOL_ANGULAR)
+    assert np.all(np.abs(xd[[X_A1SDOT, X_B1SDOT]]) <= TOL_FLAP)
+    assert np.all(xd[[X_A1S, X_B1S]] == 0.0)            # flapping rates zero
     # rotor speed at its governed value, engine delivering the power required
-    assert res.x[S.OMEGA] == h.aircraft.main_rotor.omega
-    assert abs(xd[S.OMEGA]) < 1e-9 and abs(xd[S.PGAS]) < 1e-9 and xd[S.GOVINT] == 0.0
+    assert res.x[X_OMEGA] == h.aircraft.main_rotor.omega
+    assert abs(xd[X_OMEGA]) < 1e-9 and abs(xd[X_PGAS]) < 1e-9 and xd[X_GOVINT] == 0.0
 
 
 @pytest.mark.parametrize("cond", [
@@ -91,13 +93,15 @@ def test_simulation_from_trim_does_not_drift():
         r = trim(HELI, airspeed=kt * KT)
         sim = rk4(r.helicopter.derivatives, r.x, 2.0, 0.005, u=r.u)
         d = sim.x[-1] - r.x
-        assert np.max(np.abs(d[S.U:S.R + 1])) < 1e-4
-        assert np.max(np.abs(d[[S.A1S, S.B1S]])) < 1e-7
+        assert np.max(np.abs(d[X_U:X_R + 1])) < 1e-4
+        assert np.max(np.abs(d[[X_A1S, X_B1S]])) < 1e-7
 
 
 def test_sweep_continuity_and_either_side(tmp_path):
     speeds = np.arange(0, 141, 5) * KT
-    up = sweep(HELI, "airspeed", speeds, output_dir=tmp_path, name="up")
+    writer = SweepWriter(tmp_path, COLUMNS, "airspeed", speeds, name="up")
+    up = sweep(HELI, "airspeed", speeds, on_point=writer)
+    writer.close()
     down = sweep(HELI, "airspeed", speeds[::-1])
     assert up.success and down.success
     for col, jump in (("col_in", 0.25), ("lon_in", 0.25), ("theta_deg", 0.6), ("power_hp", 60.0)):
@@ -152,7 +156,7 @@ def test_bad_trim_requests(kw, text):
 
 def test_blade_loading_above_ctm_gives_a_warning():
     """Table J-1's CTM, read as (C_T/sigma)max, is used only for a warning (the model has no stall)."""
-    heavy = Helicopter(HELI.aircraft.replace({"weight": 14000.0}))
+    heavy = load_helicopter(HELI.aircraft.replace({"weight": 14000.0}))
     r = trim(heavy, airspeed=0.0, altitude=15000.0)
     assert any("exceeds CTM = 0.165" in w for w in r.warnings)
     assert trim(HELI, airspeed=60 * KT).warnings == []

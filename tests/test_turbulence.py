@@ -1,4 +1,5 @@
-"""Tests of the Dryden turbulence model (helidyn.environment.turbulence; model-notes sec. 9.2).
+"""Tests of the Dryden turbulence model (helidyn.environment.turbulence, dryden_filter,
+dryden_spec and wind; docs/equations 9.2).
 
 The reference for every statistical check is the closed-form MIL-F-8785C spectra written out
 below, independently of the state-space realisation.  One-sided spectra per rad/s are used,
@@ -22,8 +23,11 @@ import scipy.integrate as si
 import scipy.linalg as sl
 import scipy.signal as ss
 
-from helidyn.environment import turbulence as turb
-from helidyn.environment.turbulence import DrydenTurbulence, dryden_parameters
+from helidyn.environment import dryden_filter as filt
+from helidyn.environment import dryden_spec as spec
+from helidyn.environment import wind
+from helidyn.environment.dryden_spec import dryden_parameters
+from helidyn.environment.turbulence import DrydenTurbulence
 from helidyn.units import FPS_PER_KT
 
 Z_SIGMA = 4.5
@@ -34,7 +38,7 @@ B_FT = 44.0  # 2R of the AH-1G
 DT = 0.05
 N_STEPS = 2 ** 20  # 52 429 s: about 17 000 correlation times of u
 SEED = 20240611
-IDX = {name: i for i, name in enumerate(turb.GUST_NAMES)}
+IDX = {name: i for i, name in enumerate(filt.GUST_NAMES)}
 
 
 # ----------------------------------------------------------------- closed-form 8785C spectra
@@ -83,7 +87,7 @@ def n_eff(name, T):
 
 
 def h_pi(name, s, v=V):
-    """The pi-form transfer functions of model-notes 9.2 with the air-rotation signs."""
+    """The pi-form transfer functions of docs/equations 9.2 with the air-rotation signs."""
     su, sv, sw = SIG
     Lu, Lv, Lw = LEN
 
@@ -148,8 +152,8 @@ def _van_loan_scipy(A, B, dt):
 @pytest.mark.parametrize("case", CASES)
 def test_exact_discretisation_matches_expm_and_van_loan(case):
     v, Lu, Lv, Lw, b, dt = case
-    A, B = turb.dryden_continuous(v, Lu, Lv, Lw, b)
-    Phi, Q = turb.dryden_discrete(v, Lu, Lv, Lw, b, dt)
+    A, B = filt.dryden_continuous(v, Lu, Lv, Lw, b)
+    Phi, Q = filt.dryden_discrete(v, Lu, Lv, Lw, b, dt)
     np.testing.assert_allclose(Phi, sl.expm(A * dt), rtol=0, atol=1e-12)
     # The plain van Loan block contains e^{-A dt}, which overflows the reference itself once
     # dt is many time constants (e^{118} in case 4); there the Lyapunov identity is the check.
@@ -160,29 +164,29 @@ def test_exact_discretisation_matches_expm_and_van_loan(case):
     P = sl.solve_continuous_lyapunov(A, -B @ B.T)
     if dt > 1e-3:  # at tiny dt the identity itself loses digits to cancellation
         np.testing.assert_allclose(Q, P - Phi @ P @ Phi.T, rtol=0, atol=1e-10 * np.abs(P).max())
-    np.testing.assert_allclose(turb.dryden_stationary_covariance(Lu, Lv, Lw, b), P,
+    np.testing.assert_allclose(filt.dryden_stationary_covariance(Lu, Lv, Lw, b), P,
                                rtol=0, atol=1e-10)
     # the noise factor reproduces Q_d, is lower triangular and keeps the channels separate
-    G = turb.psd_cholesky(Q)
+    G = filt.psd_cholesky(Q)
     np.testing.assert_allclose(G @ G.T, Q, rtol=0, atol=1e-13 * np.abs(Q).max())
     assert np.array_equal(G, np.tril(G))
     blocks = np.zeros((8, 8), dtype=bool)
-    for cols in turb.CHANNEL_STATES.values():
+    for cols in filt.CHANNEL_STATES.values():
         blocks[np.ix_(cols, cols)] = True
     assert np.all(G[~blocks] == 0.0) and np.all(Q[~blocks] == 0.0)
 
 
 def test_discretisation_is_step_size_consistent():
     """Two half steps are exactly one full step (semigroup property of the exact realisation)."""
-    Phi, Q = turb.dryden_discrete(V, *LEN, B_FT, DT)
-    Ph, Qh = turb.dryden_discrete(V, *LEN, B_FT, DT / 2)
+    Phi, Q = filt.dryden_discrete(V, *LEN, B_FT, DT)
+    Ph, Qh = filt.dryden_discrete(V, *LEN, B_FT, DT / 2)
     np.testing.assert_allclose(Ph @ Ph, Phi, rtol=0, atol=1e-14)
     np.testing.assert_allclose(Qh + Ph @ Qh @ Ph.T, Q, rtol=0, atol=1e-15)
 
 
 @pytest.mark.parametrize("omega", [0.01, 0.3, 1.0, 7.0, 60.0])
 def test_realisation_reproduces_8785C_transfer_functions(omega):
-    """C (j omega I - A)^-1 B equals sqrt(pi) times the pi-form H of model-notes 9.2.
+    """C (j omega I - A)^-1 B equals sqrt(pi) times the pi-form H of docs/equations 9.2.
 
     The state space is driven by unit-intensity noise; the spec's pi-form gains need intensity
     pi, hence the sqrt(pi).  The signs of q_g and r_g (air rotation) are part of the check.
@@ -198,8 +202,8 @@ def test_realisation_reproduces_8785C_transfer_functions(omega):
 
 def test_stationary_variances_equal_the_spectrum_integrals():
     """C P C^T: sigma_u^2, sigma_v^2, sigma_w^2 exactly, p/q/r equal to int Phi d omega."""
-    P = turb.dryden_stationary_covariance(*LEN, B_FT)
-    C = turb.dryden_output_matrix(*SIG, LEN[2], B_FT)
+    P = filt.dryden_stationary_covariance(*LEN, B_FT)
+    C = filt.dryden_output_matrix(*SIG, LEN[2], B_FT)
     var = np.diag(C @ P @ C.T)
     for name, i in IDX.items():
         assert var[i] == pytest.approx(VARIANCE[name], rel=1e-8), name
@@ -223,7 +227,7 @@ def test_rate_gust_sign_follows_frozen_field_ramp():
     # direct: relative velocity = body velocity - air velocity at the tail, minus that at the cg
     dw_direct = -(k * (-l_t) - 0.0)
     dv_direct = -(k * (-l_t) - 0.0)
-    # model (model-notes 0.3): w_P = w - q_air r_x, v_P = v + r_air r_x with rates minus gusts
+    # model (docs/equations 0.3): w_P = w - q_air r_x, v_P = v + r_air r_x with rates minus gusts
     q_air, r_air = 0.0 - q_g, 0.0 - r_g
     dw_model = -q_air * (-l_t)
     dv_model = r_air * (-l_t)
@@ -399,9 +403,9 @@ def test_speed_floor_below_v_min():
     A1, _, C1 = make(v_min_fps=12.0).state_space(12.0)
     assert np.array_equal(A0, A1)
     # the all-in-one core function applies the same floor
-    Phi, G, C = turb.dryden_discretize(3.0, *LEN, *SIG, B_FT, DT, 12.0)
-    Phi1, Q1 = turb.dryden_discrete(12.0, *LEN, B_FT, DT)
-    assert np.array_equal(Phi, Phi1) and np.array_equal(G, turb.psd_cholesky(Q1))
+    Phi, G, C = filt.dryden_discretize(3.0, *LEN, *SIG, B_FT, DT, 12.0)
+    Phi1, Q1 = filt.dryden_discrete(12.0, *LEN, B_FT, DT)
+    assert np.array_equal(Phi, Phi1) and np.array_equal(G, filt.psd_cholesky(Q1))
     assert np.array_equal(C, C1)
 
 
@@ -433,7 +437,7 @@ def test_altitude_dependent_turbulence_uses_dryden_parameters():
         p = dryden_parameters(h, severity="moderate")
         assert t.parameters(h) == p
         _, _, C = t.state_space(V, h)
-        assert C[0, 0] == p.sigma_u and C[2, 4] == pytest.approx(p.sigma_w * turb._C1)
+        assert C[0, 0] == p.sigma_u and C[2, 4] == pytest.approx(p.sigma_w * filt._C1)
         assert np.all(np.isfinite(t.step(V, h)))
     with pytest.raises(ValueError, match="h_agl_ft"):
         t.step(V)  # neither a default nor a step height
@@ -443,9 +447,10 @@ def test_rotor_size_length_defaults_to_rotor_diameter():
     from helidyn.config.loader import load_aircraft
 
     ac = load_aircraft()
-    assert DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN).b_ft == 2 * ac.main_rotor.radius
     assert DrydenTurbulence.for_aircraft(ac, 0.01, sigmas=SIG, scale_lengths=LEN).b_ft == \
         2 * ac.main_rotor.radius
+    with pytest.raises(ValueError, match="rotor_radius_ft"):
+        DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN)  # no hidden default aircraft
     assert DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN, rotor_radius_ft=30.0).b_ft == 60.0
 
 
@@ -470,24 +475,24 @@ def test_low_altitude_law_and_interpolation():
     assert dryden_parameters(2000.0 - 1e-9, severity="moderate") == pytest.approx(hi)
     # aloft: POE rows 3/4/6 for light/moderate/severe
     for name, row in (("light", 3), ("moderate", 4), ("severe", 6)):
-        s = np.interp(5000.0, turb.POE_ALTITUDES_FT, turb.POE_SIGMA_FPS[row - 1])
+        s = np.interp(5000.0, spec.POE_ALTITUDES_FT, spec.POE_SIGMA_FPS[row - 1])
         assert dryden_parameters(5000.0, severity=name)[3:] == pytest.approx((s,) * 3)
     assert dryden_parameters(300.0, w20_fps=20.0).sigma_w == pytest.approx(2.0)
     assert dryden_parameters(300.0, w20_fps=20.0, severity="severe").sigma_w == pytest.approx(2.0)
 
 
 def test_mean_wind_direction_and_log_profile():
-    np.testing.assert_allclose(turb.mean_wind_ned(100.0, 20.0, 0.0), [-20.0, 0.0, 0.0], atol=1e-12)
-    np.testing.assert_allclose(turb.mean_wind_ned(100.0, 20.0, 90.0), [0.0, -20.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(wind.mean_wind_ned(100.0, 20.0, 0.0), [-20.0, 0.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(wind.mean_wind_ned(100.0, 20.0, 90.0), [0.0, -20.0, 0.0], atol=1e-12)
     s = 20.0 / math.sqrt(2.0)
-    np.testing.assert_allclose(turb.mean_wind_ned(100.0, 20.0, 225.0), [s, s, 0.0], atol=1e-12)
-    assert turb.wind_speed_log_profile(20.0, 30.0) == pytest.approx(30.0)
-    assert turb.wind_speed_log_profile(200.0, 30.0, z0_ft=2.0) == pytest.approx(60.0)  # ln100/ln10
-    c = turb.wind_speed_log_profile(200.0, 30.0, z0_ft=turb.Z0_CATEGORY_C_FT)
+    np.testing.assert_allclose(wind.mean_wind_ned(100.0, 20.0, 225.0), [s, s, 0.0], atol=1e-12)
+    assert wind.wind_speed_log_profile(20.0, 30.0) == pytest.approx(30.0)
+    assert wind.wind_speed_log_profile(200.0, 30.0, z0_ft=2.0) == pytest.approx(60.0)  # ln100/ln10
+    c = wind.wind_speed_log_profile(200.0, 30.0, z0_ft=wind.Z0_CATEGORY_C_FT)
     assert c == pytest.approx(30.0 * math.log(200 / 0.15) / math.log(20 / 0.15))
-    assert turb.wind_speed_log_profile(5000.0, 30.0) == turb.wind_speed_log_profile(1000.0, 30.0)
-    assert turb.wind_speed_log_profile(0.0, 30.0) == turb.wind_speed_log_profile(3.0, 30.0) > 0
-    w = turb.mean_wind_ned(200.0, 30.0, 0.0, log_profile=True)
+    assert wind.wind_speed_log_profile(5000.0, 30.0) == wind.wind_speed_log_profile(1000.0, 30.0)
+    assert wind.wind_speed_log_profile(0.0, 30.0) == wind.wind_speed_log_profile(3.0, 30.0) > 0
+    w = wind.mean_wind_ned(200.0, 30.0, 0.0, log_profile=True)
     np.testing.assert_allclose(w, [-60.0, 0.0, 0.0], atol=1e-12)
 
 
@@ -516,10 +521,10 @@ BAD = [
     (lambda: dryden_parameters(100.0), r"severity=None .*w20_fps"),
     (lambda: dryden_parameters(5000.0, w20_fps=30.0), r"severity=None .*above 1000 ft"),
     (lambda: dryden_parameters(500.0, severity=4), r"w20_fps=None .*below 2000 ft"),
-    (lambda: turb.wind_speed_log_profile(50.0, 30.0, z0_ft=0.0), r"z0_ft=0\.0 .*> 0"),
-    (lambda: turb.wind_speed_log_profile(50.0, 30.0, z0_ft=5.0), r"z0_ft=5\.0 .*< min"),
-    (lambda: turb.mean_wind_ned(50.0, -2.0, 0.0), r"speed_fps=-2\.0 .*>= 0"),
-    (lambda: turb.mean_wind_ned(50.0, 2.0, float("inf")), r"from_deg=inf .*finite"),
+    (lambda: wind.wind_speed_log_profile(50.0, 30.0, z0_ft=0.0), r"z0_ft=0\.0 .*> 0"),
+    (lambda: wind.wind_speed_log_profile(50.0, 30.0, z0_ft=5.0), r"z0_ft=5\.0 .*< min"),
+    (lambda: wind.mean_wind_ned(50.0, -2.0, 0.0), r"speed_fps=-2\.0 .*>= 0"),
+    (lambda: wind.mean_wind_ned(50.0, 2.0, float("inf")), r"from_deg=inf .*finite"),
 ]
 
 

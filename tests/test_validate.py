@@ -1,13 +1,13 @@
 """helidyn validate: the validation record is generated, complete and passing."""
 import json
-import subprocess
-import sys
+
+from helidyn.cli.main import main
 
 
-def test_validate_writes_a_passing_record(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "helidyn.cli", "validate", "--quick", "--output", str(tmp_path)],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stdout + r.stderr
+def test_validate_writes_a_passing_record(tmp_path, capsys):
+    code = main(["validate", "--quick", "--output", str(tmp_path)])
+    out, err = capsys.readouterr()
+    assert code == 0, out + err
     checks = json.loads((tmp_path / "validation.json").read_text())
     areas = {c["area"] for c in checks}
     assert {"main rotor (App. C)", "trim", "rigid body", "turbulence (MIL-F-8785)", "linear model (App. I)",

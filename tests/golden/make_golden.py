@@ -23,7 +23,7 @@ def compute() -> dict:
     import helidyn as hd
 
     out: dict = {}
-    heli = hd.Helicopter()
+    heli = hd.load_helicopter()
     trims = {}
     for v in SPEEDS_KT:
         tr = hd.trim(heli, airspeed=v * FPS_PER_KT)
@@ -52,7 +52,7 @@ def compute() -> dict:
     bare = hd.simulate(tr60, 10.0, inputs=inp)
     out["run_bare_states"] = bare.states()
     out["run_bare_power"] = np.asarray(bare["power_hp"])
-    heli_s = hd.Helicopter(scas="ah1g_example")
+    heli_s = hd.load_helicopter(scas="ah1g_example")
     tr60s = hd.trim(heli_s, airspeed=60 * FPS_PER_KT)
     scas = hd.simulate(tr60s, 10.0, inputs=inp)
     out["run_scas_states"] = scas.states()
@@ -65,7 +65,7 @@ def compute() -> dict:
     ctl = np.repeat(np.array([trims[v].u for v in (0, 60, 100, 140)])[:, None, :], n + 1, axis=1)
     ctl[1, 50:100, 1] += 0.3
     ctl[3, 20:60, 2] -= 0.2
-    xs, dg, done = hd.batch_simulate(heli.p if hasattr(heli, "p") else heli.prm, xs0, ctl, 0.01)
+    xs, dg, done = hd.batch_simulate(heli.prm, xs0, ctl, 0.01)
     out["batch_states"] = xs
     out["batch_done"] = np.asarray(done)
     return out

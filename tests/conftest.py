@@ -1,0 +1,87 @@
+"""Shared fixtures and the order of the test tiers.
+
+Tiers (folders): ``unit`` (components against closed forms and the paper), ``integration`` (trim,
+linear models, runs, real time, studies in process), ``oracle`` (the independent blade-element
+checks), ``acceptance`` (the command line and documentation as a user meets them, the golden file).
+They run in that order, so that the compiled model is in numba's on-disk cache before the tests that
+start helidyn processes (``warm_cache``); ``make test`` runs all of them.
+"""
+from __future__ import annotations
+
+import pytest
+
+from helidyn.units import FPS_PER_KT
+
+TIERS = ("unit", "integration", "oracle", "acceptance")
+
+
+def pytest_collection_modifyitems(config, items):
+    def tier(item):
+        parts = item.path.parts
+        for i, name in enumerate(TIERS):
+            if name in parts:
+                return i
+        return len(TIERS)
+    items.sort(key=tier)          # stable: the order within a tier is the files' order
+
+
+@pytest.fixture(scope="session")
+def ah1g():
+    """The built-in AH-1G configuration (TM-84281 Table J-1)."""
+    from helidyn.config.loader import load_aircraft
+
+    return load_aircraft()
+
+
+@pytest.fixture(scope="session")
+def heli(ah1g):
+    """The AH-1G model, governed rotor speed (10 DOF).  Treat as read-only: copy before changing it."""
+    from helidyn.model.helicopter import Helicopter
+
+    return Helicopter(ah1g)
+
+
+def _trim(heli, kt):
+    from helidyn.analysis.trim import trim
+
+    tr = trim(heli, airspeed=kt * FPS_PER_KT)
+    assert tr.success, tr.message
+    return tr
+
+
+@pytest.fixture(scope="session")
+def trim_hover(heli):
+    return _trim(heli, 0.0)
+
+
+@pytest.fixture(scope="session")
+def trim_60kt(heli):
+    return _trim(heli, 60.0)
+
+
+@pytest.fixture(scope="session")
+def trim_100kt(heli):
+    return _trim(heli, 100.0)
+
+
+@pytest.fixture(scope="session")
+def warm_cache(trim_60kt):
+    """Compile every entry point of the model core once in this process, so the processes the tests
+    start (CLI runs, Dask workers, interrupted runs) load them from numba's cache instead of each
+    compiling them again: a fresh clone has no cache."""
+    import numpy as np
+
+    from helidyn.environment.turbulence import DrydenTurbulence
+    from helidyn.integrate.batch import batch_simulate
+    from helidyn.integrate.rk4 import rk4_step
+    from helidyn.sim.run import simulate
+
+    tr = trim_60kt
+    simulate(tr, 0.05)                                            # the compiled single-vehicle loop
+    turb = DrydenTurbulence.for_aircraft(tr.helicopter.aircraft, 0.01, seed=1, severity="light")
+    simulate(tr, 0.05, turbulence=turb)                           # Dryden filters, Python RK4 path
+    ctl = np.repeat(tr.u[None, None, :], 3, axis=1)
+    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01)                  # batch with outputs
+    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01, outputs=False)   # states only
+    rk4_step(tr.helicopter.derivatives, 0.0, tr.x, tr.u, 0.01)   # the real-time loop's step
+    return True
