@@ -1,13 +1,15 @@
 # helidyn — the two commands that work on a fresh machine with Python 3.11+:
 #   make run    create/refresh .venv, install, run the main job on the built-in AH-1G
 #   make test   create/refresh .venv, install the test extras, run all tests
+# and for maintainers: make lint (ruff, layout/reference staleness, mypy), make format, make docs, make bench
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 TSTAMP := $(VENV)/.installed-test
+DSTAMP := $(VENV)/.installed-dev
 
-.PHONY: run test bench clean venv
+.PHONY: run test lint format typecheck docs bench clean venv
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -21,6 +23,10 @@ $(TSTAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e ".[test]"
 	touch $@ $(STAMP)
 
+$(DSTAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e ".[test,dev]"
+	touch $@ $(TSTAMP) $(STAMP)
+
 venv: $(STAMP)
 
 run: $(STAMP)
@@ -28,6 +34,23 @@ run: $(STAMP)
 
 test: $(TSTAMP)
 	$(PY) -m pytest -q
+
+lint: $(DSTAMP)
+	$(VENV)/bin/ruff check src tests bench docs
+	$(VENV)/bin/ruff format --check src tests bench docs
+	$(PY) -m helidyn.model.layout --check
+	$(PY) -m helidyn.config.reference docs/configuration.md --check
+	$(VENV)/bin/mypy
+
+format: $(DSTAMP)
+	$(VENV)/bin/ruff check --fix src tests bench docs
+	$(VENV)/bin/ruff format src tests bench docs
+
+typecheck: $(DSTAMP)
+	$(VENV)/bin/mypy
+
+docs: $(TSTAMP)
+	$(VENV)/bin/mkdocs build --strict -d out/site
 
 bench: $(STAMP)
 	$(PY) -m pip install --quiet -e ".[bench]"
