@@ -111,7 +111,7 @@ def njit(func=None, *, nrt=False, **kwargs):
     flags: no assumption that values are finite or that zeros are unsigned
     (the finiteness checks and the four-quadrant angles stay exact), no
     reassociation, no approximate functions.  The result: the compiled model
-    agrees with the pure-Python fallback to round-off (tests/test_helicopter.py),
+    agrees with the pure-Python fallback to round-off (tests/integration/test_helicopter.py),
     and a given machine reproduces its own results bit for bit.
 
     The component functions of the model core are marked

@@ -24,7 +24,7 @@ this mode differs from the exact ``exp(lambda dt)`` by 0.1 % per step (0.03 % in
 Coarser steps degrade quickly: the per-step error is 3.6 % at 50 Hz and 50 % at 30 Hz
 (the flapping is then badly mis-damped), and below about 22 Hz RK4 is unstable on this
 mode.  100 Hz is therefore converged for everything a pilot or a recording sees.
-``tests/test_realtime.py`` checks this: a 5 s piloted run at 100 Hz and one at 200 Hz
+``tests/integration/test_realtime.py`` checks this: a 5 s piloted run at 100 Hz and one at 200 Hz
 agree to tight tolerances, the difference shrinks by about 2^4 at 400 Hz, and the
 linearised flapping eigenvalue is re-derived from the model.  The model costs a few
 microseconds per derivative, so a 100 Hz frame is almost entirely idle.

@@ -19,7 +19,7 @@ The closed forms keep every term to O(eps^2) in the hinge offset and have
 no truncation in ``mu`` (TM-84281 App. C; docs/equations 2.5, 2.9); the
 n_b-per-rev harmonics are dropped as the paper does.  They are checked against
 an independent numerical blade-element integration in
-``tests/test_rotor_oracle.py``.
+``tests/oracle/test_rotor_oracle.py``.
 
 Modules, in the order of the appendices
 ---------------------------------------
@@ -48,7 +48,7 @@ from helidyn.model.rotor.blade_constants import flap_frequency_sq, lock_number, 
 from helidyn.model.rotor.flapping import flap_acceleration_increment, flap_accelerations, flap_system
 from helidyn.model.rotor.hub_loads import (hub_wind_forces, hub_wind_moments, profile_drag_coefficient,
                                            thrust_coefficient_over_f0)
-from helidyn.model.rotor.inflow import _inflow_residual  # noqa: F401  (used by tests/test_rotor.py)
+from helidyn.model.rotor.inflow import _inflow_residual  # noqa: F401  (used by tests/unit/test_rotor.py)
 from helidyn.model.rotor.inflow import solve_inflow, solve_inflow_pair
 from helidyn.model.rotor.main_rotor import hub_wind_direction, main_rotor, main_rotor_inflow_problem, main_rotor_loads
 from helidyn.model.rotor.tail_rotor import (tail_rotor, tail_rotor_flapping, tail_rotor_flapping_in_lambda,

@@ -102,7 +102,7 @@ def flap_acceleration_increment(rp, dpd, dqd, drd, dn_h, ci, si, o=0):
     ``d b1sdd = -k_e (d pdot cos i_s + d rdot sin i_s)``.  As long as the
     inflow does not change, which holds when the loads do not depend on these
     inputs (teetering rotor: eps = 0, no coning freedom) or n_H is unchanged,
-    this equals a re-evaluation of :func:`main_rotor` (tests/test_rotor.py).
+    this equals a re-evaluation of :func:`main_rotor` (tests/unit/test_rotor.py).
     """
     ke = 1.0 + rp[o + RP_EPS] * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * rp[o + RP_IBETA])
     da0 = 0.0 if rp[o + RP_TEETER] > 0.5 else -rp[o + RP_MBETA] / rp[o + RP_IBETA] * dn_h

@@ -71,7 +71,7 @@ def _inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge):
     ``lam_OGE = mu_z - nu / k`` (in hover nu = k sqrt(C_T/2) exactly).  The
     slope is differentiated term by term, always; the curvature only for
     plain momentum theory (``exact`` true), else it is returned as 0
-    (tests/test_rotor.py checks both against central differences).
+    (tests/unit/test_rotor.py checks both against central differences).
     """
     if ge <= 0.0 and vrs_w <= 0.0:
         return _momentum_residual(lam, mu, mu_z, ct0, ctl)

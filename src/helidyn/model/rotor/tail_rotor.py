@@ -51,7 +51,7 @@ def tail_rotor_forces(mu, lam, pb, qb, theta0, theta_t, k1, a0, a1, b1, d):
     The reduced forms of TM-84281 App. D: the main-rotor expressions (docs/equations 2.5) with
     no cyclic, eps = K_beta = 0 and all flapping derivatives zero, written
     out so that the vanishing terms cost nothing.  ``d = delta / a``.
-    tests/test_rotor.py checks them against :func:`thrust_coefficient_over_f0`
+    tests/unit/test_rotor.py checks them against :func:`thrust_coefficient_over_f0`
     and :func:`hub_wind_forces` in that limit.
     """
     m2 = mu * mu

@@ -10,7 +10,7 @@ import pytest
 from helidyn.config.loader import ConfigError, as_dict, load_aircraft
 from helidyn.config.schema import SECTIONS, all_params
 
-SEED = Path(__file__).resolve().parents[2] / "shared" / "seed" / "000_da00c01139e63be9.txt"
+SEED = Path(__file__).resolve().parents[3] / "shared" / "seed" / "000_da00c01139e63be9.txt"
 BUILTIN_TEXT = resources.files("helidyn.config").joinpath("data", "ah1g.toml").read_text()
 
 

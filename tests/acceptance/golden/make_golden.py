@@ -1,4 +1,4 @@
-"""Record helidyn's numbers as a golden file: ``python tests/golden/make_golden.py [out.npz]``.
+"""Record helidyn's numbers as a golden file: ``python tests/acceptance/golden/make_golden.py [out.npz]``.
 
 Recorded once before the house redesign (issue 17) from the code as it then was; the acceptance test
 ``test_golden`` recomputes the same quantities with today's code and requires agreement to round-off.
@@ -72,6 +72,6 @@ def compute() -> dict:
 
 
 if __name__ == "__main__":
-    path = sys.argv[1] if len(sys.argv) > 1 else "tests/golden/golden.npz"
+    path = sys.argv[1] if len(sys.argv) > 1 else "tests/acceptance/golden/golden.npz"
     np.savez_compressed(path, **compute())
     print("written:", path)
