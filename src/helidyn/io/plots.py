@@ -134,3 +134,22 @@ def plot_root_locus(sw_speeds, eig_lists, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     return path
+
+
+def plot_replay(t, x, path):
+    """Altitude, body velocities and rates of a re-simulated recording (states ``x`` at times ``t``)."""
+    from helidyn.model.state import index
+
+    fig = _figure((9, 8))
+    ax = fig.subplots(3, 1, sharex=True)
+    ax[0].plot(t, -x[:, index("z_d")], label="altitude (ft)")
+    for n in ("u", "v", "w"):
+        ax[1].plot(t, x[:, index(n)], label=f"{n} (ft/s)")
+    for n in ("p", "q", "r"):
+        ax[2].plot(t, np.degrees(x[:, index(n)]), label=f"{n} (deg/s)")
+    for a in ax:
+        a.legend(fontsize=8)
+        a.grid(alpha=0.3)
+    ax[-1].set_xlabel("time (s)")
+    fig.savefig(path, dpi=100)
+    return path

@@ -397,10 +397,6 @@ class Helicopter:
         self.prm = np.array(prm, dtype=float)
         self._diag = np.empty(NDIAG)
 
-    @property
-    def p(self):  # TRANSITIONAL (removed when every caller uses .prm)
-        return self.prm
-
     # ---- construction helpers
     def with_parameters(self, prm: np.ndarray) -> Helicopter:
         """A copy sharing the aircraft, options and SCAS but with another parameter vector."""

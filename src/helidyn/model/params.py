@@ -176,7 +176,3 @@ def apply_scas(prm, scas, engaged=True, x_ref=None):
     if x_ref is not None:
         prm[P_SCAS_XREF:P_SCAS_XREF + 8] = x_ref
     return prm
-
-
-# TRANSITIONAL (removed when every importer uses helidyn.model.indices)
-from helidyn.model.indices import *  # noqa: E402,F401,F403

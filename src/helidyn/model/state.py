@@ -52,13 +52,3 @@ def to_dict(x) -> dict:
 
 def describe(i: int) -> str:
     return f"{STATE_NAMES[i]} [{STATE_UNITS[i]}]"
-
-
-# TRANSITIONAL (removed when every importer uses helidyn.model.indices)
-from helidyn.model.indices import *  # noqa: E402,F401,F403
-from helidyn.model.indices import (  # noqa: E402,F401
-    X_A0 as A0, X_A0DOT as A0DOT, X_A1S as A1S, X_A1SDOT as A1SDOT, X_ACT0 as ACT0, X_B1S as B1S,
-    X_B1SDOT as B1SDOT, X_GND0 as GND0, X_GOVINT as GOVINT, X_OMEGA as OMEGA, X_P as P, X_PGAS as PGAS,
-    X_Q as Q, X_Q0 as Q0, X_Q1 as Q1, X_Q2 as Q2, X_Q3 as Q3, X_R as R, X_THROTTLE as THROTTLE, X_U as U,
-    X_V as V, X_W as W, X_WO0 as WO0, X_XN as XN, X_YE as YE, X_ZD as ZD, STATE_NAMES as NAMES,
-    STATE_UNITS as UNITS)

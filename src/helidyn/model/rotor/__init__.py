@@ -61,6 +61,3 @@ __all__ = [
     "tail_rotor", "tail_rotor_flapping", "tail_rotor_flapping_in_lambda", "tail_rotor_forces",
     "tail_rotor_inflow_problem", "tail_rotor_loads", "thrust_coefficient_over_f0",
 ]
-
-# TRANSITIONAL (removed when every importer uses helidyn.model.indices)
-from helidyn.model.indices import *  # noqa: E402,F401,F403
