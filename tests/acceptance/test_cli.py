@@ -1,18 +1,45 @@
-"""The command line through its real entry point (subprocess), including bad arguments."""
+"""The command line, including bad arguments.
+
+The commands run in process through :func:`helidyn.cli.main.main` (one interpreter, the compiled
+model loaded once); a few smoke tests at the end run the real entry points in a subprocess: the
+installed ``helidyn`` script, ``python -m helidyn.cli`` and ``python -m helidyn``.
+"""
 import json
 import re
+import shutil
+import signal
 import subprocess
 import sys
+from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
-
-def run(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "helidyn.cli", *args], capture_output=True, text=True, cwd=cwd,
-                          timeout=300)
+from helidyn.cli.main import main
 
 
-def test_info_and_help():
+@pytest.fixture
+def run(capsys, monkeypatch, tmp_path):
+    """``run(*args)`` -> ``.returncode``, ``.stdout``, ``.stderr`` of ``helidyn *args``, in process.
+
+    The working directory is a fresh temporary one (default output directories land there)."""
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+
+    def _run(*args):
+        capsys.readouterr()                       # drop anything printed before
+        code = main(list(args))
+        out, err = capsys.readouterr()
+        assert isinstance(code, int), f"main() returned {code!r}"
+        return SimpleNamespace(returncode=code, stdout=out, stderr=err)
+    return _run
+
+
+def subprocess_run(*cmd):
+    return subprocess.run(list(cmd), capture_output=True, text=True, timeout=300, stdin=subprocess.DEVNULL)
+
+
+def test_info_and_help(run):
     r = run("info")
     assert r.returncode == 0 and "ROTOR" in r.stdout and "WAITIC" in r.stdout and "not in Table J-1" in r.stdout
     r = run("--help")
@@ -21,7 +48,7 @@ def test_info_and_help():
     assert r.returncode == 0
 
 
-def test_trim_with_units_and_output(tmp_path):
+def test_trim_with_units_and_output(run, tmp_path):
     r = run("trim", "--speed", "60kt", "--climb", "500fpm", "--output", str(tmp_path), "--format", "json")
     assert r.returncode == 0, r.stderr
     assert "60.0 kt, climb 500 ft/min" in r.stdout
@@ -31,7 +58,7 @@ def test_trim_with_units_and_output(tmp_path):
     assert r.returncode == 0 and (tmp_path / "trim.csv").read_text().startswith("quantity,value,unit")
 
 
-def test_sweep_linearize_modes(tmp_path):
+def test_sweep_linearize_modes(run, tmp_path):
     r = run("sweep", "--from", "0kt", "--to", "40kt", "--step", "20kt", "--output", str(tmp_path / "s"), "--quiet")
     assert r.returncode == 0, r.stderr
     assert len((tmp_path / "s" / "sweep.csv").read_text().splitlines()) == 4
@@ -45,7 +72,7 @@ def test_sweep_linearize_modes(tmp_path):
     assert r.returncode == 0 and "Dutch roll" in r.stdout and "flapping" in r.stdout
 
 
-def test_simulate(tmp_path):
+def test_simulate(run, tmp_path):
     r = run("simulate", "--speed", "60kt", "--duration", "2s", "--input", "lon=doublet,amplitude=0.3,start=0.5,width=0.5",
             "--input", "ped=step,amplitude=5%,start=1", "--output", str(tmp_path), "--plot", "--linear")
     assert r.returncode == 0, r.stderr
@@ -64,7 +91,7 @@ def test_simulate(tmp_path):
     (("simulate", "--input", "lon=wiggle"), "input kind 'wiggle'"),
     (("sweep", "--from", "0kt", "--to", "10kt", "--step", "0kt"), "--step must be > 0"),
 ])
-def test_bad_arguments_give_one_clear_line(args, msg):
+def test_bad_arguments_give_one_clear_line(run, args, msg):
     r = run(*args)
     assert r.returncode == 2
     assert msg in r.stderr
@@ -72,7 +99,7 @@ def test_bad_arguments_give_one_clear_line(args, msg):
     assert "Traceback" not in r.stderr and len(lines) == 1
 
 
-def test_report_on_a_reduced_sweep(tmp_path):
+def test_report_on_a_reduced_sweep(run, tmp_path):
     """The main job on a reduced sweep: the HTML exists, embeds its figures, and its tables agree with the API."""
     out = tmp_path / "rep"
     r = run("report", "--output", str(out), "--max-speed", "100kt", "--speed-step", "20kt", "--duration", "3s")
@@ -82,9 +109,10 @@ def test_report_on_a_reduced_sweep(tmp_path):
     assert len(imgs) >= 2 + 8                      # sweep, root locus, 8 responses
     from helidyn.analysis.linearize import derivative_table, linearize_6dof
     from helidyn.analysis.trim import trim
+    from helidyn.config.loader import load_aircraft
     from helidyn.model.helicopter import Helicopter
     from helidyn.units import FPS_PER_KT
-    tr = trim(Helicopter(), airspeed=60 * FPS_PER_KT)
+    tr = trim(Helicopter(load_aircraft()), airspeed=60 * FPS_PER_KT)
     d = derivative_table(linearize_6dof(tr))
     # the derivative table in the report and in the CSV equals the API's numbers
     rows = dict((line.split(",")[0], float(line.split(",")[1])) for line in
@@ -98,7 +126,7 @@ def test_report_on_a_reduced_sweep(tmp_path):
     assert f"{tr.controls_in['col']:.3f}" in html
 
 
-def test_simulate_with_scas_turbulence_and_wind(tmp_path):
+def test_simulate_with_scas_turbulence_and_wind(run, tmp_path):
     r = run("simulate", "--speed", "80kt", "--altitude", "500ft", "--duration", "1s", "--turbulence", "moderate",
             "--seed", "3", "--scas", "ah1g_example", "--wind", "15kt@270deg", "--wind-profile", "log",
             "--output", str(tmp_path), "--quiet")
@@ -109,6 +137,71 @@ def test_simulate_with_scas_turbulence_and_wind(tmp_path):
     assert r.returncode == 2 and "no such file" in r.stderr
 
 
-def test_negative_values_after_an_option():
+def test_negative_values_after_an_option(run):
     r = run("trim", "--speed", "60kt", "--climb", "-500fpm")
     assert r.returncode == 0 and "climb -500 ft/min" in r.stdout
+
+
+# ----------------------------------------------------------------------------- main() in process
+def test_main_returns_the_exit_code_argparse_would_give(run):
+    """--help/--version return 0 and usage errors 2, as values: main() never exits the interpreter."""
+    r = run("--version")
+    assert r.returncode == 0 and r.stdout.startswith("helidyn ")
+    r = run()
+    assert r.returncode == 2 and "usage: helidyn" in r.stderr and "required" in r.stderr
+    r = run("trim", "--speed")
+    assert r.returncode == 2 and "expected one argument" in r.stderr
+    r = run("trim", "--help")
+    assert r.returncode == 0 and "--climb" in r.stdout
+    r = run("study", "--help")
+    assert r.returncode == 0 and "usage: helidyn study" in r.stdout
+    r = run("study")
+    assert r.returncode == 2 and "usage: helidyn study" in r.stderr
+
+
+def test_main_can_run_again_and_leaves_the_signals_alone(run, tmp_path):
+    """Two runs in one process give the same output; the SIGINT/SIGTERM handlers are restored after each."""
+    before = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    outputs = []
+    for k in range(2):
+        r = run("simulate", "--speed", "60kt", "--duration", "0.5s", "--output", str(tmp_path / f"r{k}"))
+        assert r.returncode == 0, r.stderr
+        assert {s: signal.getsignal(s) for s in before} == before
+        outputs.append((r.stdout.replace(str(tmp_path / f"r{k}"), "R"), (tmp_path / f"r{k}" / "simulation.csv").read_text()))
+    assert outputs[0] == outputs[1]
+
+
+# ----------------------------------------------------------------------------- real entry points
+def _script():
+    exe = Path(sys.executable).with_name("helidyn")
+    return str(exe) if exe.exists() else shutil.which("helidyn")
+
+
+@pytest.mark.subprocess
+def test_installed_script_help():
+    script = _script()
+    if script is None:
+        pytest.skip("the helidyn script is not installed (pip install -e .)")
+    r = subprocess_run(script, "--help")
+    assert r.returncode == 0 and "examples:" in r.stdout and "helidyn trim --speed 60kt" in r.stdout
+
+
+@pytest.mark.subprocess
+def test_python_m_helidyn_cli_trim():
+    r = subprocess_run(sys.executable, "-m", "helidyn.cli", "trim", "--speed", "60kt", "--climb", "-500fpm")
+    assert r.returncode == 0, r.stderr
+    assert "climb -500 ft/min" in r.stdout
+
+
+@pytest.mark.subprocess
+def test_python_m_helidyn_cli_error_is_one_line():
+    r = subprocess_run(sys.executable, "-m", "helidyn.cli", "info", "--set", "wieght=9000")
+    assert r.returncode == 2 and "unknown parameter" in r.stderr
+    lines = [ln for ln in r.stderr.strip().splitlines() if not ln.startswith("helidyn: compiling")]
+    assert "Traceback" not in r.stderr and len(lines) == 1
+
+
+@pytest.mark.subprocess
+def test_python_m_helidyn_version():
+    r = subprocess_run(sys.executable, "-m", "helidyn", "--version")
+    assert r.returncode == 0 and r.stdout.startswith("helidyn ")

@@ -5,7 +5,8 @@
 * Every ``helidyn ...`` line in a fenced code block of ``docs/*.md`` runs and exits 0.  The commands of
   one page run in order in a fresh temporary directory (so ``out/...`` paths land there and a page may
   use the files an earlier command wrote); arguments naming files of the repository (``src/...``,
-  ``docs/...``) are resolved against the repository root.
+  ``docs/...``) are resolved against the repository root.  They run in process, through
+  :func:`helidyn.cli.main.main` (the real entry points are run as subprocesses in ``test_cli.py``).
 * The generated configuration reference in ``docs/configuration.md`` covers every key of the schema and
   equals what :mod:`helidyn.config.reference` renders now.
 * The Bo-105 example file loads, is a hinged/hingeless rotor, documents every entry, and trims in hover
@@ -20,17 +21,16 @@ import shlex
 import subprocess
 import sys
 import tomllib
+import traceback
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
-BO105 = ROOT / "src" / "helidyn" / "aircraft" / "data" / "bo105.toml"
+BO105 = ROOT / "src" / "helidyn" / "config" / "data" / "bo105.toml"
 REPO_PREFIXES = ("src/", "docs/", "tests/")
-CLI = "import sys; from helidyn.cli.main import main; sys.exit(main())"
 FENCE = re.compile(r"^(\s*)(`{3,}|~{3,})")
-TIMEOUT_S = 300  # per command: the first run after a source change compiles the model (about a minute)
 
 
 def _fenced_lines(text):
@@ -83,17 +83,24 @@ def test_the_docs_have_cli_examples():
         assert page in names
 
 
+@pytest.mark.docs
 @pytest.mark.parametrize("page", PAGES, ids=[p.relative_to(DOCS).as_posix() for p in PAGES])
-def test_cli_examples_run(page, tmp_path):
-    env = dict(os.environ, MPLBACKEND="Agg", PYTHONUNBUFFERED="1")
+def test_cli_examples_run(page, tmp_path, monkeypatch, capsys):
+    from helidyn.cli.main import main
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("MPLBACKEND", "Agg")
     failures = []
     for args in cli_examples(page):
         argv = [_resolve(a) for a in args]
-        res = subprocess.run([sys.executable, "-c", CLI, *argv], cwd=tmp_path, env=env, capture_output=True,
-                             text=True, timeout=TIMEOUT_S, stdin=subprocess.DEVNULL)
-        if res.returncode != 0:
-            failures.append(f"helidyn {shlex.join(args)}\n  exit {res.returncode}: "
-                            f"{(res.stderr or res.stdout).strip()[-800:]}")
+        capsys.readouterr()
+        try:
+            code, raised = main(argv), ""
+        except Exception:                 # as a process: a traceback and exit 1
+            code, raised = 1, traceback.format_exc()
+        out, err = capsys.readouterr()
+        if code != 0:
+            failures.append(f"helidyn {shlex.join(args)}\n  exit {code}: {(raised or err or out).strip()[-800:]}")
     assert not failures, f"{page.name}: {len(failures)} example(s) failed:\n" + "\n".join(failures)
 
 
@@ -105,6 +112,7 @@ def _missing_docs_tools():
     return missing
 
 
+@pytest.mark.docs
 def test_site_builds_strict(tmp_path):
     missing = _missing_docs_tools()
     if missing:
@@ -171,7 +179,7 @@ def test_python_examples_compile():
 
 
 def test_toml_examples_are_valid():
-    from helidyn.model.scas import scas_from_dict
+    from helidyn.config.scas import scas_from_dict
     from helidyn.realtime.pilots import JoystickMapping
 
     scas = _blocks(DOCS / "howto" / "scas.md", "toml")

@@ -1,0 +1,65 @@
+"""``helidyn fly``: real-time piloted flight (ground contact and ground effect on), FlightGear visuals."""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from helidyn.cli.common import CliError, add_common_options, helicopter, quantity
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser("fly", help="real-time piloted flight (ground contact and ground effect on), "
+                                          "FlightGear visuals",
+                              epilog="example: helidyn fly --input keyboard\n"
+                                     "FlightGear: fgfs --aircraft=ufo --fdm=external "
+                                     "--native-fdm=socket,in,60,,5550,udp --lat=37.6189 --lon=-122.3750\n"
+                                     "record: every frame is written to --record "
+                                     "(default out/flights/flight-<time>.csv)")
+    add_common_options(p)
+    p.add_argument("--start", choices=("ground", "trim"), default="ground", help="on the skids, or from a trim")
+    p.add_argument("--speed", default="0kt", help="trim airspeed with --start trim")
+    p.add_argument("--altitude", default="500ft", help="trim altitude with --start trim")
+    p.add_argument("--input", choices=("none", "keyboard", "joystick", "flightgear", "json"), default="none",
+                   help="pilot input: none (fixed controls), keyboard/joystick (pygame), FlightGear --native-ctrls, "
+                        "or the UDP/JSON protocol of helidyn.io.flightgear")
+    p.add_argument("--mapping", metavar="FILE", help="joystick axis/button mapping (TOML), for --input joystick")
+    p.add_argument("--input-port", dest="input_port", type=int, help="UDP port for --input flightgear/json")
+    p.add_argument("--fg-host", dest="fg_host", default="127.0.0.1", help="FlightGear host for the FDM packets")
+    p.add_argument("--fg-port", dest="fg_port", type=int, default=5550, help="FlightGear --native-fdm port")
+    p.add_argument("--no-flightgear", action="store_true", help="do not send FDM packets")
+    p.add_argument("--origin", help="geodetic origin of the local frame LAT,LON,ALT_FT (deg, deg, ft)")
+    p.add_argument("--rate", type=float, default=100.0, help="frame rate, Hz (default 100)")
+    p.add_argument("--duration", help="stop after this time, e.g. 60s (default: until Ctrl-C)")
+    p.add_argument("--record", metavar="FILE", help="flight recording CSV (a JSON header is written beside it)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    import time as _time
+
+    from helidyn.realtime.fly import fly
+    from helidyn.io.flightgear import DEFAULT_ORIGIN, GeodeticOrigin
+
+    heli = helicopter(args, ground_contact=True, ground_effect=True)
+    origin = DEFAULT_ORIGIN
+    if args.origin:
+        try:
+            lat, lon, alt = (float(v) for v in args.origin.split(","))
+        except ValueError:
+            raise CliError(f"--origin {args.origin!r}: write LAT,LON,ALT_FT in degrees and ft") from None
+        origin = GeodeticOrigin(lat, lon, alt)
+    record = args.record or str(Path(args.output or "out/flights") / f"flight-{_time.strftime('%Y%m%d-%H%M%S')}.csv")
+    dur = quantity(args.duration, "time", "s", "--duration") if args.duration else math.inf
+    loop = fly(heli=heli, start=args.start, speed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
+               altitude=quantity(args.altitude, "length", "ft", "--altitude") or 0.0, duration=dur,
+               rate_hz=args.rate, input_kind=args.input, mapping=args.mapping, input_port=args.input_port,
+               fg_host=None if args.no_flightgear else args.fg_host, fg_port=args.fg_port, origin=origin,
+               record=record, status=not args.quiet, out=sys.stdout)
+    if not args.quiet:
+        print(loop.stats.summary())
+        if loop.fault:
+            print(f"stopped: {loop.fault}")
+        print(f"recorded: {record} (replay: helidyn replay {record})")
+    return 1 if loop.fault else 0

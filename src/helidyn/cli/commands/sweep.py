@@ -1,0 +1,72 @@
+"""``helidyn sweep``: a trim sweep over airspeed, altitude, climb rate, weight or c.g."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from helidyn.cli.common import CliError, add_common_options, add_condition_options, condition, helicopter, quantity
+
+# the variable -> (quantity kind, default unit) of --from/--to/--step
+KINDS = {"airspeed": ("speed", "kt"), "altitude": ("length", "ft"), "climb_rate": ("speed", "fpm"),
+         "weight": ("weight", "lb"), "cg_station": ("length", "in"), "cg_waterline": ("length", "in")}
+
+
+def add_parser(subparsers):
+    p = subparsers.add_parser("sweep", help="trim sweep (airspeed, altitude, climb rate, weight or c.g.)",
+                              epilog="example: helidyn sweep --from 0kt --to 150kt --step 5kt")
+    add_common_options(p)
+    add_condition_options(p)
+    p.add_argument("--variable", default="airspeed",
+                   help="airspeed (default), altitude, climb_rate, weight, cg_station, cg_waterline")
+    p.add_argument("--from", dest="from_", required=True, help="first value, with unit (e.g. 0kt, 7000lb, 190in)")
+    p.add_argument("--to", required=True, help="last value")
+    p.add_argument("--step", required=True, help="step")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from helidyn.analysis.sweep import AIRCRAFT_VARIABLES, COLUMNS, sweep
+    from helidyn.io.plots import plot_sweep
+    from helidyn.io.tables import SweepWriter
+
+    heli = helicopter(args)
+    var = args.variable
+    if var not in KINDS:
+        raise CliError(f"--variable {var!r}: allowed {', '.join(KINDS)}")
+    kind, unit = KINDS[var]
+    lo, hi, st = (quantity(getattr(args, n), kind, unit, f"--{n}") for n in ("from_", "to", "step"))
+    if var in AIRCRAFT_VARIABLES and kind == "length":        # stations are in inches
+        lo, hi, st = lo * 12.0, hi * 12.0, st * 12.0
+    if st is None or st <= 0:
+        raise CliError("--step must be > 0")
+    values = np.arange(lo, hi + 0.5 * st, st)
+    base = condition(args)
+    n = len(values)
+
+    def progress(i, total, res):
+        if not args.quiet:
+            print(f"\r  {i}/{total} {'ok ' if res.success else 'FAIL'}", end="", flush=True, file=sys.stderr)
+    out = args.output or "out/sweep"
+    writer = SweepWriter(out, COLUMNS, var, values, name="sweep")
+    try:
+        res = sweep(heli, var, values, base=base, progress=progress, on_point=writer)
+    finally:
+        writer.close()
+    if not args.quiet:
+        print(file=sys.stderr)
+        fails = [r for r in res.results if not r.success]
+        print(f"sweep of {var}: {n - len(fails)}/{n} points trimmed; written {writer.csv_path}, {writer.json_path}")
+        for r in fails[:5]:
+            print(f"  {r.summary()}")
+    ok = [r for r in res.rows if r["success"]]
+    if ok:
+        sub = type(res)(res.variable, res.values, [r for r in res.results if r.success], ok)
+        xcol = {"airspeed": "airspeed_kt", "altitude": "altitude_ft", "climb_rate": "climb_rate_fpm",
+                "weight": "weight_lb", "cg_station": "cg_station_in"}.get(var, "airspeed_kt")
+        png = plot_sweep(sub, Path(out) / "sweep.png", xcol=xcol, xlabel=xcol)
+        if not args.quiet:
+            print(f"plot: {png}")
+    return 0

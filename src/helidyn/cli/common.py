@@ -1,0 +1,141 @@
+"""What the command verbs share: their common options, the aircraft and helicopter built from
+``--aircraft``/``--set``/``--rpm``/``--scas``, quantities with units, the trim condition, output files.
+
+Only light modules are imported here; the model (numpy, numba) is imported inside the functions that
+need it, so building the parser (``helidyn --help``) stays fast.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from helidyn.units import parse_quantity
+
+
+class CliError(ValueError):
+    """A mistake in the command line: reported as one line on stderr, exit code 2."""
+
+
+# ----------------------------------------------------------------------------- options
+def add_common_options(p):
+    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format``."""
+    p.add_argument("--aircraft", metavar="FILE", default=None, help="aircraft TOML file or built-in name (default: ah1g)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override a parameter (section.key, alias such as weight, or Table J-1 mnemonic); repeatable")
+    p.add_argument("--rpm", choices=("governed", "constant"), default="governed",
+                   help="rotor-speed model: governed (10-DOF, default) or constant (9-DOF)")
+    p.add_argument("--scas", metavar="FILE", help="SCAS configuration (TOML) or built-in name, e.g. ah1g_example")
+    p.add_argument("--quiet", action="store_true", help="print less")
+    p.add_argument("--output", metavar="DIR", help="write results into DIR")
+    p.add_argument("--format", choices=("csv", "json"), default="csv", help="output file format (default csv)")
+
+
+def add_condition_options(p):
+    """The flight condition of a trim: ``--speed``, ``--altitude``, ``--climb`` ... ``--lateral``."""
+    p.add_argument("--speed", default="0kt", help="true airspeed, e.g. 60kt, 100fps (default 0kt: hover)")
+    p.add_argument("--altitude", default="0ft", help="altitude above sea level, e.g. 2000ft")
+    p.add_argument("--climb", help="climb rate, e.g. 500fpm (negative: descent)")
+    p.add_argument("--gamma", help="flight-path angle, e.g. -6deg")
+    p.add_argument("--sideslip", default="0deg", help="track angle from the heading (180deg: rearward, 90deg: to the right)")
+    p.add_argument("--heading", default="0deg", help="heading, e.g. 90deg")
+    p.add_argument("--turn-rate", dest="turn_rate", help="steady turn rate, e.g. 3deg/s (right positive)")
+    p.add_argument("--bank", help="steady turn with this bank angle, e.g. 30deg")
+    p.add_argument("--lateral", choices=("sideslip", "wings_level", "ball_centred"), default="sideslip",
+                   help="lateral trim option (default: given sideslip)")
+
+
+# ----------------------------------------------------------------------------- values
+def parse_sets(items):
+    """Repeated ``--set NAME=VALUE`` -> ``{name: int | float | str}``."""
+    out = {}
+    for item in items or ():
+        if "=" not in item:
+            raise CliError(f"--set {item!r}: write NAME=VALUE, e.g. --set weight=8500")
+        k, v = item.split("=", 1)
+        v = v.strip()
+        try:
+            val = int(v) if v.lstrip("-").isdigit() else float(v)
+        except ValueError:
+            val = v
+        out[k.strip()] = val
+    return out
+
+
+def quantity(text, kind, default_unit, name):
+    """:func:`helidyn.units.parse_quantity` for option ``name``; None stays None; errors name the option."""
+    if text is None:
+        return None
+    try:
+        return parse_quantity(text, kind, default_unit)
+    except ValueError as exc:
+        raise CliError(f"{name}: {exc}") from None
+
+
+# ----------------------------------------------------------------------------- aircraft, trim
+def aircraft(args):
+    """The aircraft of ``--aircraft`` with the ``--set`` overrides."""
+    from helidyn.config.loader import load_aircraft
+
+    return load_aircraft(args.aircraft, overrides=parse_sets(args.set))
+
+
+def helicopter(args, **kwargs):
+    """The helicopter of ``--aircraft``/``--set``/``--rpm``/``--scas``; ``kwargs`` go to ``Helicopter``."""
+    from helidyn.api import load_helicopter
+
+    return load_helicopter(aircraft(args), rpm_mode=args.rpm, scas=getattr(args, "scas", None), **kwargs)
+
+
+def condition(args):
+    """The :class:`~helidyn.analysis.trim.TrimCondition` of the condition options."""
+    from helidyn.analysis.trim import TrimCondition
+
+    return TrimCondition(
+        airspeed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
+        altitude=quantity(args.altitude, "length", "ft", "--altitude") or 0.0,
+        climb_rate=quantity(args.climb, "speed", "fpm", "--climb"),
+        flight_path_angle=quantity(args.gamma, "angle", "deg", "--gamma"),
+        sideslip=quantity(args.sideslip, "angle", "deg", "--sideslip") or 0.0,
+        heading=quantity(args.heading, "angle", "deg", "--heading") or 0.0,
+        turn_rate=quantity(args.turn_rate, "angular_rate", "deg/s", "--turn-rate"),
+        bank=quantity(args.bank, "angle", "deg", "--bank"),
+        lateral=args.lateral)
+
+
+def trim_from_args(args, heli=None):
+    """Trim ``heli`` (default: :func:`helicopter`) at :func:`condition`; a failed trim is a CliError."""
+    from helidyn.analysis.trim import trim
+
+    heli = heli or helicopter(args)
+    res = trim(heli, condition(args))
+    if not res.success:
+        raise CliError(res.summary())
+    return res
+
+
+def linear_model(args):
+    """``(linear model, trim)``: the 6-DOF model of App. I, or the full-order one with ``--full``."""
+    from helidyn.analysis.linearize import linearize_6dof, linearize_full
+
+    res = trim_from_args(args)
+    return (linearize_full(res) if args.full else linearize_6dof(res)), res
+
+
+# ----------------------------------------------------------------------------- output
+def write_output(args, name, payload_rows, json_payload):
+    """Write ``name.csv`` (rows) or ``name.json`` (``--format json``) into ``--output``; the path, or None."""
+    if not args.output:
+        return None
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    if args.format == "json":
+        path = out / f"{name}.json"
+        path.write_text(json.dumps(json_payload, indent=1, default=str))
+    else:
+        import csv
+        path = out / f"{name}.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            for row in payload_rows:
+                w.writerow(row)
+    return path
