@@ -14,6 +14,7 @@ call"; each measurement is repeated and the table shows the median and the
 best repetition (minimum time, or the rate computed from it).  The garbage
 collector is left enabled, as in real use.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -28,6 +29,7 @@ import tempfile
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+
 from helidyn.model.indices import NX, STATE_NAMES, U_LON, X_OMEGA, X_P, X_Q0, X_Q3, X_R, X_U, X_W, X_ZD
 
 REPO = Path(__file__).resolve().parent.parent
@@ -57,14 +59,15 @@ CONVERGED_TOL = 0.01
 @dataclass
 class Row:
     """One line of the results table (also one entry in results.json)."""
+
     key: str
     label: str
     unit: str
     median: float
     best: float
-    n: int                      # repetitions behind median/best (1 = single measurement)
-    target: str = ""            # human-readable target, e.g. "<= 20 ms"
-    met: bool | None = None     # None: no target for this row
+    n: int  # repetitions behind median/best (1 = single measurement)
+    target: str = ""  # human-readable target, e.g. "<= 20 ms"
+    met: bool | None = None  # None: no target for this row
     note: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -115,9 +118,9 @@ def _section(title):
 # --------------------------------------------------------------------- helidyn
 def bench_model_and_analysis(rows, details, reps):
     """Derivative evaluations, trim, sweep and linearization (all in this process)."""
+    from helidyn import load_helicopter
     from helidyn.analysis.linearize import linearize_6dof
     from helidyn.analysis.trim import trim
-    from helidyn import load_helicopter
     from helidyn.model.helicopter import derivatives_core
     from helidyn.model.indices import NDIAG
     from helidyn.units import kt_to_fps
@@ -128,10 +131,21 @@ def bench_model_and_analysis(rows, details, reps):
     t0 = time.perf_counter()
     heli = load_helicopter()
     t_heli = time.perf_counter() - t0
-    rows.append(_time_row("helicopter_construct_first", "load_helicopter() construction, first in process",
-                          [t_heli], note="loads and derives the built-in AH-1G aircraft file"))
-    rows.append(_time_row("helicopter_construct", "load_helicopter() construction, warm",
-                          _time_repeats(load_helicopter, reps["short"])))
+    rows.append(
+        _time_row(
+            "helicopter_construct_first",
+            "load_helicopter() construction, first in process",
+            [t_heli],
+            note="loads and derives the built-in AH-1G aircraft file",
+        )
+    )
+    rows.append(
+        _time_row(
+            "helicopter_construct",
+            "load_helicopter() construction, warm",
+            _time_repeats(load_helicopter, reps["short"]),
+        )
+    )
 
     # First trim in this process: the compiled model core is loaded from the numba
     # cache (or compiled, if the cache is missing or stale) inside this call.
@@ -140,8 +154,14 @@ def bench_model_and_analysis(rows, details, reps):
     t_first = time.perf_counter() - t0
     if not tr100.success:
         raise SystemExit(f"benchmark setup failed: 100 kt trim did not succeed: {tr100.message}")
-    rows.append(_time_row("trim_first_call", f"trim {CRUISE_KT:.0f} kt, first call in process", [t_first],
-                          note="includes loading the compiled core from the numba cache"))
+    rows.append(
+        _time_row(
+            "trim_first_call",
+            f"trim {CRUISE_KT:.0f} kt, first call in process",
+            [t_first],
+            note="includes loading the compiled core from the numba cache",
+        )
+    )
 
     for kt, key in ((0.0, "trim_hover"), (CRUISE_KT, "trim_100kt")):
         box = {}
@@ -151,10 +171,17 @@ def bench_model_and_analysis(rows, details, reps):
 
         times = _time_repeats(one, reps["trim"])
         r = box["r"]
-        rows.append(_time_row(key, f"trim {'hover' if kt == 0 else f'{kt:.0f} kt'} (from default guess), warm",
-                              times, target="<= 20 ms", limit=20.0,
-                              note=f"{r.nfev} model evaluations, {r.message}",
-                              extra={"success": r.success, "nfev": r.nfev, "max_residual_over_tol": r.max_residual}))
+        rows.append(
+            _time_row(
+                key,
+                f"trim {'hover' if kt == 0 else f'{kt:.0f} kt'} (from default guess), warm",
+                times,
+                target="<= 20 ms",
+                limit=20.0,
+                note=f"{r.nfev} model evaluations, {r.message}",
+                extra={"success": r.success, "nfev": r.nfev, "max_residual_over_tol": r.max_residual},
+            )
+        )
 
     # 0-150 kt sweep with continuation: each point starts from the previous result.
     speeds = np.arange(0.0, 150.0 + 0.5, 1.0)
@@ -169,18 +196,31 @@ def bench_model_and_analysis(rows, details, reps):
         box.update(ok=ok, nfev=nfev)
 
     times = _time_repeats(sweep, reps["sweep"])
-    rows.append(_time_row("trim_sweep_151", f"trim sweep 0-150 kt every 1 kt ({len(speeds)} points, continuation)",
-                          times, target="<= 1 s", limit=1000.0,
-                          note=f"{box['ok']}/{len(speeds)} points trimmed, {box['nfev']} model evaluations",
-                          extra={"points": len(speeds), "trimmed": box["ok"], "nfev": box["nfev"]}))
+    rows.append(
+        _time_row(
+            "trim_sweep_151",
+            f"trim sweep 0-150 kt every 1 kt ({len(speeds)} points, continuation)",
+            times,
+            target="<= 1 s",
+            limit=1000.0,
+            note=f"{box['ok']}/{len(speeds)} points trimmed, {box['nfev']} model evaluations",
+            extra={"points": len(speeds), "trimmed": box["ok"], "nfev": box["nfev"]},
+        )
+    )
 
     t0 = time.perf_counter()
     lm = linearize_6dof(tr100)
     t_lin_first = time.perf_counter() - t0
     rows.append(_time_row("linearize_first_call", "linearize_6dof at 100 kt, first call in process", [t_lin_first]))
-    rows.append(_time_row("linearize_6dof", "linearize_6dof at 100 kt (8 states, 4 controls), warm",
-                          _time_repeats(lambda: linearize_6dof(tr100), reps["trim"]),
-                          target="<= 20 ms", limit=20.0))
+    rows.append(
+        _time_row(
+            "linearize_6dof",
+            "linearize_6dof at 100 kt (8 states, 4 controls), warm",
+            _time_repeats(lambda: linearize_6dof(tr100), reps["trim"]),
+            target="<= 20 ms",
+            limit=20.0,
+        )
+    )
     details["linearization_eigenvalues_100kt"] = [[float(e.real), float(e.imag)] for e in lm.eigenvalues()]
 
     # ---- derivative evaluations at the 100 kt trim
@@ -195,16 +235,31 @@ def bench_model_and_analysis(rows, details, reps):
         for _ in range(n_calls):
             f(0.0, x, u, p, xd, dg)
 
-    rows.append(_rate_row("evals_core", "derivatives_core(), preallocated arrays", _time_repeats(core_loop, reps["short"]),
-                          n_calls, "evals/s", note="includes the numba dispatch from a Python loop"))
+    rows.append(
+        _rate_row(
+            "evals_core",
+            "derivatives_core(), preallocated arrays",
+            _time_repeats(core_loop, reps["short"]),
+            n_calls,
+            "evals/s",
+            note="includes the numba dispatch from a Python loop",
+        )
+    )
 
     def method_loop():
         f = h.derivatives
         for _ in range(n_calls):
             f(0.0, x, u)
 
-    rows.append(_rate_row("evals_method", "Helicopter.derivatives() (new array per call)",
-                          _time_repeats(method_loop, reps["short"]), n_calls, "evals/s"))
+    rows.append(
+        _rate_row(
+            "evals_method",
+            "Helicopter.derivatives() (new array per call)",
+            _time_repeats(method_loop, reps["short"]),
+            n_calls,
+            "evals/s",
+        )
+    )
 
     # Baseline for reading the two rows above: the cost of merely calling a
     # compiled function with the same six arguments from a Python loop.
@@ -220,14 +275,32 @@ def bench_model_and_analysis(rows, details, reps):
         for _ in range(n_calls):
             _empty(0.0, x, u, p, xd, dg)
 
-    rows.append(_rate_row("evals_dispatch_floor", "  (reference) empty compiled function, same 6 arguments",
-                          _time_repeats(empty_loop, reps["short"]), n_calls, "calls/s",
-                          note="numba dispatch overhead only: the ceiling for any per-call Python loop"))
+    rows.append(
+        _rate_row(
+            "evals_dispatch_floor",
+            "  (reference) empty compiled function, same 6 arguments",
+            _time_repeats(empty_loop, reps["short"]),
+            n_calls,
+            "calls/s",
+            note="numba dispatch overhead only: the ceiling for any per-call Python loop",
+        )
+    )
     return tr100
 
 
-_QUANTITIES = ("u ft/s", "v ft/s", "w ft/s", "p deg/s", "q deg/s", "r deg/s",
-               "phi deg", "theta deg", "psi deg", "altitude ft", "rotor rpm")
+_QUANTITIES = (
+    "u ft/s",
+    "v ft/s",
+    "w ft/s",
+    "p deg/s",
+    "q deg/s",
+    "r deg/s",
+    "phi deg",
+    "theta deg",
+    "psi deg",
+    "altitude ft",
+    "rotor rpm",
+)
 
 
 def _helidyn_history(res):
@@ -236,9 +309,10 @@ def _helidyn_history(res):
     from helidyn.units import RPM_PER_RADS
 
     x = res.x
-    eul = np.degrees(np.array([euler_from_quat(*q) for q in x[:, X_Q0:X_Q3 + 1]]))
-    return np.column_stack([x[:, X_U:X_W + 1], np.degrees(x[:, X_P:X_R + 1]), eul, -x[:, X_ZD],
-                            x[:, X_OMEGA] * RPM_PER_RADS])
+    eul = np.degrees(np.array([euler_from_quat(*q) for q in x[:, X_Q0 : X_Q3 + 1]]))
+    return np.column_stack(
+        [x[:, X_U : X_W + 1], np.degrees(x[:, X_P : X_R + 1]), eul, -x[:, X_ZD], x[:, X_OMEGA] * RPM_PER_RADS]
+    )
 
 
 def _max_diff(a, b):
@@ -259,7 +333,7 @@ def bench_simulation(rows, details, reps, tr100):
     # not matter; a longitudinal-stick doublet excites the dynamics (short
     # period, flapping, the coupled lateral response) so the comparison means
     # something.  Switch times are multiples of both steps.
-    amp = 0.5   # in of longitudinal stick
+    amp = 0.5  # in of longitudinal stick
 
     def doublet(t, x):
         uu = u0.copy()
@@ -276,7 +350,7 @@ def bench_simulation(rows, details, reps, tr100):
         if not r.success:
             raise SystemExit(f"convergence run at dt={dt} failed: {r.message}")
         hist[dt] = _helidyn_history(r)
-    coarse, fine = hist[0.01], hist[0.005][::2]          # common time grid, every 0.01 s
+    coarse, fine = hist[0.01], hist[0.005][::2]  # common time grid, every 0.01 s
     diff = _max_diff(coarse, fine)
     excursion = coarse.max(axis=0) - coarse.min(axis=0)
     converged = bool(np.all(diff <= CONVERGED_TOL))
@@ -284,15 +358,20 @@ def bench_simulation(rows, details, reps, tr100):
     details["helidyn_convergence"] = {
         "case": f"{CRUISE_KT:.0f} kt trim at {ALTITUDE_FT:.0f} ft, {amp} in longitudinal doublet at 1-3 s, {t_conv} s",
         "compare": "rk4 dt=0.01 s vs dt=0.005 s, max abs difference over the run on a 0.01 s grid",
-        "max_abs_difference": dict(zip(_QUANTITIES, map(float, diff))),
-        "excursion_in_run": dict(zip(_QUANTITIES, map(float, excursion))),
-        "tolerance": CONVERGED_TOL, "converged": converged,
+        "max_abs_difference": dict(zip(_QUANTITIES, map(float, diff), strict=False)),
+        "excursion_in_run": dict(zip(_QUANTITIES, map(float, excursion), strict=False)),
+        "tolerance": CONVERGED_TOL,
+        "converged": converged,
         # for information: would the next coarser step also pass?
-        "dt_0.02_vs_0.01_max_abs_difference": dict(zip(_QUANTITIES, map(float, _max_diff(hist[0.02], hist[0.01][::2])))),
+        "dt_0.02_vs_0.01_max_abs_difference": dict(
+            zip(_QUANTITIES, map(float, _max_diff(hist[0.02], hist[0.01][::2])), strict=False)
+        ),
     }
-    print(f"  convergence dt=0.01 vs 0.005 s over {t_conv:.0f} s ({amp} in lon doublet): "
-          f"largest difference {diff[worst]:.2g} ({_QUANTITIES[worst]}); "
-          f"{'converged' if converged else 'NOT converged'} at tolerance {CONVERGED_TOL}")
+    print(
+        f"  convergence dt=0.01 vs 0.005 s over {t_conv:.0f} s ({amp} in lon doublet): "
+        f"largest difference {diff[worst]:.2g} ({_QUANTITIES[worst]}); "
+        f"{'converged' if converged else 'NOT converged'} at tolerance {CONVERGED_TOL}"
+    )
 
     # Real-time factor: steady 100 kt flight from the trim, fixed controls.
     t_sim = reps["sim_seconds"]
@@ -307,31 +386,53 @@ def bench_simulation(rows, details, reps, tr100):
         r = box["r"]
         hist_r = _helidyn_history(r)
         drift = _max_diff(hist_r, np.repeat(hist_r[:1], len(hist_r), axis=0))
-        row = _rate_row(f"rtf_helidyn_dt{dt}", f"helidyn real-time factor, rk4 dt={dt} s, steady {CRUISE_KT:.0f} kt",
-                        times, t_sim, "sim s / wall s",
-                        target=">= JSBSim" if dt == 0.01 else "", note=(
-                            f"{t_sim:.0f} s simulated; {'converged step (above)' if dt == 0.01 else 'for comparison'}; "
-                            f"{statistics.median(times) / (t_sim / dt) * 1e6:.1f} us per step"),
-                        extra={"dt": dt, "sim_seconds": t_sim, "success": r.success,
-                               "max_drift_from_trim": dict(zip(_QUANTITIES, map(float, drift)))})
+        row = _rate_row(
+            f"rtf_helidyn_dt{dt}",
+            f"helidyn real-time factor, rk4 dt={dt} s, steady {CRUISE_KT:.0f} kt",
+            times,
+            t_sim,
+            "sim s / wall s",
+            target=">= JSBSim" if dt == 0.01 else "",
+            note=(
+                f"{t_sim:.0f} s simulated; {'converged step (above)' if dt == 0.01 else 'for comparison'}; "
+                f"{statistics.median(times) / (t_sim / dt) * 1e6:.1f} us per step"
+            ),
+            extra={
+                "dt": dt,
+                "sim_seconds": t_sim,
+                "success": r.success,
+                "max_drift_from_trim": dict(zip(_QUANTITIES, map(float, drift), strict=False)),
+            },
+        )
         rows.append(row)
         rtf[dt] = row
         if dt == 0.01:
-            print(f"  helidyn flight over the timed {t_sim:.0f} s (from the trim, fixed controls): largest drift "
-                  + ", ".join(f"{q.split()[0]} {v:.2g} {q.split()[1]}" for q, v in zip(_QUANTITIES, drift)
-                              if q.split()[0] in ("u", "w", "theta", "psi", "altitude")))
+            print(
+                f"  helidyn flight over the timed {t_sim:.0f} s (from the trim, fixed controls): largest drift "
+                + ", ".join(
+                    f"{q.split()[0]} {v:.2g} {q.split()[1]}"
+                    for q, v in zip(_QUANTITIES, drift, strict=False)
+                    if q.split()[0] in ("u", "w", "theta", "psi", "altitude")
+                )
+            )
 
     # The compiled loop (helidyn.integrate.batch): the same RK4, bit-identical, compiled with the model.
     from helidyn.integrate.batch import batch_simulate, run_compiled
 
     n_steps = int(round(t_sim / 0.01))
     us = np.tile(u0, (n_steps + 1, 1))
-    run_compiled(h.prm, x0, us[:11], 0.01)                       # compile / load the cache
+    run_compiled(h.prm, x0, us[:11], 0.01)  # compile / load the cache
     times = _time_repeats(lambda: run_compiled(h.prm, x0, us, 0.01), reps["sim"])
-    comp = _rate_row("rtf_helidyn_compiled", f"helidyn real-time factor, compiled rk4 dt=0.01 s, steady {CRUISE_KT:.0f} kt",
-                     times, t_sim, "sim s / wall s", target=">= JSBSim",
-                     note=f"helidyn.integrate.batch.run_compiled (used by helidyn.sim.run.simulate); "
-                          f"{statistics.median(times) / n_steps * 1e6:.2f} us per step, outputs stored every step")
+    comp = _rate_row(
+        "rtf_helidyn_compiled",
+        f"helidyn real-time factor, compiled rk4 dt=0.01 s, steady {CRUISE_KT:.0f} kt",
+        times,
+        t_sim,
+        "sim s / wall s",
+        target=">= JSBSim",
+        note=f"helidyn.integrate.batch.run_compiled (used by helidyn.sim.run.simulate); "
+        f"{statistics.median(times) / n_steps * 1e6:.2f} us per step, outputs stored every step",
+    )
     rows.append(comp)
     rtf["compiled"] = comp
     for nveh in (1, 100, 1000):
@@ -342,46 +443,96 @@ def bench_simulation(rows, details, reps, tr100):
         # Three untimed full-size runs first: the first runs after a large allocation pay for the
         # operating system's first touch of fresh memory (and the thread pool's start), up to 40 %
         # at N = 1000 here; a long study runs in the steady state measured after them.
-        times = _time_repeats(lambda: batch_simulate(h.prm, x0s, ub, 0.01, outputs=False),
-                              max(3, reps["sim"]), warmup=3)
-        rows.append(_rate_row(f"batch_{nveh}", f"batch throughput, N = {nveh} (prange on all cores, {nb} steps)",
-                              times, nveh * nb, "vehicle-steps / s",
-                              target=">= 1,000,000 at N = 1000" if nveh == 1000 else "",
-                              floor=1e6 if nveh == 1000 else None,
-                              note="every state stored; a fresh output array per call"))
+        times = _time_repeats(
+            lambda: batch_simulate(h.prm, x0s, ub, 0.01, outputs=False), max(3, reps["sim"]), warmup=3
+        )
+        rows.append(
+            _rate_row(
+                f"batch_{nveh}",
+                f"batch throughput, N = {nveh} (prange on all cores, {nb} steps)",
+                times,
+                nveh * nb,
+                "vehicle-steps / s",
+                target=">= 1,000,000 at N = 1000" if nveh == 1000 else "",
+                floor=1e6 if nveh == 1000 else None,
+                note="every state stored; a fresh output array per call",
+            )
+        )
         if nveh == 1000:
             buf = np.empty((nveh, nb + 1, x0.size))
-            times = _time_repeats(lambda: batch_simulate(h.prm, x0s, ub, 0.01, outputs=False, out=buf),
-                                  max(3, reps["sim"]), warmup=3)
-            rows.append(_rate_row("batch_1000_reused", "batch throughput, N = 1000, reused output buffer (out=)",
-                                  times, nveh * nb, "vehicle-steps / s", target=">= 1,000,000", floor=1e6,
-                                  note="the same run into one preallocated state array: no first touch of fresh "
-                                       "memory by the operating system"))
+            times = _time_repeats(
+                lambda: batch_simulate(h.prm, x0s, ub, 0.01, outputs=False, out=buf), max(3, reps["sim"]), warmup=3
+            )
+            rows.append(
+                _rate_row(
+                    "batch_1000_reused",
+                    "batch throughput, N = 1000, reused output buffer (out=)",
+                    times,
+                    nveh * nb,
+                    "vehicle-steps / s",
+                    target=">= 1,000,000",
+                    floor=1e6,
+                    note="the same run into one preallocated state array: no first touch of fresh "
+                    "memory by the operating system",
+                )
+            )
 
     # What the integrator costs on top of the model: four derivative calls per
     # step at the measured core rate would allow this factor with zero overhead.
     core = next(r for r in rows if r.key == "evals_core")
     bound = core.median / (4.0 / 0.01)
-    rows.append(Row("rtf_helidyn_model_bound", "  (reference) bound from 4 core evals per 0.01 s step, no overhead",
-                    "sim s / wall s", bound, core.best / 400.0, core.n,
-                    note="how far the Python RK4 loop is from the model's own cost"))
+    rows.append(
+        Row(
+            "rtf_helidyn_model_bound",
+            "  (reference) bound from 4 core evals per 0.01 s step, no overhead",
+            "sim s / wall s",
+            bound,
+            core.best / 400.0,
+            core.n,
+            note="how far the Python RK4 loop is from the model's own cost",
+        )
+    )
     return rtf["compiled"]
 
 
 # --------------------------------------------------------------------- JSBSim
-_JSB_PROPS = ("velocities/u-fps", "velocities/v-fps", "velocities/w-fps",
-              "velocities/p-rad_sec", "velocities/q-rad_sec", "velocities/r-rad_sec",
-              "attitude/phi-rad", "attitude/theta-rad", "attitude/psi-rad",
-              "position/h-sl-ft", "propulsion/engine/rotor-rpm")
-_JSB_INTEGRATORS = ("simulation/integrator/rate/rotational", "simulation/integrator/rate/translational",
-                    "simulation/integrator/position/rotational", "simulation/integrator/position/translational")
+_JSB_PROPS = (
+    "velocities/u-fps",
+    "velocities/v-fps",
+    "velocities/w-fps",
+    "velocities/p-rad_sec",
+    "velocities/q-rad_sec",
+    "velocities/r-rad_sec",
+    "attitude/phi-rad",
+    "attitude/theta-rad",
+    "attitude/psi-rad",
+    "position/h-sl-ft",
+    "propulsion/engine/rotor-rpm",
+)
+_JSB_INTEGRATORS = (
+    "simulation/integrator/rate/rotational",
+    "simulation/integrator/rate/translational",
+    "simulation/integrator/position/rotational",
+    "simulation/integrator/position/translational",
+)
 JSB_SPINUP_S = 20.0
 
 
 def _jsb_sample(fdm):
     v = [fdm[p] for p in _JSB_PROPS]
-    return [v[0], v[1], v[2], math.degrees(v[3]), math.degrees(v[4]), math.degrees(v[5]),
-            math.degrees(v[6]), math.degrees(v[7]), math.degrees(v[8]), v[9], v[10]]
+    return [
+        v[0],
+        v[1],
+        v[2],
+        math.degrees(v[3]),
+        math.degrees(v[4]),
+        math.degrees(v[5]),
+        math.degrees(v[6]),
+        math.degrees(v[7]),
+        math.degrees(v[8]),
+        v[9],
+        v[10],
+    ]
 
 
 def _jsb_prepare(jsbsim, dt=None):
@@ -402,14 +553,21 @@ def _jsb_prepare(jsbsim, dt=None):
     fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
     fdm.set_debug_level(0)
     if dt is not None:
-        fdm.set_dt(dt)        # before loading: the control-system filters take dt at load time
+        fdm.set_dt(dt)  # before loading: the control-system filters take dt at load time
     if not fdm.load_model("ah1s"):
         raise RuntimeError("JSBSim could not load the ah1s aircraft")
 
     def initial(theta, phi):
-        for k, v in {"ic/h-sl-ft": ALTITUDE_FT, "ic/terrain-elevation-ft": 0.0, "ic/vt-kts": CRUISE_KT,
-                     "ic/gamma-deg": 0.0, "ic/beta-deg": 0.0, "ic/psi-true-deg": 0.0,
-                     "ic/theta-rad": theta, "ic/phi-rad": phi}.items():
+        for k, v in {
+            "ic/h-sl-ft": ALTITUDE_FT,
+            "ic/terrain-elevation-ft": 0.0,
+            "ic/vt-kts": CRUISE_KT,
+            "ic/gamma-deg": 0.0,
+            "ic/beta-deg": 0.0,
+            "ic/psi-true-deg": 0.0,
+            "ic/theta-rad": theta,
+            "ic/phi-rad": phi,
+        }.items():
             fdm[k] = v
         fdm.run_ic()
 
@@ -428,16 +586,21 @@ def _jsb_prepare(jsbsim, dt=None):
 
     saved = {k: fdm[k] for k in _JSB_INTEGRATORS}
     for k in _JSB_INTEGRATORS:
-        fdm[k] = 0             # integrator "none": states held
+        fdm[k] = 0  # integrator "none": states held
     fdm["fcs/rpm-governor-active-norm"] = 1.0
     while fdm.get_sim_time() < JSB_SPINUP_S - 1e-9:
         fdm.run()
     for k, v in saved.items():
         fdm[k] = v
-    info = {"theta_rad": theta, "phi_rad": phi, "trim_cmd_norm": trims,
-            "rotor_rpm_after_spinup": fdm["propulsion/engine/rotor-rpm"],
-            "throttle_after_spinup": fdm["fcs/throttle-pos-norm"],
-            "integrators_restored": saved, "dt": fdm.get_delta_t()}
+    info = {
+        "theta_rad": theta,
+        "phi_rad": phi,
+        "trim_cmd_norm": trims,
+        "rotor_rpm_after_spinup": fdm["propulsion/engine/rotor-rpm"],
+        "throttle_after_spinup": fdm["fcs/throttle-pos-norm"],
+        "integrators_restored": saved,
+        "dt": fdm.get_delta_t(),
+    }
     return fdm, info
 
 
@@ -472,12 +635,14 @@ def bench_jsbsim(rows, details, reps, helidyn_rtf):
         fdm, info = _jsb_prepare(jsbsim, None if div == 1 else dt0 / 2)
         dt0 = dt0 or fdm.get_delta_t()
         hist[div] = _jsb_history(fdm, 10.0)
-    diff = _max_diff(hist[1], hist[2][::2][:len(hist[1])])
+    diff = _max_diff(hist[1], hist[2][::2][: len(hist[1])])
     converged = bool(np.all(diff <= CONVERGED_TOL))
     worst = int(np.argmax(diff / CONVERGED_TOL))
-    print(f"  convergence dt={dt0:.5f} vs {dt0 / 2:.5f} s over 10 s: largest difference "
-          f"{diff[worst]:.2g} ({_QUANTITIES[worst]}); {'converged' if converged else 'NOT converged'} "
-          f"at tolerance {CONVERGED_TOL}")
+    print(
+        f"  convergence dt={dt0:.5f} vs {dt0 / 2:.5f} s over 10 s: largest difference "
+        f"{diff[worst]:.2g} ({_QUANTITIES[worst]}); {'converged' if converged else 'NOT converged'} "
+        f"at tolerance {CONVERGED_TOL}"
+    )
 
     # Real-time factor at JSBSim's default step, each repetition from a fresh setup
     # (setup and rotor spin-up are not timed).
@@ -499,40 +664,77 @@ def bench_jsbsim(rows, details, reps, helidyn_rtf):
                 continue
             times.append(time.perf_counter() - t0)
             end = _jsb_sample(fdm)
-            finals.append({"start": dict(zip(_QUANTITIES, start)), "end": dict(zip(_QUANTITIES, end)),
-                           "true_airspeed_kt_end": fdm["velocities/vt-fps"] / FPS_PER_KT})
+            finals.append(
+                {
+                    "start": dict(zip(_QUANTITIES, start, strict=False)),
+                    "end": dict(zip(_QUANTITIES, end, strict=False)),
+                    "true_airspeed_kt_end": fdm["velocities/vt-fps"] / FPS_PER_KT,
+                }
+            )
         return times, finals, info
 
     times, finals, info = timed(None)
-    row = _rate_row("rtf_jsbsim", f"JSBSim {jsbsim.__version__} ah1s real-time factor, dt={dt0:.5f} s (default)",
-                    times, t_sim, "sim s / wall s",
-                    note=(f"{t_sim:.0f} s simulated, fdm.run() from a Python loop; "
-                          f"{statistics.median(times) / (t_sim / dt0) * 1e6:.1f} us per step"),
-                    extra={"dt": dt0, "sim_seconds": t_sim})
+    row = _rate_row(
+        "rtf_jsbsim",
+        f"JSBSim {jsbsim.__version__} ah1s real-time factor, dt={dt0:.5f} s (default)",
+        times,
+        t_sim,
+        "sim s / wall s",
+        note=(
+            f"{t_sim:.0f} s simulated, fdm.run() from a Python loop; "
+            f"{statistics.median(times) / (t_sim / dt0) * 1e6:.1f} us per step"
+        ),
+        extra={"dt": dt0, "sim_seconds": t_sim},
+    )
     rows.append(row)
     times2, _, _ = timed(dt0 / 2)
-    rows.append(_rate_row("rtf_jsbsim_half_dt", f"  (reference) JSBSim at dt={dt0 / 2:.5f} s (half its default)",
-                          times2, t_sim, "sim s / wall s", note="its default step does not meet the tolerance (above)",
-                          extra={"dt": dt0 / 2, "sim_seconds": t_sim}))
+    rows.append(
+        _rate_row(
+            "rtf_jsbsim_half_dt",
+            f"  (reference) JSBSim at dt={dt0 / 2:.5f} s (half its default)",
+            times2,
+            t_sim,
+            "sim s / wall s",
+            note="its default step does not meet the tolerance (above)",
+            extra={"dt": dt0 / 2, "sim_seconds": t_sim},
+        )
+    )
     ratio_med = helidyn_rtf.median / row.median
     ratio_best = helidyn_rtf.best / row.best
-    helidyn_rtf.met = ratio_med >= 1.0          # the ">= JSBSim" target of the helidyn row
-    rows.append(Row("rtf_ratio_helidyn_over_jsbsim", "ratio helidyn (compiled rk4, dt=0.01 s) / JSBSim real-time factor", "x",
-                    ratio_med, ratio_best, row.n, ">= 1", ratio_med >= 1.0,
-                    note="best column: ratio of the two best repetitions"))
+    helidyn_rtf.met = ratio_med >= 1.0  # the ">= JSBSim" target of the helidyn row
+    rows.append(
+        Row(
+            "rtf_ratio_helidyn_over_jsbsim",
+            "ratio helidyn (compiled rk4, dt=0.01 s) / JSBSim real-time factor",
+            "x",
+            ratio_med,
+            ratio_best,
+            row.n,
+            ">= 1",
+            ratio_med >= 1.0,
+            note="best column: ratio of the two best repetitions",
+        )
+    )
     f = finals[-1]
-    print(f"  JSBSim flight over the timed {t_sim:.0f} s: true airspeed {f['true_airspeed_kt_end']:.1f} kt at the end, "
-          f"altitude {f['start']['altitude ft']:.0f} -> {f['end']['altitude ft']:.0f} ft, "
-          f"heading {f['start']['psi deg']:.1f} -> {f['end']['psi deg']:.1f} deg, "
-          f"rotor {f['end']['rotor rpm']:.1f} rpm")
+    print(
+        f"  JSBSim flight over the timed {t_sim:.0f} s: true airspeed {f['true_airspeed_kt_end']:.1f} kt at the end, "
+        f"altitude {f['start']['altitude ft']:.0f} -> {f['end']['altitude ft']:.0f} ft, "
+        f"heading {f['start']['psi deg']:.1f} -> {f['end']['psi deg']:.1f} deg, "
+        f"rotor {f['end']['rotor rpm']:.1f} rpm"
+    )
     details["jsbsim"] = {
-        "version": jsbsim.__version__, "aircraft": "ah1s (bundled with the jsbsim package)",
+        "version": jsbsim.__version__,
+        "aircraft": "ah1s (bundled with the jsbsim package)",
         "root_dir": str(jsbsim.get_default_root_dir()),
-        "setup": _jsb_prepare.__doc__.strip(), "spinup_seconds": JSB_SPINUP_S,
+        "setup": _jsb_prepare.__doc__.strip(),
+        "spinup_seconds": JSB_SPINUP_S,
         "setup_values": info,
-        "convergence": {"compare": f"dt={dt0} vs {dt0 / 2} s over 10 s after the spin-up",
-                        "max_abs_difference": dict(zip(_QUANTITIES, map(float, diff))),
-                        "tolerance": CONVERGED_TOL, "converged": converged},
+        "convergence": {
+            "compare": f"dt={dt0} vs {dt0 / 2} s over 10 s after the spin-up",
+            "max_abs_difference": dict(zip(_QUANTITIES, map(float, diff), strict=False)),
+            "tolerance": CONVERGED_TOL,
+            "converged": converged,
+        },
         "timed_runs": finals,
     }
 
@@ -555,8 +757,10 @@ def bench_cli(rows, details, reps):
         # the same condition as everywhere else in this suite
         commands.append(("trim", base + ["trim", "--speed", f"{CRUISE_KT:g}kt", "--altitude", f"{ALTITUDE_FT:g}ft"]))
     else:
-        print("  `helidyn trim` does not exist yet: measuring `helidyn info`, plus a fresh-process "
-              "Python API trim as a stand-in")
+        print(
+            "  `helidyn trim` does not exist yet: measuring `helidyn info`, plus a fresh-process "
+            "Python API trim as a stand-in"
+        )
     details["cli_has_trim"] = has_trim
 
     for name, cmd in commands:
@@ -564,30 +768,55 @@ def bench_cli(rows, details, reps):
         t2, rc2, err2 = _run_cli(cmd)
         warm = [t2] + [_run_cli(cmd)[0] for _ in range(reps["cli"] - 1)]
         status = "ok" if rc1 == rc2 == 0 else f"exit codes {rc1}, {rc2}: {err2 or err1}"
-        shown = " ".join(cmd[len(base):])
-        rows.append(_time_row(f"cli_{name}_first", f"`helidyn {shown}` first invocation in this run", [t1],
-                              unit="s", scale=1.0,
-                              note="caches as found (not a forced cold start); " + status))
+        shown = " ".join(cmd[len(base) :])
+        rows.append(
+            _time_row(
+                f"cli_{name}_first",
+                f"`helidyn {shown}` first invocation in this run",
+                [t1],
+                unit="s",
+                scale=1.0,
+                note="caches as found (not a forced cold start); " + status,
+            )
+        )
         limit = 2.0 if name == "trim" else None
-        rows.append(_time_row(f"cli_{name}_warm", f"`helidyn {shown}` warm (2nd and later invocations)", warm,
-                              unit="s", scale=1.0, target="<= 2 s" if name == "trim" else "",
-                              limit=limit, note=status))
+        rows.append(
+            _time_row(
+                f"cli_{name}_warm",
+                f"`helidyn {shown}` warm (2nd and later invocations)",
+                warm,
+                unit="s",
+                scale=1.0,
+                target="<= 2 s" if name == "trim" else "",
+                limit=limit,
+                note=status,
+            )
+        )
 
     # Stand-in for `helidyn trim` until it exists: a fresh interpreter that
     # imports helidyn, builds the AH-1G and trims it at 100 kt.
-    code = ("from helidyn import load_helicopter; from helidyn.analysis.trim import trim; "
-            "from helidyn.units import kt_to_fps; "
-            f"r = trim(load_helicopter(), airspeed=kt_to_fps({CRUISE_KT}), altitude={ALTITUDE_FT}); "
-            "import sys; sys.exit(0 if r.success else 1)")
+    code = (
+        "from helidyn import load_helicopter; from helidyn.analysis.trim import trim; "
+        "from helidyn.units import kt_to_fps; "
+        f"r = trim(load_helicopter(), airspeed=kt_to_fps({CRUISE_KT}), altitude={ALTITUDE_FT}); "
+        "import sys; sys.exit(0 if r.success else 1)"
+    )
     cmd = [sys.executable, "-c", code]
     t1, rc1, _ = _run_cli(cmd)
     warm = [_run_cli(cmd)[0] for _ in range(reps["cli"])]
-    rows.append(_time_row("api_trim_fresh_process", "fresh `python -c` import + load_helicopter() + trim 100 kt",
-                          warm, unit="s", scale=1.0,
-                          target="" if has_trim else "<= 2 s",
-                          limit=None if has_trim else 2.0,
-                          note=f"the API path without the CLI{'' if has_trim else ' (stand-in for helidyn trim)'}; "
-                               f"first of this run {t1:.2f} s; exit {rc1}"))
+    rows.append(
+        _time_row(
+            "api_trim_fresh_process",
+            "fresh `python -c` import + load_helicopter() + trim 100 kt",
+            warm,
+            unit="s",
+            scale=1.0,
+            target="" if has_trim else "<= 2 s",
+            limit=None if has_trim else 2.0,
+            note=f"the API path without the CLI{'' if has_trim else ' (stand-in for helidyn trim)'}; "
+            f"first of this run {t1:.2f} s; exit {rc1}",
+        )
+    )
 
 
 # --------------------------------------------------------------------- driver
@@ -595,21 +824,32 @@ def _meta():
     import numba
     import scipy
 
-    meta = {"timestamp": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "python": sys.version.split()[0],
-            "platform": platform.platform(), "machine": platform.machine(), "cpus": os.cpu_count(),
-            "numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__,
-            "HELIDYN_NO_JIT": os.environ.get("HELIDYN_NO_JIT", ""),
-            "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", "")}
+    meta = {
+        "timestamp": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "cpus": os.cpu_count(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+        "HELIDYN_NO_JIT": os.environ.get("HELIDYN_NO_JIT", ""),
+        "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE", ""),
+    }
     try:
         with open("/proc/cpuinfo") as f:
             meta["cpu"] = next((ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")), "")
     except OSError:
         pass
     try:  # read-only: which commit was measured
-        meta["git_commit"] = subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True,
-                                            text=True).stdout.strip()
-        meta["git_dirty"] = bool(subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--", "src"],
-                                                capture_output=True, text=True).stdout.strip())
+        meta["git_commit"] = subprocess.run(
+            ["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True
+        ).stdout.strip()
+        meta["git_dirty"] = bool(
+            subprocess.run(
+                ["git", "-C", str(REPO), "status", "--porcelain", "--", "src"], capture_output=True, text=True
+            ).stdout.strip()
+        )
     except OSError:
         pass
     return meta
@@ -622,8 +862,9 @@ def print_table(rows):
     print("-" * len(head))
     for r in rows:
         status = "" if r.met is None else ("met" if r.met else "NOT met")
-        print(f"{r.label:<{w}}  {_fmt(r.median):>12}  {_fmt(r.best):>12}  {r.unit:<15} {r.n:>3}  "
-              f"{r.target:<14} {status}")
+        print(
+            f"{r.label:<{w}}  {_fmt(r.median):>12}  {_fmt(r.best):>12}  {r.unit:<15} {r.n:>3}  {r.target:<14} {status}"
+        )
     print("\nnotes:")
     for r in rows:
         if r.note:
@@ -644,13 +885,16 @@ def main(argv=None):
 
     t_start = time.perf_counter()
     meta = _meta()
-    print(f"helidyn benchmarks - {meta.get('cpu', platform.processor())}, {meta['cpus']} CPUs, "
-          f"Python {meta['python']}, numba {meta['numba']}"
-          + ("  [HELIDYN_NO_JIT set: pure-Python model]" if meta["HELIDYN_NO_JIT"] else ""))
+    print(
+        f"helidyn benchmarks - {meta.get('cpu', platform.processor())}, {meta['cpus']} CPUs, "
+        f"Python {meta['python']}, numba {meta['numba']}"
+        + ("  [HELIDYN_NO_JIT set: pure-Python model]" if meta["HELIDYN_NO_JIT"] else "")
+    )
     t0 = time.perf_counter()
     import helidyn.analysis.linearize  # noqa: F401
     import helidyn.analysis.trim  # noqa: F401
     import helidyn.integrate.rk4  # noqa: F401
+
     meta["import_seconds"] = time.perf_counter() - t0
 
     rows, details = [], {}
@@ -665,8 +909,12 @@ def main(argv=None):
     print_table(rows)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with open(args.out, "w") as f:
-        json.dump({"meta": meta, "repetitions": reps, "results": [asdict(r) for r in rows], "details": details},
-                  f, indent=2, default=float)
+        json.dump(
+            {"meta": meta, "repetitions": reps, "results": [asdict(r) for r in rows], "details": details},
+            f,
+            indent=2,
+            default=float,
+        )
     print(f"\nwrote {args.out} ({meta['total_seconds']:.1f} s total)")
     return 0
 

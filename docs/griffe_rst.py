@@ -11,6 +11,7 @@ text before mkdocstrings parses it (the source files are not touched):
 * prose after the entries of a Parameters/Attributes section goes under a "Notes" heading, so that
   it is not read as more parameters.
 """
+
 from __future__ import annotations
 
 import re
@@ -21,9 +22,26 @@ _ROLE = re.compile(r":(?:py:)?(?:class|func|meth|attr|mod|data|exc|obj|const):`~
 _UNDERLINE = re.compile(r"^\s*([-=~^])\1{2,}\s*$")
 _TABLE_BORDER = re.compile(r"^\s*=+( +=+)+\s*$")
 _ENTRY = re.compile(r"^\*{0,2}[A-Za-z_]\w*(\s*,\s*\*{0,2}[A-Za-z_]\w*)*\s*(:.*)?$")
-_NUMPY_SECTIONS = {"parameters", "other parameters", "returns", "yields", "receives", "raises", "warns",
-                   "warnings", "see also", "notes", "references", "examples", "attributes", "methods",
-                   "functions", "classes", "modules", "deprecated"}
+_NUMPY_SECTIONS = {
+    "parameters",
+    "other parameters",
+    "returns",
+    "yields",
+    "receives",
+    "raises",
+    "warns",
+    "warnings",
+    "see also",
+    "notes",
+    "references",
+    "examples",
+    "attributes",
+    "methods",
+    "functions",
+    "classes",
+    "modules",
+    "deprecated",
+}
 _ENTRY_SECTIONS = {"parameters", "other parameters", "attributes"}
 
 
@@ -52,8 +70,12 @@ def _headings(lines):
     while i < len(lines):
         ln = lines[i]
         nxt = lines[i + 1] if i + 1 < len(lines) else ""
-        if (ln.strip() and not ln.startswith(" ") and _UNDERLINE.match(nxt)
-                and abs(len(nxt.strip()) - len(ln.strip())) <= 3):
+        if (
+            ln.strip()
+            and not ln.startswith(" ")
+            and _UNDERLINE.match(nxt)
+            and abs(len(nxt.strip()) - len(ln.strip())) <= 3
+        ):
             if ln.strip().lower() in _NUMPY_SECTIONS:
                 out += [ln, nxt]
             else:
@@ -75,8 +97,7 @@ def _section_prose(lines):
             out += [ln, nxt]
             i += 2
             continue
-        if (section in _ENTRY_SECTIONS and ln.strip() and not ln.startswith(" ")
-                and not _ENTRY.match(ln.strip())):
+        if section in _ENTRY_SECTIONS and ln.strip() and not ln.startswith(" ") and not _ENTRY.match(ln.strip()):
             if out and out[-1].strip():
                 out.append("")
             out += ["Notes", "-----"]

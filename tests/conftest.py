@@ -6,6 +6,7 @@ checks), ``acceptance`` (the command line and documentation as a user meets them
 They run in that order, so that the compiled model is in numba's on-disk cache before the tests that
 start helidyn processes (``warm_cache``); ``make test`` runs all of them.
 """
+
 from __future__ import annotations
 
 import pytest
@@ -22,7 +23,8 @@ def pytest_collection_modifyitems(config, items):
             if name in parts:
                 return i
         return len(TIERS)
-    items.sort(key=tier)          # stable: the order within a tier is the files' order
+
+    items.sort(key=tier)  # stable: the order within a tier is the files' order
 
 
 @pytest.fixture(scope="session")
@@ -77,11 +79,11 @@ def warm_cache(trim_60kt):
     from helidyn.sim.run import simulate
 
     tr = trim_60kt
-    simulate(tr, 0.05)                                            # the compiled single-vehicle loop
+    simulate(tr, 0.05)  # the compiled single-vehicle loop
     turb = DrydenTurbulence.for_aircraft(tr.helicopter.aircraft, 0.01, seed=1, severity="light")
-    simulate(tr, 0.05, turbulence=turb)                           # Dryden filters, Python RK4 path
+    simulate(tr, 0.05, turbulence=turb)  # Dryden filters, Python RK4 path
     ctl = np.repeat(tr.u[None, None, :], 3, axis=1)
-    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01)                  # batch with outputs
-    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01, outputs=False)   # states only
-    rk4_step(tr.helicopter.derivatives, 0.0, tr.x, tr.u, 0.01)   # the real-time loop's step
+    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01)  # batch with outputs
+    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01, outputs=False)  # states only
+    rk4_step(tr.helicopter.derivatives, 0.0, tr.x, tr.u, 0.01)  # the real-time loop's step
     return True

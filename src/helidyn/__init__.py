@@ -5,6 +5,7 @@ The small public API (loaded on first use, so ``import helidyn`` stays fast)::
     from helidyn import load_helicopter, trim, linearize_6dof, linearize_full, modes, simulate
     tr = trim(load_helicopter(), airspeed=100.0)     # ft/s
 """
+
 __version__ = "0.1.0"
 
 _API = {

@@ -1,4 +1,5 @@
 """``python -m helidyn``: the command line."""
+
 import sys
 
 from helidyn.cli.main import main

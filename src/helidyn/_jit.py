@@ -17,6 +17,7 @@ the studies or the docs keeps the compiled model (tests/unit/test_architecture.p
 checks that compiled code lives in CORE and imports only from it).  ``HELIDYN_CACHE_DIR`` overrides the
 parent directory (default: ``$XDG_CACHE_HOME/helidyn`` or ``~/.cache/helidyn``).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -45,7 +46,8 @@ def _source_hash(root=None) -> str:
 
 def _cache_dir() -> str:
     base = os.environ.get("HELIDYN_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "helidyn")
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "helidyn"
+    )
     return os.path.join(base, "numba-" + _source_hash())
 
 
@@ -62,6 +64,7 @@ if not DISABLED:
         try:
             old = sorted(Path(CACHE_DIR).parent.glob("numba-*"), key=lambda d: d.stat().st_mtime)[:-4]
             import shutil
+
             for d in old:
                 if str(d) != CACHE_DIR:
                     shutil.rmtree(d, ignore_errors=True)
@@ -121,6 +124,7 @@ def njit(func=None, *, nrt=False, **kwargs):
     computed (LLVM's own inliner leaves functions of this size alone).  About
     13 % off an evaluation, for some 3 s more of first-run compilation.
     """
+
     def wrap(f):
         if DISABLED:
             return f

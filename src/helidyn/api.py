@@ -4,6 +4,7 @@ Everything here is also importable from its home module; this module adds only
 :func:`load_helicopter`, which turns file names (or built-in names) into a configured
 :class:`~helidyn.model.helicopter.Helicopter`.  The model itself never opens a file.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -14,8 +15,9 @@ from helidyn.config.scas import ScasConfig, load_scas
 from helidyn.model.helicopter import Helicopter
 
 
-def load_helicopter(aircraft: Aircraft | str | Path | None = None, *, scas: ScasConfig | str | Path | None = None,
-                    **options: Any) -> Helicopter:
+def load_helicopter(
+    aircraft: Aircraft | str | Path | None = None, *, scas: ScasConfig | str | Path | None = None, **options: Any
+) -> Helicopter:
     """A configured helicopter from an aircraft and an optional SCAS, each a loaded configuration, a
     TOML file or a built-in name (``"ah1g"``, ``"bo105"``; SCAS ``"ah1g_example"``).
 

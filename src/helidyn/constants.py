@@ -4,6 +4,7 @@ Only constants of nature and of definitions live here; conversion factors are in
 :mod:`helidyn.units`, the standard atmosphere's layer constants in
 :mod:`helidyn.environment.atmosphere`.
 """
+
 from __future__ import annotations
 
 #: standard gravity, ft/s^2 (9.80665 m/s^2)

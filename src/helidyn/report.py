@@ -14,6 +14,7 @@ written to ``OUT/report.html`` (figures embedded as PNG) with the CSV data
 beside it, and a summary table printed.  Deterministic: the same command gives
 the same numbers.
 """
+
 from __future__ import annotations
 
 import base64
@@ -31,10 +32,10 @@ from helidyn.analysis.modes import modes
 from helidyn.analysis.sweep import COLUMNS, sweep
 from helidyn.analysis.trim import TrimCondition, trim
 from helidyn.config.loader import load_aircraft
-from helidyn.model.helicopter import Helicopter
-from helidyn.sim.inputs import ControlInputs, Doublet
 from helidyn.io.plots import plot_comparison, plot_root_locus, plot_sweep
 from helidyn.io.tables import SweepWriter
+from helidyn.model.helicopter import Helicopter
+from helidyn.sim.inputs import ControlInputs, Doublet
 from helidyn.sim.run import linear_response, simulate
 from helidyn.units import FPS_PER_KT
 
@@ -49,8 +50,7 @@ def _png(fig_path):
     return base64.b64encode(Path(fig_path).read_bytes()).decode("ascii")
 
 
-def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, duration=8.0, quiet=False,
-                progress=None):
+def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, duration=8.0, quiet=False, progress=None):
     """Build the report; returns a dict of the key numbers (also written as summary.json)."""
     out = Path(output_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -70,7 +70,7 @@ def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, dura
     limit = next((r.message for r in sw.results if not r.success), "")
     say(f"trim sweep: {len(good)} points up to {vmax_kt:.0f} kt" + (f"; beyond: {limit}" if limit else ""))
     okrows = [r for r in sw.rows if r["success"]]
-    sw_ok = type(sw)(sw.variable, sw.values[:len(okrows)], good, okrows)
+    sw_ok = type(sw)(sw.variable, sw.values[: len(okrows)], good, okrows)
     plot_sweep(sw_ok, out / "trim_sweep.png")
     # modes against airspeed
     eigs, spd, mode_rows = [], [], []
@@ -113,19 +113,44 @@ def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, dura
         lf = linearize_full(tr)
         for ctl, amp in STANDARD_INPUTS.items():
             inp = ControlInputs(**{ctl: Doublet(start=1.0, amplitude=amp, width=1.0)})
-            hist = simulate(tr, duration, inputs=inp, dt=0.01, output_dir=out / "runs", name=f"{ctl}_doublet_{int(kt)}kt")
+            hist = simulate(
+                tr, duration, inputs=inp, dt=0.01, output_dir=out / "runs", name=f"{ctl}_doublet_{int(kt)}kt"
+            )
             lin = linear_response(lf, hist, inp)
             fig = out / f"response_{ctl}_{int(kt)}kt.png"
             plot_comparison(hist, lin, fig, f"{amp} in {ctl} doublet at {kt:.0f} kt (solid: nonlinear, dashed: linear)")
             responses.append((kt, ctl, amp, fig, hist.success))
     # trim table
-    trim_table = [(r["airspeed_kt"], r["lon_in"], r["col_in"], r["lat_in"], r["ped_in"], r["theta_deg"],
-                   r["phi_deg"], r["power_hp"]) for r in okrows]
-    summary = {"aircraft": heli.aircraft.name, "helidyn_version": __version__, "max_trim_speed_kt": vmax_kt,
-               "beyond_max_speed": limit,
-               "trim": [dict(zip(("airspeed_kt", "lon_in", "col_in", "lat_in", "ped_in", "theta_deg", "phi_deg",
-                                  "power_hp"), row)) for row in trim_table],
-               "modes": {f"{int(kt)}kt": [m.as_dict() for m in ms[0]] for kt, ms in mode_tables.items()}}
+    trim_table = [
+        (
+            r["airspeed_kt"],
+            r["lon_in"],
+            r["col_in"],
+            r["lat_in"],
+            r["ped_in"],
+            r["theta_deg"],
+            r["phi_deg"],
+            r["power_hp"],
+        )
+        for r in okrows
+    ]
+    summary = {
+        "aircraft": heli.aircraft.name,
+        "helidyn_version": __version__,
+        "max_trim_speed_kt": vmax_kt,
+        "beyond_max_speed": limit,
+        "trim": [
+            dict(
+                zip(
+                    ("airspeed_kt", "lon_in", "col_in", "lat_in", "ped_in", "theta_deg", "phi_deg", "power_hp"),
+                    row,
+                    strict=False,
+                )
+            )
+            for row in trim_table
+        ],
+        "modes": {f"{int(kt)}kt": [m.as_dict() for m in ms[0]] for kt, ms in mode_tables.items()},
+    }
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
     _write_html(out, heli, sw_ok, vmax_kt, limit, tables, mode_tables, responses, trim_table)
     say(_terminal_summary(trim_table, mode_tables))
@@ -137,17 +162,25 @@ def _terminal_summary(trim_table, mode_tables):
     lines = [f"{'kt':>5} {'lon in':>7} {'col in':>7} {'lat in':>7} {'ped in':>7} {'theta':>7} {'phi':>6} {'hp':>6}"]
     for row in trim_table:
         if row[0] % 20 == 0:
-            lines.append(f"{row[0]:5.0f} {row[1]:7.3f} {row[2]:7.3f} {row[3]:7.3f} {row[4]:7.3f} {row[5]:7.2f} "
-                         f"{row[6]:6.2f} {row[7]:6.0f}")
+            lines.append(
+                f"{row[0]:5.0f} {row[1]:7.3f} {row[2]:7.3f} {row[3]:7.3f} {row[4]:7.3f} {row[5]:7.2f} "
+                f"{row[6]:6.2f} {row[7]:6.0f}"
+            )
     for kt, (ms, _) in mode_tables.items():
-        lines.append(f"modes at {kt:.0f} kt: " + "; ".join(
-            f"{m.name} {m.eigenvalue.real:.3f}{'%+.3fi' % m.eigenvalue.imag if m.eigenvalue.imag else ''}" for m in ms))
+        lines.append(
+            f"modes at {kt:.0f} kt: "
+            + "; ".join(
+                f"{m.name} {m.eigenvalue.real:.3f}{f'{m.eigenvalue.imag:+.3f}i' if m.eigenvalue.imag else ''}"
+                for m in ms
+            )
+        )
     return "\n".join(lines)
 
 
 def _write_html(out, heli, sw, vmax_kt, limit, tables, mode_tables, responses, trim_table):
     e = html.escape
-    parts = [f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>helidyn report: {e(heli.aircraft.name)}</title>
+    parts = [
+        f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>helidyn report: {e(heli.aircraft.name)}</title>
 <style>body{{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em}} table{{border-collapse:collapse;font-size:90%}}
 td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}} th{{background:#eee}} img{{max-width:100%}}</style></head><body>
 <h1>{e(heli.aircraft.name)} flight dynamics (helidyn {__version__})</h1>
@@ -155,36 +188,52 @@ td,th{{border:1px solid #ccc;padding:2px 6px;text-align:right}} th{{background:#
 nonlinear model; options {e(json.dumps(heli.options))}. Units: kt, in (cockpit controls, internal zero convention:
 cyclic centred, collective full down, pedals centred), deg, hp.</p>
 <h2>1. Trim from hover to the maximum speed</h2>
-<p>Trimmed up to {vmax_kt:.0f} kt. {e(('Beyond: ' + limit) if limit else '')}</p>
-<img src="data:image/png;base64,{_png(out / 'trim_sweep.png')}" alt="trim sweep">
-<table><tr><th>kt</th><th>lon in</th><th>col in</th><th>lat in</th><th>ped in</th><th>theta deg</th><th>phi deg</th><th>power hp</th></tr>"""]
+<p>Trimmed up to {vmax_kt:.0f} kt. {e(("Beyond: " + limit) if limit else "")}</p>
+<img src="data:image/png;base64,{_png(out / "trim_sweep.png")}" alt="trim sweep">
+<table><tr><th>kt</th><th>lon in</th><th>col in</th><th>lat in</th><th>ped in</th><th>theta deg</th><th>phi deg</th><th>power hp</th></tr>"""
+    ]
     for row in trim_table:
-        parts.append("<tr>" + "".join(f"<td>{v:.3f}</td>" if i else f"<td>{v:.0f}</td>" for i, v in enumerate(row)) + "</tr>")
+        parts.append(
+            "<tr>" + "".join(f"<td>{v:.3f}</td>" if i else f"<td>{v:.0f}</td>" for i, v in enumerate(row)) + "</tr>"
+        )
     parts.append("</table><p>Data: <a href='trim_sweep.csv'>trim_sweep.csv</a></p>")
-    parts.append(f"""<h2>2. Modes against airspeed</h2><img src="data:image/png;base64,{_png(out / 'root_locus.png')}" alt="root locus">
+    parts.append(f"""<h2>2. Modes against airspeed</h2><img src="data:image/png;base64,{_png(out / "root_locus.png")}" alt="root locus">
 <p>Data: <a href='modes.csv'>modes.csv</a></p>""")
     for kt, (ms6, msf) in mode_tables.items():
-        parts.append(f"<h3>Modes at {kt:.0f} kt</h3><table><tr><th>model</th><th>mode</th><th>eigenvalue</th><th>wn rad/s</th>"
-                     "<th>zeta</th><th>period s</th><th>t half s</th><th>t double s</th></tr>")
+        parts.append(
+            f"<h3>Modes at {kt:.0f} kt</h3><table><tr><th>model</th><th>mode</th><th>eigenvalue</th><th>wn rad/s</th>"
+            "<th>zeta</th><th>period s</th><th>t half s</th><th>t double s</th></tr>"
+        )
         for label, ms in (("App. I 6-DOF", ms6), ("full order", msf)):
             for m in ms:
                 f = lambda v: f"{v:.2f}" if math.isfinite(v) else "-"
-                parts.append(f"<tr><td>{label}</td><td style='text-align:left'>{e(m.name)}</td>"
-                             f"<td>{m.eigenvalue.real:.4f} {m.eigenvalue.imag:+.4f}i</td><td>{m.wn:.4f}</td>"
-                             f"<td>{m.zeta:.3f}</td><td>{f(m.period)}</td><td>{f(m.time_to_half)}</td><td>{f(m.time_to_double)}</td></tr>")
+                parts.append(
+                    f"<tr><td>{label}</td><td style='text-align:left'>{e(m.name)}</td>"
+                    f"<td>{m.eigenvalue.real:.4f} {m.eigenvalue.imag:+.4f}i</td><td>{m.wn:.4f}</td>"
+                    f"<td>{m.zeta:.3f}</td><td>{f(m.period)}</td><td>{f(m.time_to_half)}</td><td>{f(m.time_to_double)}</td></tr>"
+                )
         parts.append("</table>")
     parts.append("<h2>3. Stability and control derivatives (App. I normalisation)</h2>")
     if tables:
         keys = list(next(iter(tables.values())))
-        parts.append("<table><tr><th>derivative</th>" + "".join(f"<th>{kt:.0f} kt</th>" for kt in tables) + "<th>unit</th></tr>")
+        parts.append(
+            "<table><tr><th>derivative</th>" + "".join(f"<th>{kt:.0f} kt</th>" for kt in tables) + "<th>unit</th></tr>"
+        )
         for k in keys:
-            parts.append(f"<tr><td style='text-align:left'>{e(k)}</td>" + "".join(
-                f"<td>{tables[kt][k][0]:.5g}</td>" for kt in tables) + f"<td>{e(next(iter(tables.values()))[k][1])}</td></tr>")
+            parts.append(
+                f"<tr><td style='text-align:left'>{e(k)}</td>"
+                + "".join(f"<td>{tables[kt][k][0]:.5g}</td>" for kt in tables)
+                + f"<td>{e(next(iter(tables.values()))[k][1])}</td></tr>"
+            )
         parts.append("</table>")
-    parts.append("<h2>4. Responses to standard inputs</h2><p>Solid: nonlinear 10-DOF simulation (RK4, 0.01 s); "
-                 "dashed: full-order linear model from the same trim. Data in runs/.</p>")
+    parts.append(
+        "<h2>4. Responses to standard inputs</h2><p>Solid: nonlinear 10-DOF simulation (RK4, 0.01 s); "
+        "dashed: full-order linear model from the same trim. Data in runs/.</p>"
+    )
     for kt, ctl, amp, fig, ok in responses:
-        parts.append(f"<h3>{amp} in {ctl} doublet at {kt:.0f} kt{'' if ok else ' (run stopped early)'}</h3>"
-                     f"<img src='data:image/png;base64,{_png(fig)}' alt='{ctl} {kt}'>")
+        parts.append(
+            f"<h3>{amp} in {ctl} doublet at {kt:.0f} kt{'' if ok else ' (run stopped early)'}</h3>"
+            f"<img src='data:image/png;base64,{_png(fig)}' alt='{ctl} {kt}'>"
+        )
     parts.append("</body></html>")
     (out / "report.html").write_text("\n".join(parts))

@@ -5,6 +5,7 @@ Component locations (station STA, buttline BL, waterline WL) are given in
 inches, as in Table J-1, and converted to ft where positions are built.
 Only this module holds conversion factors.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,7 +15,7 @@ from helidyn.constants import FTLBS_PER_HP, G0  # noqa: F401 (conversions in hp 
 
 FT_PER_M = 1.0 / 0.3048
 M_PER_FT = 0.3048
-FPS_PER_KT = 1852.0 / 3600.0 / 0.3048      # 1.68781 ft/s per knot (exact definitions)
+FPS_PER_KT = 1852.0 / 3600.0 / 0.3048  # 1.68781 ft/s per knot (exact definitions)
 KT_PER_FPS = 1.0 / FPS_PER_KT
 IN_PER_FT = 12.0
 FPM_PER_FPS = 60.0
@@ -71,8 +72,17 @@ def fps_to_fpm(v):
 # Quantities with a unit suffix, as typed on the command line ("60kt", "5deg").
 # Each kind lists the accepted suffixes and the factor to the internal unit.
 _QUANTITY_UNITS = {
-    "speed": {"": 1.0, "fps": 1.0, "ft/s": 1.0, "kt": FPS_PER_KT, "kts": FPS_PER_KT,
-              "knots": FPS_PER_KT, "fpm": 1.0 / 60.0, "ft/min": 1.0 / 60.0, "m/s": FT_PER_M},
+    "speed": {
+        "": 1.0,
+        "fps": 1.0,
+        "ft/s": 1.0,
+        "kt": FPS_PER_KT,
+        "kts": FPS_PER_KT,
+        "knots": FPS_PER_KT,
+        "fpm": 1.0 / 60.0,
+        "ft/min": 1.0 / 60.0,
+        "m/s": FT_PER_M,
+    },
     "angle": {"": 1.0, "rad": 1.0, "deg": RAD_PER_DEG},
     "angular_rate": {"": 1.0, "rad/s": 1.0, "deg/s": RAD_PER_DEG},
     "length": {"": 1.0, "ft": 1.0, "in": 1.0 / IN_PER_FT, "m": FT_PER_M},
@@ -97,12 +107,13 @@ def parse_quantity(text, kind, default_unit=""):
     else:
         m = _NUM_RE.match(str(text))
         if not m:
-            raise ValueError(f"cannot read {text!r} as a {kind}; write a number with an "
-                             f"optional unit, one of: {', '.join(u for u in units if u)}")
+            raise ValueError(
+                f"cannot read {text!r} as a {kind}; write a number with an "
+                f"optional unit, one of: {', '.join(u for u in units if u)}"
+            )
         value, unit = float(m.group(1)), (m.group(2) or default_unit)
     if unit not in units:
-        raise ValueError(f"unknown {kind} unit {unit!r} in {text!r}; allowed: "
-                         f"{', '.join(u for u in units if u)}")
+        raise ValueError(f"unknown {kind} unit {unit!r} in {text!r}; allowed: {', '.join(u for u in units if u)}")
     if not math.isfinite(value):
         raise ValueError(f"{text!r} is not a finite {kind}")
     return value * units[unit]

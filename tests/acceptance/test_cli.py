@@ -4,6 +4,7 @@ The commands run in process through :func:`helidyn.cli.main.main` (one interpret
 model loaded once); a few smoke tests at the end run the real entry points in a subprocess: the
 installed ``helidyn`` script, ``python -m helidyn.cli`` and ``python -m helidyn``.
 """
+
 import json
 import re
 import shutil
@@ -27,11 +28,12 @@ def run(capsys, monkeypatch, tmp_path):
     monkeypatch.setenv("MPLBACKEND", "Agg")
 
     def _run(*args):
-        capsys.readouterr()                       # drop anything printed before
+        capsys.readouterr()  # drop anything printed before
         code = main(list(args))
         out, err = capsys.readouterr()
         assert isinstance(code, int), f"main() returned {code!r}"
         return SimpleNamespace(returncode=code, stdout=out, stderr=err)
+
     return _run
 
 
@@ -73,24 +75,40 @@ def test_sweep_linearize_modes(run, tmp_path):
 
 
 def test_simulate(run, tmp_path):
-    r = run("simulate", "--speed", "60kt", "--duration", "2s", "--input", "lon=doublet,amplitude=0.3,start=0.5,width=0.5",
-            "--input", "ped=step,amplitude=5%,start=1", "--output", str(tmp_path), "--plot", "--linear")
+    r = run(
+        "simulate",
+        "--speed",
+        "60kt",
+        "--duration",
+        "2s",
+        "--input",
+        "lon=doublet,amplitude=0.3,start=0.5,width=0.5",
+        "--input",
+        "ped=step,amplitude=5%,start=1",
+        "--output",
+        str(tmp_path),
+        "--plot",
+        "--linear",
+    )
     assert r.returncode == 0, r.stderr
     lines = (tmp_path / "simulation.csv").read_text().splitlines()
     assert len(lines) == 202 and (tmp_path / "simulation.png").exists()
 
 
-@pytest.mark.parametrize("args,msg", [
-    (("trim", "--speed", "fast"), "--speed: cannot read 'fast'"),
-    (("trim", "--speed", "300kt"), "trim failed at 300.0 kt"),
-    (("trim", "--speed", "60kt", "--climb", "6000fpm"), "power required"),
-    (("info", "--set", "wieght=9000"), "unknown parameter"),
-    (("info", "--set", "weight=-1"), "mass.weight = -1.0: a finite number > 0"),
-    (("info", "--aircraft", "nope.toml"), "no such file"),
-    (("simulate", "--input", "tail=step,amplitude=1"), "control 'tail' is not one of"),
-    (("simulate", "--input", "lon=wiggle"), "input kind 'wiggle'"),
-    (("sweep", "--from", "0kt", "--to", "10kt", "--step", "0kt"), "--step must be > 0"),
-])
+@pytest.mark.parametrize(
+    "args,msg",
+    [
+        (("trim", "--speed", "fast"), "--speed: cannot read 'fast'"),
+        (("trim", "--speed", "300kt"), "trim failed at 300.0 kt"),
+        (("trim", "--speed", "60kt", "--climb", "6000fpm"), "power required"),
+        (("info", "--set", "wieght=9000"), "unknown parameter"),
+        (("info", "--set", "weight=-1"), "mass.weight = -1.0: a finite number > 0"),
+        (("info", "--aircraft", "nope.toml"), "no such file"),
+        (("simulate", "--input", "tail=step,amplitude=1"), "control 'tail' is not one of"),
+        (("simulate", "--input", "lon=wiggle"), "input kind 'wiggle'"),
+        (("sweep", "--from", "0kt", "--to", "10kt", "--step", "0kt"), "--step must be > 0"),
+    ],
+)
 def test_bad_arguments_give_one_clear_line(run, args, msg):
     r = run(*args)
     assert r.returncode == 2
@@ -106,17 +124,20 @@ def test_report_on_a_reduced_sweep(run, tmp_path):
     assert r.returncode == 0, r.stderr
     html = (out / "report.html").read_text()
     imgs = re.findall(r"data:image/png;base64,", html)
-    assert len(imgs) >= 2 + 8                      # sweep, root locus, 8 responses
+    assert len(imgs) >= 2 + 8  # sweep, root locus, 8 responses
     from helidyn.analysis.linearize import derivative_table, linearize_6dof
     from helidyn.analysis.trim import trim
     from helidyn.config.loader import load_aircraft
     from helidyn.model.helicopter import Helicopter
     from helidyn.units import FPS_PER_KT
+
     tr = trim(Helicopter(load_aircraft()), airspeed=60 * FPS_PER_KT)
     d = derivative_table(linearize_6dof(tr))
     # the derivative table in the report and in the CSV equals the API's numbers
-    rows = dict((line.split(",")[0], float(line.split(",")[1])) for line in
-                (out / "derivatives_60kt.csv").read_text().splitlines()[1:])
+    rows = dict(
+        (line.split(",")[0], float(line.split(",")[1]))
+        for line in (out / "derivatives_60kt.csv").read_text().splitlines()[1:]
+    )
     for k in ("Xu", "Zw", "Mq", "Lp", "Nr", "Z_col"):
         assert rows[k] == d[k][0]
         assert f"{d[k][0]:.5g}" in html
@@ -127,9 +148,28 @@ def test_report_on_a_reduced_sweep(run, tmp_path):
 
 
 def test_simulate_with_scas_turbulence_and_wind(run, tmp_path):
-    r = run("simulate", "--speed", "80kt", "--altitude", "500ft", "--duration", "1s", "--turbulence", "moderate",
-            "--seed", "3", "--scas", "ah1g_example", "--wind", "15kt@270deg", "--wind-profile", "log",
-            "--output", str(tmp_path), "--quiet")
+    r = run(
+        "simulate",
+        "--speed",
+        "80kt",
+        "--altitude",
+        "500ft",
+        "--duration",
+        "1s",
+        "--turbulence",
+        "moderate",
+        "--seed",
+        "3",
+        "--scas",
+        "ah1g_example",
+        "--wind",
+        "15kt@270deg",
+        "--wind-profile",
+        "log",
+        "--output",
+        str(tmp_path),
+        "--quiet",
+    )
     assert r.returncode == 0, r.stderr
     meta = json.loads((tmp_path / "simulation.json").read_text())
     assert meta["scas"]["engaged"] and meta["turbulence"]["severity"] == "moderate"
@@ -167,7 +207,9 @@ def test_main_can_run_again_and_leaves_the_signals_alone(run, tmp_path):
         r = run("simulate", "--speed", "60kt", "--duration", "0.5s", "--output", str(tmp_path / f"r{k}"))
         assert r.returncode == 0, r.stderr
         assert {s: signal.getsignal(s) for s in before} == before
-        outputs.append((r.stdout.replace(str(tmp_path / f"r{k}"), "R"), (tmp_path / f"r{k}" / "simulation.csv").read_text()))
+        outputs.append(
+            (r.stdout.replace(str(tmp_path / f"r{k}"), "R"), (tmp_path / f"r{k}" / "simulation.csv").read_text())
+        )
     assert outputs[0] == outputs[1]
 
 

@@ -12,6 +12,7 @@
 * The Bo-105 example file loads, is a hinged/hingeless rotor, documents every entry, and trims in hover
   and at 80 kt.
 """
+
 from __future__ import annotations
 
 import importlib.util
@@ -42,7 +43,7 @@ def _fenced_lines(text):
             if m:
                 fence = m.group(2)[0] * len(m.group(2))
             continue
-        if m and line.strip().startswith(fence) and not line.strip()[len(fence):].strip():
+        if m and line.strip().startswith(fence) and not line.strip()[len(fence) :].strip():
             fence, buf = None, ""
             continue
         if line.rstrip().endswith("\\"):
@@ -96,7 +97,7 @@ def test_cli_examples_run(page, tmp_path, monkeypatch, capsys):
         capsys.readouterr()
         try:
             code, raised = main(argv), ""
-        except Exception:                 # as a process: a traceback and exit 1
+        except Exception:  # as a process: a traceback and exit 1
             code, raised = 1, traceback.format_exc()
         out, err = capsys.readouterr()
         if code != 0:
@@ -106,8 +107,10 @@ def test_cli_examples_run(page, tmp_path, monkeypatch, capsys):
 
 def _missing_docs_tools():
     missing = [name for name in ("mkdocs", "mkdocstrings", "material") if importlib.util.find_spec(name) is None]
-    if (importlib.util.find_spec("mkdocstrings_handlers") is None
-            or importlib.util.find_spec("mkdocstrings_handlers.python") is None):
+    if (
+        importlib.util.find_spec("mkdocstrings_handlers") is None
+        or importlib.util.find_spec("mkdocstrings_handlers.python") is None
+    ):
         missing.append("mkdocstrings-python")
     return missing
 
@@ -118,9 +121,24 @@ def test_site_builds_strict(tmp_path):
     if missing:
         pytest.skip(f"documentation tools not installed ({', '.join(missing)}): pip install -e '.[docs]'")
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1")
-    res = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-f", str(ROOT / "mkdocs.yml"),
-                          "-d", str(tmp_path / "site")], cwd=ROOT, env=env, capture_output=True, text=True,
-                         timeout=600)
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mkdocs",
+            "build",
+            "--strict",
+            "-f",
+            str(ROOT / "mkdocs.yml"),
+            "-d",
+            str(tmp_path / "site"),
+        ],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert res.returncode == 0, res.stderr[-4000:]
     for page in ("index.html", "configuration/index.html", "api/model/index.html", "howto/fly/index.html"):
         assert (tmp_path / "site" / page).is_file(), page
@@ -133,9 +151,9 @@ def test_configuration_reference_covers_every_key():
     from helidyn.config.schema import SECTIONS
 
     block = extract_block((DOCS / "configuration.md").read_text(encoding="utf-8"))
-    block = block.split("### Short names")[0]           # the alias table follows the sections
+    block = block.split("### Short names")[0]  # the alias table follows the sections
     parts = re.split(r"^### `\[(\w+)\]`", block, flags=re.M)
-    tables = dict(zip(parts[1::2], parts[2::2]))
+    tables = dict(zip(parts[1::2], parts[2::2], strict=False))
     assert set(tables) == set(SECTIONS), "one table per schema section"
     for section, params in SECTIONS.items():
         rows = re.findall(r"^\| `(\w+)` \|", tables[section], flags=re.M)
@@ -150,7 +168,8 @@ def test_configuration_reference_is_up_to_date():
 
     page = (DOCS / "configuration.md").read_text(encoding="utf-8")
     assert extract_block(page) == generated_block(), (
-        "docs/configuration.md is out of date: run python -m helidyn.config.reference docs/configuration.md")
+        "docs/configuration.md is out of date: run python -m helidyn.config.reference docs/configuration.md"
+    )
 
 
 def test_reference_renders_ranges_and_defaults():
@@ -208,8 +227,8 @@ def test_bo105_documents_every_entry():
 
 
 def test_bo105_loads_and_trims():
-    from helidyn.config.loader import load_aircraft
     from helidyn.analysis.trim import trim
+    from helidyn.config.loader import load_aircraft
     from helidyn.model.helicopter import Helicopter
     from helidyn.units import kt_to_fps
 

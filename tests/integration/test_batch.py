@@ -1,14 +1,15 @@
 """Compiled and batched simulation: identical numbers to the single-vehicle Python path, no allocation."""
+
 import numpy as np
 import pytest
 
+from helidyn import load_helicopter
 from helidyn._jit import DISABLED
 from helidyn.analysis.trim import trim
-from helidyn import load_helicopter
 from helidyn.integrate.batch import batch_simulate, run_compiled
 from helidyn.integrate.rk4 import rk4
-from helidyn.units import FPS_PER_KT
 from helidyn.model.indices import NU, NU_GUST, NX, U_GUST, U_LAT, U_LON
+from helidyn.units import FPS_PER_KT
 
 DT = 0.01
 
@@ -34,7 +35,7 @@ def test_compiled_loop_is_bit_identical_to_the_python_rk4(trims):
         assert done == 300 and np.array_equal(xs, ref.x)
         # outputs of the compiled loop are the model's outputs at each stored state
         _, d = tr.helicopter.evaluate(xs[150], us[150], t=150 * DT)
-        assert np.array_equal(dg[150], d[:dg.shape[1]])
+        assert np.array_equal(dg[150], d[: dg.shape[1]])
 
 
 def test_batch_equals_single_vehicle_runs(trims):
@@ -62,10 +63,10 @@ def test_divergent_vehicle_stops_alone(trims):
     tr = trims[1]
     good = _controls(tr, 400, 0.1)
     bad = good.copy()
-    bad[10:, U_LAT] += 50.0            # far beyond travel: the aircraft rolls over and diverges
+    bad[10:, U_LAT] += 50.0  # far beyond travel: the aircraft rolls over and diverges
     xb, _, done = batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), np.array([good, bad]), DT, outputs=False)
     assert done[0] == 400 and done[1] < 400
-    assert np.all(np.isfinite(xb[1, :done[1] + 1]))
+    assert np.all(np.isfinite(xb[1, : done[1] + 1]))
 
 
 @pytest.mark.skipif(DISABLED, reason="allocation statistics exist only for the compiled path")
@@ -75,6 +76,7 @@ def test_no_allocation_inside_the_compiled_step_loop():
     import os
     import subprocess
     import sys
+
     code = """
 import numpy as np
 from numba.core.runtime import rtsys
@@ -90,8 +92,13 @@ def allocations(n):
 allocations(5)
 print(allocations(100), allocations(1000))
 """
-    out = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, NUMBA_NRT_STATS="1"),
-                         capture_output=True, text=True, check=True).stdout.split()
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        env=dict(os.environ, NUMBA_NRT_STATS="1"),
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
     assert out[0] == out[1], out
 
 
@@ -102,7 +109,7 @@ def test_batch_into_a_reused_output_buffer(trims):
     us = np.array([_controls(tr, 50, 0.1), _controls(tr, 50, -0.1)])
     ref, _, _ = batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), us, DT, outputs=False)
     buf = np.full((2, 51, NX), np.nan)
-    for _ in range(2):                       # reused: the second run overwrites the first
+    for _ in range(2):  # reused: the second run overwrites the first
         xs, _, done = batch_simulate(tr.helicopter.prm, np.array([tr.x, tr.x]), us, DT, outputs=False, out=buf)
         assert xs is buf and np.all(done == 50) and np.array_equal(buf, ref)
     with pytest.raises(ValueError, match=r"shape \(2, 51, 43\).*got shape \(2, 50, 43\)"):

@@ -1,4 +1,5 @@
 """helidyn fly / replay: real-time flight wiring, FlightGear packets on loopback, bit-for-bit replay."""
+
 import io
 import socket
 import struct
@@ -6,14 +7,13 @@ import subprocess
 import sys
 
 import numpy as np
-
-from helidyn import load_helicopter
 import pytest
 
-from helidyn.realtime.fly import fdm_state, fly
-from helidyn.realtime.recording import read_recording, replay
-from helidyn.realtime.loop import ManualClock
+from helidyn import load_helicopter
 from helidyn.model.indices import X_R, X_U
+from helidyn.realtime.fly import fdm_state, fly
+from helidyn.realtime.loop import ManualClock
+from helidyn.realtime.recording import read_recording, replay
 
 
 def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):
@@ -27,7 +27,7 @@ def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):
     assert res.identical
     assert "alt" in out.getvalue() and "rpm" in out.getvalue()
     # on the skids with fixed controls nothing moves
-    assert np.max(np.abs(r.x[:, X_U:X_R + 1])) < 1e-3
+    assert np.max(np.abs(r.x[:, X_U : X_R + 1])) < 1e-3
 
 
 def test_fly_sends_flightgear_fdm_packets_on_loopback(tmp_path):
@@ -36,42 +36,76 @@ def test_fly_sends_flightgear_fdm_packets_on_loopback(tmp_path):
     rx.settimeout(2.0)
     port = rx.getsockname()[1]
     try:
-        fly(start="trim", speed=100.0, altitude=500.0, duration=0.5, fg_host="127.0.0.1", fg_port=port,
-            record=tmp_path / "f.csv", status=False, clock=ManualClock())
+        fly(
+            start="trim",
+            speed=100.0,
+            altitude=500.0,
+            duration=0.5,
+            fg_host="127.0.0.1",
+            fg_port=port,
+            record=tmp_path / "f.csv",
+            status=False,
+            clock=ManualClock(),
+        )
         pkt = rx.recv(2048)
     finally:
         rx.close()
     assert len(pkt) == 408
-    version, = struct.unpack_from(">I", pkt, 0)
+    (version,) = struct.unpack_from(">I", pkt, 0)
     lon, lat, alt = struct.unpack_from(">3d", pkt, 8)
-    vcas, = struct.unpack_from(">f", pkt, 68)
+    (vcas,) = struct.unpack_from(">f", pkt, 68)
     assert version == 24
     from helidyn.io.flightgear import DEFAULT_ORIGIN
-    assert alt == pytest.approx((500.0 + DEFAULT_ORIGIN.alt_ft) * 0.3048, abs=0.05)   # m above sea level
+
+    assert alt == pytest.approx((500.0 + DEFAULT_ORIGIN.alt_ft) * 0.3048, abs=0.05)  # m above sea level
     assert 100.0 / 1.68781 * 0.98 < vcas < 100.0 / 1.68781 * 1.02
     assert abs(np.degrees(lat) - 37.6) < 0.1 and abs(np.degrees(lon) + 122.4) < 0.1
 
 
 def test_fdm_state_fields():
     from helidyn.analysis.trim import trim
+
     tr = trim(load_helicopter(), airspeed=120.0, altitude=1000.0)
     st = fdm_state(tr.helicopter, tr.x, tr.u)
     assert st.airspeed_kt == pytest.approx(120.0 / 1.68781, rel=1e-4)
     assert st.rotor_rpm == pytest.approx(32.88 * 60 / (2 * np.pi))
     assert st.down_ft == pytest.approx(-1000.0)
-    assert st.az_pilot_fps2 == pytest.approx(-32.17, rel=0.02)          # 1 g of specific force, up
+    assert st.az_pilot_fps2 == pytest.approx(-32.17, rel=0.02)  # 1 g of specific force, up
 
 
 def test_cli_fly_and_replay(tmp_path):
     rec = tmp_path / "cli.csv"
-    r = subprocess.run([sys.executable, "-m", "helidyn.cli", "fly", "--duration", "1s", "--record", str(rec),
-                        "--no-flightgear", "--quiet"], capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "helidyn.cli",
+            "fly",
+            "--duration",
+            "1s",
+            "--record",
+            str(rec),
+            "--no-flightgear",
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
-    r = subprocess.run([sys.executable, "-m", "helidyn.cli", "replay", str(rec), "--plot", str(tmp_path / "r.png")],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "helidyn.cli", "replay", str(rec), "--plot", str(tmp_path / "r.png")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0 and "bit for bit" in r.stdout and (tmp_path / "r.png").exists()
-    r = subprocess.run([sys.executable, "-m", "helidyn.cli", "fly", "--input", "joystick", "--duration", "1s"],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-m", "helidyn.cli", "fly", "--input", "joystick", "--duration", "1s"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 2 and "--mapping" in r.stderr
 
 
@@ -81,17 +115,26 @@ def test_keyboard_pause_and_reset_keys_reach_the_loop(tmp_path, monkeypatch):
     pygame = pytest.importorskip("pygame")
     from helidyn.realtime import fly as F
     from helidyn.realtime.pilots import KeyboardPilot
-    events = [[], [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_p)], [], [],
-              [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_p)], [], [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_r)]]
+
+    events = [
+        [],
+        [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_p)],
+        [],
+        [],
+        [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_p)],
+        [],
+        [pygame.event.Event(pygame.KEYDOWN, key=pygame.K_r)],
+    ]
     made = {}
 
     def fake_pilot(kind, heli, initial, mapping=None, host="127.0.0.1", port=None):
         it = iter(events)
         made["p"] = KeyboardPilot(heli.aircraft, initial=initial, event_source=lambda: next(it, []))
         return made["p"]
+
     monkeypatch.setattr(F, "_pilot", fake_pilot)
     loop = F.fly(duration=0.2, input_kind="keyboard", record=tmp_path / "k.csv", status=False, clock=ManualClock())
     assert loop.stats.paused_frames >= 2
     r = read_recording(tmp_path / "k.csv")
-    assert r.segment.max() == 1                   # the reset started a new segment
+    assert r.segment.max() == 1  # the reset started a new segment
     assert (tmp_path / "k.stats.json").exists()

@@ -3,15 +3,14 @@
 import numpy as np
 import pytest
 
+from helidyn import load_helicopter
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
-from helidyn import load_helicopter
-from helidyn.model.indices import COMPONENTS
 from helidyn.environment.turbulence import DrydenTurbulence
 from helidyn.environment.wind import mean_wind_ned
+from helidyn.model.indices import COMPONENTS, GUST_NAMES, NU, NU_GUST, U_GUST, X_Q, X_Q0, X_U, X_W
 from helidyn.sim.run import simulate, turbulence_switch
 from helidyn.units import FPS_PER_KT
-from helidyn.model.indices import GUST_NAMES, NU, NU_GUST, U_GUST, X_Q, X_Q0, X_U, X_W
 
 KT = FPS_PER_KT
 
@@ -34,7 +33,7 @@ def test_velocity_gust_equals_the_opposite_aircraft_velocity_at_every_component(
     h = tr80.helicopter
     g = np.array([3.0, -2.0, 4.0, 0.0, 0.0, 0.0])
     x = tr80.x.copy()
-    x[X_U:X_W + 1] -= g[:3]
+    x[X_U : X_W + 1] -= g[:3]
     a = h.breakdown(tr80.x, _gust_u(tr80, g))
     b = h.breakdown(x, tr80.u)
     for comp in COMPONENTS[:-1]:
@@ -58,7 +57,7 @@ def test_rate_gust_enters_the_local_velocities_but_not_the_inertial_terms(tr80):
         assert np.allclose(a[comp], b[comp], rtol=1e-4, atol=1e-6), comp
     assert abs(a["horizontal_stabilizer"][2] - h.breakdown(tr80.x, tr80.u)["horizontal_stabilizer"][2]) > 1.0
     xd_gust = h.derivatives(0.0, tr80.x, _gust_u(tr80, [0, 0, 0, 0, qg, 0]))
-    assert xd_gust[X_Q0] == h.derivatives(0.0, tr80.x, tr80.u)[X_Q0]          # kinematics use body rates
+    assert xd_gust[X_Q0] == h.derivatives(0.0, tr80.x, tr80.u)[X_Q0]  # kinematics use body rates
 
 
 def test_zero_intensity_has_no_effect_at_all(tr80):
@@ -70,8 +69,10 @@ def test_zero_intensity_has_no_effect_at_all(tr80):
 
 def test_same_seed_same_run_and_on_off_at_run_time(tr80):
     def turb(seed):
-        return DrydenTurbulence.for_aircraft(tr80.helicopter.aircraft, 0.01, seed=seed, severity="moderate",
-                                             h_agl_ft=500.0)
+        return DrydenTurbulence.for_aircraft(
+            tr80.helicopter.aircraft, 0.01, seed=seed, severity="moderate", h_agl_ft=500.0
+        )
+
     a = simulate(tr80, 3.0, dt=0.01, turbulence=turb(7))
     b = simulate(tr80, 3.0, dt=0.01, turbulence=turb(7))
     c = simulate(tr80, 3.0, dt=0.01, turbulence=turb(8))
@@ -79,17 +80,17 @@ def test_same_seed_same_run_and_on_off_at_run_time(tr80):
     assert np.std(a["w_g"]) > 0.5
     d = simulate(tr80, 3.0, dt=0.01, turbulence=turb(7), events=[turbulence_switch(1.0, False)])
     k = 100
-    assert np.array_equal(a.states()[:k + 1], d.states()[:k + 1])
-    assert np.all(d["w_g"][k + 1:] == 0.0)
+    assert np.array_equal(a.states()[: k + 1], d.states()[: k + 1])
+    assert np.all(d["w_g"][k + 1 :] == 0.0)
     with pytest.raises(ValueError, match="dt"):
         simulate(tr80, 1.0, dt=0.02, turbulence=turb(7))
 
 
 def test_log_profile_wind_enters_the_air_relative_velocity(tr80):
-    wind = lambda h: mean_wind_ned(h, 20.0, 180.0, log_profile=True)       # from the south: tailwind
-    h = simulate(tr80, 0.5, dt=0.01, wind=wind, ground_elevation=-200.0)   # 200 ft above ground
+    wind = lambda h: mean_wind_ned(h, 20.0, 180.0, log_profile=True)  # from the south: tailwind
+    h = simulate(tr80, 0.5, dt=0.01, wind=wind, ground_elevation=-200.0)  # 200 ft above ground
     w = mean_wind_ned(200.0, 20.0, 180.0, log_profile=True)
-    assert w[0] > 0                                                      # blowing north
+    assert w[0] > 0  # blowing north
     assert h["airspeed_kt"][0] == pytest.approx((80 * KT - w[0]) / KT, rel=1e-6)
 
 

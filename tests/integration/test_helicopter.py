@@ -3,12 +3,28 @@
 import numpy as np
 import pytest
 
-from helidyn.analysis.trim import trim
-from helidyn.model import state
 from helidyn import load_helicopter
-from helidyn.model.indices import COMPONENTS
+from helidyn.analysis.trim import trim
 from helidyn.integrate.rk4 import rk4
-from helidyn.model.indices import NX, P_TR_DOWNWASH, STATE_NAMES, U_COL, U_LON, U_THROTTLE, X_A1S, X_B1S, X_OMEGA, X_P, X_Q, X_R, X_U, X_V, X_W
+from helidyn.model import state
+from helidyn.model.indices import (
+    COMPONENTS,
+    NX,
+    P_TR_DOWNWASH,
+    STATE_NAMES,
+    U_COL,
+    U_LON,
+    U_THROTTLE,
+    X_A1S,
+    X_B1S,
+    X_OMEGA,
+    X_P,
+    X_Q,
+    X_R,
+    X_U,
+    X_V,
+    X_W,
+)
 
 
 @pytest.fixture(scope="module")
@@ -45,9 +61,9 @@ def test_control_signs_at_hover_follow_appendix_h(hover):
         rate = r_pos.x[-1, X_P + (axis - 3)] - r_neg.x[-1, X_P + (axis - 3)]
         assert sign * rate > 0, f"control {k} gives the wrong rate sign"
     dz = _delta(h, x, u, 2, np.array([0, 0.1, 0, 0, 0]))
-    assert dz < 0                               # collective up -> -Z
+    assert dz < 0  # collective up -> -Z
     dn = _delta(h, x, u, 5, np.array([0, 0, 0, 0.1, 0]))
-    assert dn > 0                               # right pedal -> +N
+    assert dn > 0  # right pedal -> +N
 
 
 def test_breakdown_sums_to_the_total(hover):
@@ -71,17 +87,19 @@ def test_free_flight_near_hover_stays_finite_and_sensible(hover):
     res = rk4(h.derivatives, x, 5.0, 0.005, u=hover.u, names=STATE_NAMES, limits=state.RUNAWAY_LIMITS)
     assert res.success, res.message
     acc = np.array([h.derivatives(0, xi, hover.u) for xi in res.x[::50]])
-    assert np.all(np.abs(acc[:, X_U:X_W + 1]) < 20.0)        # < 0.6 g
-    assert np.all(np.abs(acc[:, X_P:X_R + 1]) < 2.0)         # rad/s^2
+    assert np.all(np.abs(acc[:, X_U : X_W + 1]) < 20.0)  # < 0.6 g
+    assert np.all(np.abs(acc[:, X_P : X_R + 1]) < 2.0)  # rad/s^2
     assert abs(res.x[-1, X_OMEGA] - h.aircraft.main_rotor.omega) < 1.0
 
 
 def _airframe_held(h):
     """Derivative with the airframe held (rigid-body derivatives zero), as on a whirl tower."""
+
     def f(t, x, u):
         xd = h.derivatives(t, x, u)
         xd[:13] = 0.0
         return xd
+
     return f
 
 
@@ -95,8 +113,8 @@ def test_governor_droop_and_recovery(hover):
     res = rk4(_airframe_held(h), hover.x, 20.0, 0.01, u=u)
     om = res.x[:, X_OMEGA]
     droop = om0 - om.min()
-    assert droop > 0.05                                 # droops (about 1 %)
-    assert abs(om[-1] - om0) < 0.01 * droop             # recovered to 1 % of the droop
+    assert droop > 0.05  # droops (about 1 %)
+    assert abs(om[-1] - om0) < 0.01 * droop  # recovered to 1 % of the droop
     # the engine now delivers the new power required
     out = h.outputs(res.x[-1], u)
     assert out["p_e"] == pytest.approx(out["p_req"], rel=1e-3)
@@ -130,24 +148,32 @@ def test_constant_rpm_mode_matches_an_ideal_governor(hover):
 def test_compiled_and_python_paths_agree(hover):
     import subprocess
     import sys
-    code = ("import numpy as np\nfrom helidyn.analysis.trim import trim\nfrom helidyn import load_helicopter\n"
-            "r = trim(load_helicopter(), airspeed=100.0)\nx = r.x.copy(); x[3] += 0.1; x[15] += 0.01\n"
-            "print(repr(list(r.helicopter.derivatives(0.0, x, r.u))))")
+
+    code = (
+        "import numpy as np\nfrom helidyn.analysis.trim import trim\nfrom helidyn import load_helicopter\n"
+        "r = trim(load_helicopter(), airspeed=100.0)\nx = r.x.copy(); x[3] += 0.1; x[15] += 0.01\n"
+        "print(repr(list(r.helicopter.derivatives(0.0, x, r.u))))"
+    )
     out = {}
     for flag in ("0", "1"):
         import os
+
         env = dict(os.environ, HELIDYN_NO_JIT=flag)
-        out[flag] = eval(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                                        check=True).stdout)
+        out[flag] = eval(
+            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+        )
     assert np.allclose(out["0"], out["1"], rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("aircraft, options", [
-    ("ah1g", {}),
-    ("bo105", {}),
-    ("ah1g", {"scas": "ah1g_example", "ground_contact": True, "ground_effect": True}),
-    ("ah1g", {"rpm_mode": "constant", "wind_ned": (10.0, -5.0, 1.0)}),
-])
+@pytest.mark.parametrize(
+    "aircraft, options",
+    [
+        ("ah1g", {}),
+        ("bo105", {}),
+        ("ah1g", {"scas": "ah1g_example", "ground_contact": True, "ground_effect": True}),
+        ("ah1g", {"rpm_mode": "constant", "wind_ned": (10.0, -5.0, 1.0)}),
+    ],
+)
 def test_state_derivative_without_outputs_is_bit_identical(aircraft, options):
     """derivatives_state (the RK stages 2-4) gives the very bits of derivatives_core, gusts included.
 
@@ -163,9 +189,18 @@ def test_state_derivative_without_outputs_is_bit_identical(aircraft, options):
     assert tr.success, tr.message
     rng = np.random.default_rng(3)
     for _ in range(200):
-        x = tr.x + rng.normal(0.0, 1.0, NX) * np.r_[[5.0, 5.0, 5.0, 0.2, 0.2, 0.2], [0.02] * 4,
-                                                       [10.0, 10.0, 8.0], [0.01] * 6, [1.0, 5.0, 0.01, 0.01],
-                                                       [0.05] * (NX - 23)]
+        x = (
+            tr.x
+            + rng.normal(0.0, 1.0, NX)
+            * np.r_[
+                [5.0, 5.0, 5.0, 0.2, 0.2, 0.2],
+                [0.02] * 4,
+                [10.0, 10.0, 8.0],
+                [0.01] * 6,
+                [1.0, 5.0, 0.01, 0.01],
+                [0.05] * (NX - 23),
+            ]
+        )
         u = np.r_[tr.u, rng.normal(0.0, 3.0, 6) * (rng.random() < 0.5)]
         xa, xb = np.empty(NX), np.empty(NX)
         derivatives_core(0.0, x, u, h.prm, xa, np.empty(NDIAG))
@@ -189,7 +224,7 @@ def test_side_by_side_inflow_equals_one_rotor_after_the_other(hover):
         for _ in range(100):
             x = tr.x.copy()
             x[:6] += rng.normal(0.0, 1.0, 6) * [5.0, 5.0, 5.0, 0.2, 0.2, 0.2]
-            x[X_A1S:X_B1S + 1] += rng.normal(0.0, 0.01, 2)
+            x[X_A1S : X_B1S + 1] += rng.normal(0.0, 0.01, 2)
             a = h.derivatives(0.0, x, tr.u)
             b = h_seq.derivatives(0.0, x, tr.u)
             assert np.allclose(a, b, rtol=1e-11, atol=1e-11)

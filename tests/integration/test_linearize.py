@@ -1,16 +1,23 @@
 """Linear models: step convergence, structure, linear vs nonlinear, residualization."""
+
 import math
 
 import numpy as np
 import pytest
 
-from helidyn.analysis.linearize import (LinearizationError, STEP, derivative_table, linearize_6dof,
-                                        linearize_full, residualize)
+from helidyn import load_helicopter
+from helidyn.analysis.linearize import (
+    STEP,
+    LinearizationError,
+    derivative_table,
+    linearize_6dof,
+    linearize_full,
+    residualize,
+)
 from helidyn.analysis.modes import modes
 from helidyn.analysis.trim import trim
-from helidyn.model import state
-from helidyn import load_helicopter
 from helidyn.integrate.rk4 import rk4
+from helidyn.model import state
 from helidyn.units import FPS_PER_KT
 
 HELI = load_helicopter()
@@ -48,8 +55,8 @@ def test_known_structure_at_cruise(trims):
     # except the rotor's: compare M_v, Z_v, X_v against the direct Z_w ... (normalised by state scales)
     lm = linearize_6dof(trims[100])
     A = lm.A
-    assert abs(A[1, 4]) < 0.1 * abs(A[1, 1])      # Z_v << Z_w
-    assert abs(A[2, 4]) < 0.2 * abs(A[2, 1]) + 1e-3   # M_v small against M_w
+    assert abs(A[1, 4]) < 0.1 * abs(A[1, 1])  # Z_v << Z_w
+    assert abs(A[2, 4]) < 0.2 * abs(A[2, 1]) + 1e-3  # M_v small against M_w
 
 
 def test_hover_heave_eigenvalue_close_to_zw(trims):
@@ -77,6 +84,7 @@ def _nonlinear_doublet(tr, t, amp, axis):
         uu = tr.u.copy()
         uu[axis] += amp if 0.5 <= tt < 1.5 else (-amp if 1.5 <= tt < 2.5 else 0.0)
         return uu
+
     return rk4(h.derivatives, tr.x, t, 0.005, u=u)
 
 
@@ -108,7 +116,7 @@ def test_turning_trim_is_refused_by_the_appendix_i_model():
     assert tr.success, tr.message
     with pytest.raises(LinearizationError, match="zero angular rates"):
         linearize_6dof(tr)
-    lf = linearize_full(tr)                        # the general method handles it
+    lf = linearize_full(tr)  # the general method handles it
     assert np.all(np.isfinite(lf.A))
 
 
@@ -128,8 +136,10 @@ def test_modes_have_names_and_characteristics(trims):
 def test_statespace_and_savemat(trims, tmp_path):
     lm = linearize_6dof(trims[60])
     from helidyn.io.matfile import save_linear_model
+
     save_linear_model(lm, tmp_path / "lin.mat")
     from scipy.io import loadmat
+
     d = loadmat(tmp_path / "lin.mat")
     assert np.allclose(d["F"], lm.A) and np.allclose(d["G"], lm.B)
     pytest.importorskip("control")
@@ -140,6 +150,7 @@ def test_statespace_and_savemat(trims, tmp_path):
 def test_frequency_response_and_bode(trims, tmp_path):
     from helidyn.analysis.linearize import frequency_response
     from helidyn.io.plots import bode_plot
+
     lm = linearize_6dof(trims[60])
     # at low frequency the pitch-rate response to a longitudinal step tends to the DC gain -C A^-1 B
     h = frequency_response(lm, "q", "lon", [1e-6])

@@ -1,18 +1,18 @@
 """Real-time loop: scheduling against a fake clock, catch-up policy, commands, robustness, step rate."""
+
 import math
 
 import numpy as np
-
-from helidyn import load_helicopter
 import pytest
 
+from helidyn import load_helicopter
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
-from helidyn.model import state
-from helidyn.sim.inputs import Doublet
 from helidyn.integrate.rk4 import rk4
-from helidyn.realtime.loop import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
+from helidyn.model import state
 from helidyn.model.indices import NX, X_A1S, X_A1SDOT, X_P, X_Q
+from helidyn.realtime.loop import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
+from helidyn.sim.inputs import Doublet
 
 
 def lag(t, x, u):
@@ -34,8 +34,9 @@ def hover():
 
 # ------------------------------------------------------------------ scheduling
 
+
 def test_run_steps_once_per_slot_and_sleeps_to_each_slot():
-    clock = ManualClock(t=123.0)     # an arbitrary epoch: only differences matter
+    clock = ManualClock(t=123.0)  # an arbitrary epoch: only differences matter
     calls = []
 
     def source(t, x):
@@ -59,7 +60,7 @@ def test_run_steps_once_per_slot_and_sleeps_to_each_slot():
 
 def test_slot_count_rounds_up_partial_frames():
     loop = make()
-    loop.run(0.015)                 # slots at 0 and 0.01
+    loop.run(0.015)  # slots at 0 and 0.01
     assert loop.k == 2
     loop.run(0.0)
     assert loop.k == 2
@@ -97,11 +98,11 @@ def test_compute_time_statistics_from_the_injected_clock():
     clock = ManualClock()
 
     def slow(t, x, u):
-        clock.advance(0.001)        # every derivative evaluation "costs" 1 ms
+        clock.advance(0.001)  # every derivative evaluation "costs" 1 ms
         return lag(t, x, u)
 
     def source(t, x):
-        clock.advance(0.0005)       # the input costs 0.5 ms per frame
+        clock.advance(0.0005)  # the input costs 0.5 ms per frame
         return np.array([1.0])
 
     loop = RealtimeLoop(slow, [0.0], [1.0], clock=clock, input_source=source)
@@ -109,7 +110,7 @@ def test_compute_time_statistics_from_the_injected_clock():
     assert stats.steps == 20
     assert stats.step_time_mean == pytest.approx(0.004) and stats.step_time_max == pytest.approx(0.004)
     assert stats.frame_time_mean == pytest.approx(0.0045) and stats.frame_time_max == pytest.approx(0.0045)
-    assert stats.deadline_misses == 0   # 4.5 ms fits in a 10 ms frame
+    assert stats.deadline_misses == 0  # 4.5 ms fits in a 10 ms frame
     assert "deadline misses" in stats.summary()
 
 
@@ -117,7 +118,7 @@ def test_every_frame_misses_when_compute_exceeds_the_frame():
     clock = ManualClock()
 
     def slow(t, x, u):
-        clock.advance(0.003)        # 12 ms per step at 100 Hz
+        clock.advance(0.003)  # 12 ms per step at 100 Hz
         return lag(t, x, u)
 
     loop = RealtimeLoop(slow, [0.0], [1.0], clock=clock, max_catchup=0)
@@ -132,12 +133,13 @@ def test_every_frame_misses_when_compute_exceeds_the_frame():
 
 # ------------------------------------------------------------------ catch-up policy
 
+
 def _hiccup_loop(max_catchup, stall=0.095, at_k=11):
     clock = ManualClock()
     loop = make(clock, max_catchup=max_catchup)
 
     def hiccup(frame):
-        if frame.k == at_k:         # slot 10 stalls for 95 ms (an OS or GC pause)
+        if frame.k == at_k:  # slot 10 stalls for 95 ms (an OS or GC pause)
             clock.advance(stall)
 
     loop.add_sink(hiccup)
@@ -152,7 +154,7 @@ def test_catchup_runs_at_most_n_frames_then_drops_the_rest():
     assert st.catchup_frames == 3
     # slots 16, 17, 18 finish at 0.195 > their deadlines 0.17, 0.18, 0.19; slot 19 is on time
     assert st.deadline_misses == 4
-    assert st.steps == 45 and loop.t == pytest.approx(0.45)   # simulated time gave up 50 ms
+    assert st.steps == 45 and loop.t == pytest.approx(0.45)  # simulated time gave up 50 ms
     assert st.max_lateness == pytest.approx(0.195 - 0.16)
 
 
@@ -170,6 +172,7 @@ def test_large_catchup_recovers_all_time():
 
 
 # ------------------------------------------------------------------ commands
+
 
 def test_pause_resume_keeps_inputs_and_sinks_alive_without_catchup():
     clock = ManualClock()
@@ -192,8 +195,8 @@ def test_pause_resume_keeps_inputs_and_sinks_alive_without_catchup():
     st = loop.run(0.5)
     paused = [f for f in frames if f.paused]
     assert st.paused_frames == len(paused) == 20
-    assert all(f.k == 10 and f.t == pytest.approx(0.1) for f in paused)   # frozen state
-    assert n_input[0] == 50                         # inputs sampled in paused frames too
+    assert all(f.k == 10 and f.t == pytest.approx(0.1) for f in paused)  # frozen state
+    assert n_input[0] == 50  # inputs sampled in paused frames too
     assert st.steps == 30 and st.dropped_frames == 0 and st.catchup_frames == 0
     assert loop.t == pytest.approx(0.3)
 
@@ -203,7 +206,7 @@ def test_step_frame_commands_apply_at_the_next_frame():
     loop.step_frame()
     x1 = loop.x.copy()
     loop.pause()
-    assert not loop.paused                          # queued, not yet applied
+    assert not loop.paused  # queued, not yet applied
     f = loop.step_frame()
     assert f.paused and loop.paused and np.array_equal(loop.x, x1) and loop.k == 1
     loop.toggle_pause()
@@ -217,7 +220,7 @@ def test_reset_returns_to_initial_state_and_new_segment():
         loop.step_frame()
     assert loop.x[0] > 0.0
     loop.reset()
-    f = loop.step_frame()       # reset applied, then one step from x0
+    f = loop.step_frame()  # reset applied, then one step from x0
     assert f.segment == 1 and f.k == 1 and f.t == pytest.approx(0.01)
     fresh = make()
     assert np.array_equal(f.x, fresh.step_frame().x)
@@ -242,6 +245,7 @@ def test_stop_ends_run_early():
 
 # ------------------------------------------------------------------ robustness
 
+
 def test_sink_exception_is_counted_and_loop_continues():
     seen = []
 
@@ -249,7 +253,7 @@ def test_sink_exception_is_counted_and_loop_continues():
         raise RuntimeError("display gone")
 
     loop = make(sinks=[bad, seen.append])
-    loop.add_sink(bad)              # a second copy gets its own name
+    loop.add_sink(bad)  # a second copy gets its own name
     loop.run(0.1)
     assert loop.stats.steps == 10 and len(seen) == 10
     assert loop.stats.sink_errors == {"bad": 10, "bad#2": 10}
@@ -296,15 +300,15 @@ def test_bad_input_is_counted_and_previous_controls_held(bad):
 
 def test_divergence_pauses_on_last_good_state_and_reset_recovers():
     def blowup(t, x, u):
-        return x * x                # x = 1 / (1 - t) blows up at t = 1
+        return x * x  # x = 1 / (1 - t) blows up at t = 1
 
     loop = RealtimeLoop(blowup, [1.0], [0.0], clock=ManualClock(), names=("y",), limits=np.array([1e3]))
     loop.run(2.0)
     assert loop.paused and loop.fault and "diverged" in loop.fault and "state y" in loop.fault
     assert loop.stats.faults == 1
     assert np.isfinite(loop.x).all() and abs(loop.x[0]) <= 1e3
-    assert 0.9 < loop.t <= 1.01            # RK4 lags the exact blow-up slightly
-    assert loop.stats.paused_frames > 0     # the loop kept serving frames (sinks, inputs)
+    assert 0.9 < loop.t <= 1.01  # RK4 lags the exact blow-up slightly
+    assert loop.stats.paused_frames > 0  # the loop kept serving frames (sinks, inputs)
     loop.reset()
     loop.resume()
     loop.step_frame()
@@ -347,7 +351,7 @@ def test_system_clock_is_monotonic_and_the_default():
     c = SystemClock()
     a = c.now()
     c.sleep(0.0)
-    c.sleep(-1.0)                   # negative waits are ignored, not errors
+    c.sleep(-1.0)  # negative waits are ignored, not errors
     assert c.now() >= a
     assert isinstance(RealtimeLoop(lag, [0.0], [1.0]).clock, SystemClock)
 
@@ -356,19 +360,19 @@ def test_rk4_step_matches_exact_solution_to_fourth_order():
     # x' = u - x, x(0) = 0, u = 1: x(dt) = 1 - exp(-dt); RK4 error is dt^5 / 120
     for dt in (0.1, 0.01):
         x = rk4_step(lag, 0.0, np.array([0.0]), np.array([1.0]), dt)
-        assert abs(x[0] - (1 - math.exp(-dt))) < dt ** 5 / 100
+        assert abs(x[0] - (1 - math.exp(-dt))) < dt**5 / 100
 
 
 # ------------------------------------------------------------------ step rate
 
+
 def _piloted_run(tr, rate, duration=5.0):
     d = Doublet(start=0.5, amplitude=0.5, width=0.5)
 
-    def source(t, x):   # longitudinal, then lateral, then pedal doublets
+    def source(t, x):  # longitudinal, then lateral, then pedal doublets
         return tr.u + np.array([d(t), 0.0, 0.5 * d(t - 1.0), 0.2 * d(t - 2.0), 0.0])
 
-    loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=rate, input_source=source,
-                        clock=ManualClock())
+    loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=rate, input_source=source, clock=ManualClock())
     xs = [loop.step_frame().x for _ in range(int(round(duration * rate)))]
     assert loop.fault is None
     return np.array(xs)
@@ -377,16 +381,30 @@ def _piloted_run(tr, rate, duration=5.0):
 def test_100hz_is_converged_against_200hz(hover):
     assert DEFAULT_RATE_HZ == 100.0
     a = _piloted_run(hover, 100.0)
-    b = _piloted_run(hover, 200.0)[1::2]        # the same instants t = 0.01, 0.02, ...
+    b = _piloted_run(hover, 200.0)[1::2]  # the same instants t = 0.01, 0.02, ...
     c = _piloted_run(hover, 400.0)[3::4]
     assert a.shape == b.shape == (500, NX)
-    tol = {"u": 1e-4, "v": 1e-4, "w": 1e-4,                 # ft/s
-           "p": 2e-5, "q": 2e-5, "r": 2e-5,                 # rad/s
-           "q0": 1e-6, "q1": 1e-6, "q2": 1e-6, "q3": 1e-6,  # quaternion
-           "x_n": 1e-4, "y_e": 1e-4, "z_d": 1e-4,           # ft
-           "a1s": 1e-4, "b1s": 1e-4,                        # rad (0.006 deg)
-           "a1s_dot": 5e-3, "b1s_dot": 5e-3,                # rad/s
-           "omega": 1e-4, "p_gas": 1e-2}                    # rad/s, hp
+    tol = {
+        "u": 1e-4,
+        "v": 1e-4,
+        "w": 1e-4,  # ft/s
+        "p": 2e-5,
+        "q": 2e-5,
+        "r": 2e-5,  # rad/s
+        "q0": 1e-6,
+        "q1": 1e-6,
+        "q2": 1e-6,
+        "q3": 1e-6,  # quaternion
+        "x_n": 1e-4,
+        "y_e": 1e-4,
+        "z_d": 1e-4,  # ft
+        "a1s": 1e-4,
+        "b1s": 1e-4,  # rad (0.006 deg)
+        "a1s_dot": 5e-3,
+        "b1s_dot": 5e-3,  # rad/s
+        "omega": 1e-4,
+        "p_gas": 1e-2,
+    }  # rad/s, hp
     for name, tl in tol.items():
         i = state.INDEX[name]
         diff = np.max(np.abs(a[:, i] - b[:, i]))
@@ -403,8 +421,8 @@ def test_100hz_is_converged_against_200hz(hover):
 def test_flapping_mode_sits_well_inside_rk4_stability_at_100hz(hover):
     lam = linearize_full(hover).eigenvalues()
     fast = lam[np.argmax(np.abs(lam))]
-    assert 55.0 < abs(fast) < 75.0              # the flapping mode near 64 rad/s
+    assert 55.0 < abs(fast) < 75.0  # the flapping mode near 64 rad/s
     z = fast / DEFAULT_RATE_HZ
-    amp = 1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24   # RK4 amplification factor
-    assert abs(amp) < 1.0                                  # stable
-    assert abs(amp / np.exp(z) - 1.0) < 2e-3               # accurate per step
+    amp = 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24  # RK4 amplification factor
+    assert abs(amp) < 1.0  # stable
+    assert abs(amp / np.exp(z) - 1.0) < 2e-3  # accurate per step

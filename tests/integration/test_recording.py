@@ -1,18 +1,24 @@
 """Flight recording (incremental CSV + JSON header) and bit-for-bit deterministic replay."""
+
 import json
 
 import numpy as np
-
-from helidyn import load_helicopter
 import pytest
 
 import helidyn
+from helidyn import load_helicopter
 from helidyn.analysis.trim import trim
-from helidyn.sim.inputs import Doublet
-from helidyn.realtime.loop import ManualClock, RealtimeLoop
-from helidyn.realtime.recording import (FlightRecorder, Recording, header_path, helicopter_from_header,
-                                   read_recording, replay)
 from helidyn.model.indices import CONTROL_NAMES, GUST_NAMES, NX, STATE_NAMES, X_A1SDOT, X_Q
+from helidyn.realtime.loop import ManualClock, RealtimeLoop
+from helidyn.realtime.recording import (
+    FlightRecorder,
+    Recording,
+    header_path,
+    helicopter_from_header,
+    read_recording,
+    replay,
+)
+from helidyn.sim.inputs import Doublet
 
 
 @pytest.fixture(scope="module")
@@ -25,15 +31,16 @@ def hover():
 def pilot_for(tr):
     d = Doublet(start=0.3, amplitude=0.6, width=0.4)
 
-    def source(t, x):     # longitudinal doublet, lateral doublet, a little collective
+    def source(t, x):  # longitudinal doublet, lateral doublet, a little collective
         return tr.u + np.array([d(t), 0.1 * d(t - 0.5), 0.4 * d(t - 0.8), 0.0, 0.0])
 
     return source
 
 
 def fly(tr, path, seconds=2.0, **rec_kw):
-    loop = RealtimeLoop(tr.helicopter.derivatives, tr.x, tr.u, rate_hz=100.0,
-                        input_source=pilot_for(tr), clock=ManualClock())
+    loop = RealtimeLoop(
+        tr.helicopter.derivatives, tr.x, tr.u, rate_hz=100.0, input_source=pilot_for(tr), clock=ManualClock()
+    )
     rec = FlightRecorder.for_loop(path, loop, helicopter=tr.helicopter, trim=tr, **rec_kw)
     loop.recorder = rec
     loop.run(seconds)
@@ -52,10 +59,10 @@ def test_replay_of_2s_hover_flight_is_bit_for_bit(flight, hover):
     path, loop = flight
     rec = read_recording(path)
     assert len(rec) == 200 and rec.k[-1] == 200 and np.all(rec.segment == 0)
-    assert np.array_equal(rec.x[-1], loop.x)            # the file holds the loop's exact bits
+    assert np.array_equal(rec.x[-1], loop.x)  # the file holds the loop's exact bits
     # the flight left trim: agreement below is not agreement of constant numbers
     assert np.ptp(rec.x[:, X_Q]) > 0.02 and np.ptp(rec.x[:, X_A1SDOT]) > 0.1
-    res = replay(rec)                                   # model rebuilt from the header
+    res = replay(rec)  # model rebuilt from the header
     assert res.identical, res.first_mismatch
     assert res.rows == 200 and res.n_mismatched_rows == 0 and res.max_abs_diff == 0.0
     assert np.array_equal(res.x.view(np.uint64), rec.x.view(np.uint64))
@@ -67,10 +74,10 @@ def test_replay_detects_a_one_ulp_input_change(flight):
     path, _ = flight
     rec = read_recording(path)
     u = rec.u.copy()
-    u[50, 0] = np.nextafter(u[50, 0], np.inf)           # one bit of one stick input
+    u[50, 0] = np.nextafter(u[50, 0], np.inf)  # one bit of one stick input
     res = replay(Recording(rec.header, rec.segment, rec.k, rec.t, u, rec.x))
     assert not res.identical
-    assert res.first_mismatch.startswith("row 50 ")     # the next state already differs
+    assert res.first_mismatch.startswith("row 50 ")  # the next state already differs
     assert res.n_mismatched_rows == 150
 
 
@@ -107,11 +114,11 @@ def test_rows_are_written_incrementally(hover, tmp_path):
     loop = RealtimeLoop(hover.helicopter.derivatives, hover.x, hover.u, clock=ManualClock())
     rec = FlightRecorder.for_loop(path, loop, flush_every=10)
     loop.recorder = rec
-    assert json.loads(header_path(path).read_text())["complete"] is False   # header exists at once
+    assert json.loads(header_path(path).read_text())["complete"] is False  # header exists at once
     loop.run(0.25)
     lines = path.read_text().splitlines()
-    assert len(lines) == 1 + 20                       # header line + two flushed blocks of 10
-    part = read_recording(path)                       # readable before close (after a crash)
+    assert len(lines) == 1 + 20  # header line + two flushed blocks of 10
+    part = read_recording(path)  # readable before close (after a crash)
     assert len(part) == 20 and replay(part, hover.helicopter.derivatives).identical
     rec.close()
     assert len(read_recording(path)) == 25
@@ -119,8 +126,9 @@ def test_rows_are_written_incrementally(hover, tmp_path):
 
 def test_reset_segments_replay_from_the_initial_state(hover, tmp_path):
     path = tmp_path / "reset.csv"
-    loop = RealtimeLoop(hover.helicopter.derivatives, hover.x, hover.u, input_source=pilot_for(hover),
-                        clock=ManualClock())
+    loop = RealtimeLoop(
+        hover.helicopter.derivatives, hover.x, hover.u, input_source=pilot_for(hover), clock=ManualClock()
+    )
     rec = FlightRecorder.for_loop(path, loop, helicopter=hover.helicopter)
     loop.recorder = rec
 
@@ -140,27 +148,46 @@ def test_reset_segments_replay_from_the_initial_state(hover, tmp_path):
     loop.run(1.5)
     rec.close()
     r = read_recording(path)
-    assert loop.stats.paused_frames == 10 and len(r) == 140      # paused frames are not recorded
+    assert loop.stats.paused_frames == 10 and len(r) == 140  # paused frames are not recorded
     assert list(np.unique(r.segment)) == [0, 1] and r.k[60] == 1
     assert replay(r).identical
 
 
 def test_float_round_trip_of_awkward_values(tmp_path):
-    vals = np.array([0.1 + 0.2, 1 / 3, 5e-324, 2.2250738585072014e-308, -0.0, 1.7976931348623157e308,
-                     np.nextafter(1.0, 2.0), -123456.78901234567, 1e-17, 3.0])
+    vals = np.array(
+        [
+            0.1 + 0.2,
+            1 / 3,
+            5e-324,
+            2.2250738585072014e-308,
+            -0.0,
+            1.7976931348623157e308,
+            np.nextafter(1.0, 2.0),
+            -123456.78901234567,
+            1e-17,
+            3.0,
+        ]
+    )
     path = tmp_path / "f.csv"
-    with FlightRecorder(path, x0=vals, dt=0.01, state_names=[f"s{i}" for i in range(10)],
-                        state_units=["-"] * 10, control_names=["a", "b"], control_units=["-", "-"]) as rec:
+    with FlightRecorder(
+        path,
+        x0=vals,
+        dt=0.01,
+        state_names=[f"s{i}" for i in range(10)],
+        state_units=["-"] * 10,
+        control_names=["a", "b"],
+        control_units=["-", "-"],
+    ) as rec:
         rec.write_row(0, 1, 0.01, vals[:2], vals)
     r = read_recording(path)
-    assert r.x[0].view(np.uint64).tolist() == vals.view(np.uint64).tolist()     # bits, incl. -0.0
+    assert r.x[0].view(np.uint64).tolist() == vals.view(np.uint64).tolist()  # bits, incl. -0.0
     assert r.u[0].view(np.uint64).tolist() == vals[:2].view(np.uint64).tolist()
-    assert r.x0.view(np.uint64).tolist() == vals.view(np.uint64).tolist()        # JSON header too
+    assert r.x0.view(np.uint64).tolist() == vals.view(np.uint64).tolist()  # JSON header too
 
 
 def test_recorder_validation_and_misuse(tmp_path):
     with pytest.raises(ValueError):
-        FlightRecorder(tmp_path / "a.csv", x0=np.zeros(3), dt=0.01)           # 3 states, 23 names
+        FlightRecorder(tmp_path / "a.csv", x0=np.zeros(3), dt=0.01)  # 3 states, 23 names
     with pytest.raises(ValueError):
         FlightRecorder(tmp_path / "b.csv", x0=np.zeros(NX), dt=0.0)
     rec = FlightRecorder(tmp_path / "c.csv", x0=np.zeros(NX), dt=0.01)
@@ -175,10 +202,10 @@ def test_control_columns_follow_the_control_vector(tmp_path):
     rec = FlightRecorder(tmp_path / "a.csv", x0=np.zeros(NX), dt=0.01, u0=np.zeros(5))
     assert rec.columns[3:8] == ["ctl_" + n for n in CONTROL_NAMES]
     rec.close()
-    if GUST_NAMES:       # the optional gust inputs of the model's control vector
+    if GUST_NAMES:  # the optional gust inputs of the model's control vector
         n = len(CONTROL_NAMES) + len(GUST_NAMES)
         rec = FlightRecorder(tmp_path / "b.csv", x0=np.zeros(NX), dt=0.01, u0=np.zeros(n))
-        assert rec.columns[3:3 + n] == ["ctl_" + c for c in CONTROL_NAMES + GUST_NAMES]
+        assert rec.columns[3 : 3 + n] == ["ctl_" + c for c in CONTROL_NAMES + GUST_NAMES]
         rec.close()
     with pytest.raises(ValueError, match="give control_names"):
         FlightRecorder(tmp_path / "c.csv", x0=np.zeros(NX), dt=0.01, u0=np.zeros(7))
@@ -187,7 +214,7 @@ def test_control_columns_follow_the_control_vector(tmp_path):
 def test_replay_refuses_gaps(flight):
     path, _ = flight
     rec = read_recording(path)
-    keep = np.r_[0:10, 11:len(rec)]
+    keep = np.r_[0:10, 11 : len(rec)]
     gap = Recording(rec.header, rec.segment[keep], rec.k[keep], rec.t[keep], rec.u[keep], rec.x[keep])
     with pytest.raises(ValueError, match="rows are missing"):
         replay(gap)

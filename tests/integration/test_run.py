@@ -1,4 +1,5 @@
 """Simulation runs: typed history, outputs, incremental files, interruption."""
+
 import csv
 import json
 import os
@@ -11,11 +12,11 @@ import time
 import numpy as np
 import pytest
 
+from helidyn import load_helicopter
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
-from helidyn import load_helicopter
-from helidyn.sim.inputs import ControlInputs, Doublet, Step
 from helidyn.io.plots import plot_comparison
+from helidyn.sim.inputs import ControlInputs, Doublet, Step
 from helidyn.sim.run import linear_response, simulate
 from helidyn.units import FPS_PER_KT
 
@@ -32,8 +33,10 @@ def test_history_columns_and_outputs(tr60, tmp_path):
     for c in ("u", "q", "a1s", "omega", "u_lon", "airspeed_kt", "nz", "power_hp", "main_rotor_Z", "fuselage_M"):
         assert c in h.columns
     assert h["airspeed_kt"][0] == pytest.approx(60.0, rel=1e-9)
-    assert h["nz"][0] == pytest.approx(np.cos(np.radians(h["theta_deg"][0])) * np.cos(np.radians(h["phi_deg"][0])), rel=1e-6)
-    assert h["u_lon"][60] == pytest.approx(tr60.u[0] + 0.2)          # inputs are increments on the trim
+    assert h["nz"][0] == pytest.approx(
+        np.cos(np.radians(h["theta_deg"][0])) * np.cos(np.radians(h["phi_deg"][0])), rel=1e-6
+    )
+    assert h["u_lon"][60] == pytest.approx(tr60.u[0] + 0.2)  # inputs are increments on the trim
     # files: CSV rows equal the array (17 significant digits), JSON metadata
     rows = list(csv.reader(open(h.csv_path)))
     assert rows[0] == list(h.columns) and len(rows) == 302
@@ -49,7 +52,7 @@ def test_history_columns_and_outputs(tr60, tmp_path):
 def test_controls_clipped_to_travel(tr60):
     h = simulate(tr60, 1.0, inputs=ControlInputs(col=Step(start=0.2, amplitude=50.0)), dt=0.01)
     assert np.max(h["u_col"]) == load_helicopter().aircraft.controls.col_travel
-    assert h.meta["clipped_control_samples"] == 81          # samples at t = 0.20 ... 1.00 s
+    assert h.meta["clipped_control_samples"] == 81  # samples at t = 0.20 ... 1.00 s
 
 
 def test_divergence_keeps_history_and_says_why(tr60):
@@ -99,7 +102,7 @@ def test_interrupting_a_long_run_leaves_a_valid_partial_csv(tmp_path):
     rows = list(csv.reader(open(tmp_path / "long.csv")))
     assert len(rows) > 10
     width = len(rows[0])
-    assert all(len(r) == width for r in rows)           # no torn last line
+    assert all(len(r) == width for r in rows)  # no torn last line
     t = np.array([float(r[0]) for r in rows[1:]])
     assert np.all(np.diff(t) > 0) and t[-1] < 3000.0
     meta = json.load(open(tmp_path / "long.json"))

@@ -5,6 +5,7 @@ The cluster tests use a real ``distributed.LocalCluster`` with two worker proces
 study in a subprocess and stop it with SIGKILL (nothing gets flushed) and SIGTERM (the run
 writes what it finished), then resume in this process.
 """
+
 import json
 import math
 import signal
@@ -22,10 +23,9 @@ pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
 
 from helidyn import study as S  # noqa: E402
+from helidyn.config.loader import load_aircraft  # noqa: E402
 from helidyn.study import compute as study_compute  # noqa: E402
 from helidyn.study.executors import _failure_row  # noqa: E402
-from helidyn.config.loader import load_aircraft  # noqa: E402
-
 
 FLAP_INERTIA = load_aircraft().main_rotor.flap_inertia
 
@@ -103,9 +103,19 @@ def rows(table):
 def warm():
     """Compile (or load) the model core in this process before any worker or subprocess starts,
     so they load the numba cache instead of all compiling at once on two cores."""
-    st = S.load_study({"study": {"name": "w"}, "group": [
-        {"name": "w", "compute": ["trim", "modes", "simulate"], "fixed": {"airspeed": 60, "turbulence": "light"},
-         "simulate": {"duration": 0.1, "dt": 0.01}}]})
+    st = S.load_study(
+        {
+            "study": {"name": "w"},
+            "group": [
+                {
+                    "name": "w",
+                    "compute": ["trim", "modes", "simulate"],
+                    "fixed": {"airspeed": 60, "turbulence": "light"},
+                    "simulate": {"duration": 0.1, "dt": 0.01},
+                }
+            ],
+        }
+    )
     row, _ = S.compute_case(st.spec, st.cases()[0].to_dict())
     assert row["success"], row["message"]
     return True
@@ -116,8 +126,14 @@ def client(warm):
     distributed = pytest.importorskip("distributed")
     import logging
 
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       dashboard_address=None, silence_logs=logging.ERROR)
+    cluster = distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        silence_logs=logging.ERROR,
+    )
     c = distributed.Client(cluster)
     yield c
     c.close()
@@ -141,8 +157,14 @@ def test_expansion_order_values_and_derived_seeds(tmp_path):
     assert len(cases) == N_CASES and [c.case for c in cases] == list(range(N_CASES))
     env = [c for c in cases if c.group == "env"]
     # full factorial in the order written: weight outer, airspeed inner; units converted
-    assert [(c.values["weight"], c.values["airspeed"]) for c in env] == \
-        [(7500.0, 0.0), (7500.0, 50.0), (7500.0, 100.0), (9000.0, 0.0), (9000.0, 50.0), (9000.0, 100.0)]
+    assert [(c.values["weight"], c.values["airspeed"]) for c in env] == [
+        (7500.0, 0.0),
+        (7500.0, 50.0),
+        (7500.0, 100.0),
+        (9000.0, 0.0),
+        (9000.0, 50.0),
+        (9000.0, 100.0),
+    ]
     assert all(c.values["altitude"] == 1500.0 for c in env)
     mc = [c for c in cases if c.group == "mc"]
     assert [c.case_id for c in mc] == [f"mc-{i:06d}" for i in range(6)]
@@ -200,49 +222,129 @@ airspeed = [0, 60]
 """
 
 
-@pytest.mark.parametrize("text,key,value,allowed", [
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nwieght = [1, 2]\n",
-     "group.g.grid.wieght", None, "unknown variable; did you mean 'weight'?"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nweight = ['heavy']\n",
-     "group.g.grid.weight[0]", "'heavy'", "a finite number > 0 (lb)"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.fixed]\nairspeed = 'fast'\n",
-     "group.g.fixed.airspeed", "'fast'", "a number in kt or a quantity with a unit"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nairspeed = [-10, 10]\n",
-     "group.g.grid.airspeed[0]", "-10", "an airspeed >= 0 kt"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nairspeed = {start = 0, stop = 10, step = 0}\n",
-     "group.g.grid.airspeed.step", "0", "a step > 0 with stop >= start"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\ncompute = ['trim', 'simulat']\n",
-     "group.g.compute", "['trim', 'simulat']", "a list of trim, linearize, modes, simulate"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\nkeep = ['powr_*']\n",
-     "group.g.keep", "'powr_*'", "matches no output of this group; outputs are trim_success"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.random]\nn = 3\nweight = {distribution = 'gauss'}\n",
-     "group.g.random.weight.distribution", "'gauss'", "one of uniform, normal, triangular, integers, choice"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.random]\nweight = {distribution = 'uniform', low = 1, high = 2}\n",
-     "group.g.random.n", "None", "the number of samples"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.fixed]\nweight = 8000\n[group.grid]\nweight = [1, 2]\n",
-     "group.g.grid.weight", "[1, 2]", "already set in group.fixed"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.fixed]\nclimb_rate = 500\nflight_path_angle = 3\n",
-     "group.g.fixed.flight_path_angle", None, "give either climb_rate or flight_path_angle, not both"),
-    (BASE + "[group.fixed]\ninput = 'kick'\n", "group.g.fixed.input", "'kick'",
-     "'none' or the name of an [inputs] table (none defined)"),
-    (BASE + "[group.simulate]\nmetrics = ['nz', 'g_load']\n", "group.g.simulate.metrics", "'g_load'",
-     "not a time-history column"),
-    (BASE + "[group.simulate]\ndt = 0.5\nduration = 0.1\n", "group.g.simulate.dt", "0.5",
-     "a step not longer than the duration"),
-    (BASE + "[inputs.d]\nlon = {kind = 'doublet', start = 1, amplitude = 0.5, width = -1}\n",
-     "inputs.d.lon", None, "not a valid doublet input: Doublet: width = -1 is invalid"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.linearize]\nmodel = 'full'\n",
-     "group.g.linearize", None, "compute does not list 'linearize' or 'modes'"),
-    ("[study]\nname = 'v'\nsede = 3\n[[group]]\nname = 'g'\n",
-     "study.sede", "3", "unknown key; allowed: name, description"),
-    ("[study]\nname = 'v w'\n[[group]]\nname = 'g'\n", "study.name", "'v w'", "a name of letters, digits"),
-    ("[study]\nname = 'v'\n", "group", None, "at least one [[group]] table is required"),
-    ("[study]\nname = 'v'\n[[group]]\nname = 'g'\n[[group]]\nname = 'g'\n",
-     "group.g.name", "'g'", "group names must be unique"),
-    ("[study]\nname = 'v'\naircraft = 'nosuch.toml'\n[[group]]\nname = 'g'\n",
-     "study.aircraft", "'nosuch.toml'", "no such aircraft file"),
-    ("[study\nname = 'v'\n", "TOML", None, "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    "text,key,value,allowed",
+    [
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nwieght = [1, 2]\n",
+            "group.g.grid.wieght",
+            None,
+            "unknown variable; did you mean 'weight'?",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nweight = ['heavy']\n",
+            "group.g.grid.weight[0]",
+            "'heavy'",
+            "a finite number > 0 (lb)",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.fixed]\nairspeed = 'fast'\n",
+            "group.g.fixed.airspeed",
+            "'fast'",
+            "a number in kt or a quantity with a unit",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nairspeed = [-10, 10]\n",
+            "group.g.grid.airspeed[0]",
+            "-10",
+            "an airspeed >= 0 kt",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.grid]\nairspeed = {start = 0, stop = 10, step = 0}\n",
+            "group.g.grid.airspeed.step",
+            "0",
+            "a step > 0 with stop >= start",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\ncompute = ['trim', 'simulat']\n",
+            "group.g.compute",
+            "['trim', 'simulat']",
+            "a list of trim, linearize, modes, simulate",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\nkeep = ['powr_*']\n",
+            "group.g.keep",
+            "'powr_*'",
+            "matches no output of this group; outputs are trim_success",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.random]\nn = 3\nweight = {distribution = 'gauss'}\n",
+            "group.g.random.weight.distribution",
+            "'gauss'",
+            "one of uniform, normal, triangular, integers, choice",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.random]\n"
+            "weight = {distribution = 'uniform', low = 1, high = 2}\n",
+            "group.g.random.n",
+            "None",
+            "the number of samples",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.fixed]\nweight = 8000\n[group.grid]\nweight = [1, 2]\n",
+            "group.g.grid.weight",
+            "[1, 2]",
+            "already set in group.fixed",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.fixed]\nclimb_rate = 500\nflight_path_angle = 3\n",
+            "group.g.fixed.flight_path_angle",
+            None,
+            "give either climb_rate or flight_path_angle, not both",
+        ),
+        (
+            BASE + "[group.fixed]\ninput = 'kick'\n",
+            "group.g.fixed.input",
+            "'kick'",
+            "'none' or the name of an [inputs] table (none defined)",
+        ),
+        (
+            BASE + "[group.simulate]\nmetrics = ['nz', 'g_load']\n",
+            "group.g.simulate.metrics",
+            "'g_load'",
+            "not a time-history column",
+        ),
+        (
+            BASE + "[group.simulate]\ndt = 0.5\nduration = 0.1\n",
+            "group.g.simulate.dt",
+            "0.5",
+            "a step not longer than the duration",
+        ),
+        (
+            BASE + "[inputs.d]\nlon = {kind = 'doublet', start = 1, amplitude = 0.5, width = -1}\n",
+            "inputs.d.lon",
+            None,
+            "not a valid doublet input: Doublet: width = -1 is invalid",
+        ),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[group.linearize]\nmodel = 'full'\n",
+            "group.g.linearize",
+            None,
+            "compute does not list 'linearize' or 'modes'",
+        ),
+        (
+            "[study]\nname = 'v'\nsede = 3\n[[group]]\nname = 'g'\n",
+            "study.sede",
+            "3",
+            "unknown key; allowed: name, description",
+        ),
+        ("[study]\nname = 'v w'\n[[group]]\nname = 'g'\n", "study.name", "'v w'", "a name of letters, digits"),
+        ("[study]\nname = 'v'\n", "group", None, "at least one [[group]] table is required"),
+        (
+            "[study]\nname = 'v'\n[[group]]\nname = 'g'\n[[group]]\nname = 'g'\n",
+            "group.g.name",
+            "'g'",
+            "group names must be unique",
+        ),
+        (
+            "[study]\nname = 'v'\naircraft = 'nosuch.toml'\n[[group]]\nname = 'g'\n",
+            "study.aircraft",
+            "'nosuch.toml'",
+            "no such aircraft file",
+        ),
+        ("[study\nname = 'v'\n", "TOML", None, "not valid TOML"),
+    ],
+)
 def test_malformed_study_gives_one_clear_error(tmp_path, text, key, value, allowed):
     p = write(tmp_path, text, "bad.toml")
     with pytest.raises(S.StudyError) as ei:
@@ -281,7 +383,7 @@ def test_serial_run_records_failures_and_outputs(serial):
     assert len(hover_light["mode_real"]) == len(hover_light["mode_name"]) >= 4
     assert hover_light["modes_max_real"] == max(hover_light["mode_real"])
     assert hover_light["lin_model"] == "6dof" and len(hover_light["lin_A"]) == 64
-    assert hover_light["deriv_Mq"] < 0                       # pitch damping
+    assert hover_light["deriv_Mq"] < 0  # pitch damping
     # keep = [...] dropped the other outputs of the Monte Carlo group
     mc = by["mc-000000"]
     assert mc["success"] and mc["sim_success"] and mc["power_hp"] > 0 and mc["col_pct"] is None
@@ -302,8 +404,12 @@ def test_serial_run_records_failures_and_outputs(serial):
     ac = by["badac-000000"]
     assert not ac["success"] and ac["stage"] == "aircraft" and ac["message"].startswith("ConfigError: ")
     assert "lock" in ac["message"].lower()
-    assert run.n_failed == 4 and {f[0] for f in run.failures} == {"bad-000001", "bad-000002", "bad-000003",
-                                                                   "badac-000000"}
+    assert run.n_failed == 4 and {f[0] for f in run.failures} == {
+        "bad-000001",
+        "bad-000002",
+        "bad-000003",
+        "badac-000000",
+    }
     # the consolidated file holds the same rows; units travel with the schema
     full = pq.read_table(out / "results.parquet")
     assert rows(full) == rows(t)
@@ -323,7 +429,7 @@ def test_histories_match_metrics(serial):
         assert list(h) == ["t", "q", "nz", "w_g"]
         assert len(h["t"]) == 101 and h["t"][-1] == pytest.approx(2.0)
         assert h["nz"].max() == r["sim_nz_max"] and h["q"][-1] == r["sim_q_final"]
-        assert np.std(h["w_g"]) > 0                   # turbulence was on
+        assert np.std(h["w_g"]) > 0  # turbulence was on
     # different samples at one grid point: different turbulence and c.g., different responses
     for gi in (0, 1):
         assert len({r["sim_nz_max"] for r in mc if r["grid_index"] == gi}) == 3
@@ -383,8 +489,9 @@ def test_stop_after_n_then_resume_on_cluster(serial, client, tmp_path):
 
 
 def _start(tmp_path, code):
-    return subprocess.Popen([sys.executable, "-c", code], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-c", code], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
 
 
 def _wait_for_parts(proc, out, n, timeout=60.0):
@@ -422,12 +529,15 @@ metrics = ["q"]
 def test_killed_run_resumes_missing_cases_only(tmp_path, warm):
     p = write(tmp_path, LONG)
     out = tmp_path / "out"
-    proc = _start(tmp_path, f"from helidyn.study import run_study\n"
-                            f"run_study({str(p)!r}, {str(out)!r}, scheduler='inprocess', flush_every=4, "
-                            f"flush_seconds=60, progress=False, summary=False)\n")
+    proc = _start(
+        tmp_path,
+        f"from helidyn.study import run_study\n"
+        f"run_study({str(p)!r}, {str(out)!r}, scheduler='inprocess', flush_every=4, "
+        f"flush_seconds=60, progress=False, summary=False)\n",
+    )
     try:
         assert _wait_for_parts(proc, out, 2), proc.communicate()[1][-2000:]
-        proc.send_signal(signal.SIGKILL)             # no chance to flush or clean up
+        proc.send_signal(signal.SIGKILL)  # no chance to flush or clean up
         proc.wait(10)
     finally:
         if proc.poll() is None:
@@ -436,7 +546,7 @@ def test_killed_run_resumes_missing_cases_only(tmp_path, warm):
     done = S.load_results(out)
     k = done.num_rows
     assert k >= 8 and k % 4 == 0 and k < 80, "the run should have been killed mid-way"
-    assert (out / ".lock").exists()                  # left by the killed run; its pid is dead
+    assert (out / ".lock").exists()  # left by the killed run; its pid is dead
     before = {r["case_id"]: r["t_case_s"] for r in done.to_pylist()}
     run = S.resume_study(out, scheduler="inprocess", progress=False, summary=False)
     assert run.n_done_before == k and run.n_computed == 80 - k and run.complete
@@ -457,9 +567,12 @@ def test_killed_run_resumes_missing_cases_only(tmp_path, warm):
 def test_terminated_run_writes_finished_cases_and_resumes(tmp_path, warm):
     p = write(tmp_path, LONG)
     out = tmp_path / "out"
-    proc = _start(tmp_path, f"import sys\nfrom helidyn.study import main\n"
-                            f"sys.exit(main(['run', {str(p)!r}, '--output', {str(out)!r}, '--quiet', "
-                            f"'--scheduler', 'inprocess', '--batch-size', '4']))\n")
+    proc = _start(
+        tmp_path,
+        f"import sys\nfrom helidyn.study import main\n"
+        f"sys.exit(main(['run', {str(p)!r}, '--output', {str(out)!r}, '--quiet', "
+        f"'--scheduler', 'inprocess', '--batch-size', '4']))\n",
+    )
     try:
         assert _wait_for_parts(proc, out, 1), proc.communicate()[1][-2000:]
         proc.send_signal(signal.SIGTERM)
@@ -492,7 +605,7 @@ def test_worker_lost_cases_are_computed_again(tmp_path, warm):
     lost["session"] = 0
     pq.write_table(pa.Table.from_pylist([lost], schema=st.schema()), out / "results" / "part-000099.parquet")
     t = S.load_results(out)
-    assert t.num_rows == N_CASES and not t.to_pylist()[2]["success"]        # the later part wins
+    assert t.num_rows == N_CASES and not t.to_pylist()[2]["success"]  # the later part wins
     run = S.resume_study(out, scheduler="inprocess", progress=False, summary=False)
     assert run.n_computed == 1 and run.n_done_before == N_CASES - 1
     assert S.load_results(out).to_pylist()[2]["success"]
@@ -518,8 +631,11 @@ def test_output_directory_rules(serial, tmp_path):
     # an aircraft file edited after the start would mix two configurations on resume
     acf = tmp_path / "ac.toml"
     acf.write_text(resources.files("helidyn.config").joinpath("data", "ah1g.toml").read_text())
-    st3 = write(tmp_path, "[study]\nname = 'a'\naircraft = 'ac.toml'\n[[group]]\nname = 'g'\n"
-                "[group.grid]\nairspeed = [0, 40, 80]\n", "a.toml")
+    st3 = write(
+        tmp_path,
+        "[study]\nname = 'a'\naircraft = 'ac.toml'\n[[group]]\nname = 'g'\n[group.grid]\nairspeed = [0, 40, 80]\n",
+        "a.toml",
+    )
     o3 = tmp_path / "o3"
     S.run_study(st3, o3, scheduler="inprocess", progress=False, summary=False, max_cases=1)
     acf.write_text(acf.read_text() + "\n# edited\n")
@@ -530,8 +646,9 @@ def test_output_directory_rules(serial, tmp_path):
 def test_same_study_same_seeds_identical(serial, tmp_path):
     path, ref_out, _ = serial
     S.run_study(path, tmp_path / "again", scheduler="inprocess", progress=False, summary=False)
-    assert rows(S.load_results(tmp_path / "again", bookkeeping=False)) == \
-        rows(S.load_results(ref_out, bookkeeping=False))
+    assert rows(S.load_results(tmp_path / "again", bookkeeping=False)) == rows(
+        S.load_results(ref_out, bookkeeping=False)
+    )
     # a different seed changes the Monte Carlo, not the grid
     other = write(tmp_path, STUDY.replace("seed = 7", "seed = 8"), "other.toml")
     S.run_study(other, tmp_path / "other", scheduler="inprocess", progress=False, summary=False)
@@ -560,13 +677,21 @@ def test_summary_plots_and_statistics(serial):
     _, out, run = serial
     s = run.summary
     names = {Path(f).name for f in s.files}
-    assert {"envelope_env.png", "modes_env.png", "montecarlo_mc.png", "statistics.csv", "statistics.json",
-            "summary.txt"} <= names
+    assert {
+        "envelope_env.png",
+        "modes_env.png",
+        "montecarlo_mc.png",
+        "statistics.csv",
+        "statistics.json",
+        "summary.txt",
+    } <= names
     assert all(Path(f).stat().st_size > 1000 for f in s.files if f.endswith(".png"))
     t = S.load_results(out).to_pylist()
     for gi in (0, 1):
         vals = [r["sim_q_max"] for r in t if r["group"] == "mc" and r["grid_index"] == gi]
-        st = next(x for x in s.statistics if x["group"] == "mc" and x["grid_index"] == gi and x["output"] == "sim_q_max")
+        st = next(
+            x for x in s.statistics if x["group"] == "mc" and x["grid_index"] == gi and x["output"] == "sim_q_max"
+        )
         assert st == {**st, **S.mean_confidence_interval(vals)} and st["n"] == 3
         assert st["point"] == ("input=doublet" if gi == 0 else "input=combo")
     assert "sim_q_max" in s.text and "95% confidence interval" in s.text
@@ -576,8 +701,11 @@ def test_summary_plots_and_statistics(serial):
 
 
 def test_cli_run_resume_summary(tmp_path, capsys, warm):
-    p = write(tmp_path, "[study]\nname = 'c'\n[[group]]\nname = 'g'\ncompute = ['modes']\n"
-              "[group.grid]\nweight = [8000, 9000]\nairspeed = [20, 60]\n")
+    p = write(
+        tmp_path,
+        "[study]\nname = 'c'\n[[group]]\nname = 'g'\ncompute = ['modes']\n"
+        "[group.grid]\nweight = [8000, 9000]\nairspeed = [20, 60]\n",
+    )
     out = tmp_path / "o"
     assert S.main(["study", "run", str(p), "--output", str(out), "--workers", "0", "--max-cases", "3"]) == 0
     o = capsys.readouterr().out

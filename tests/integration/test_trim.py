@@ -1,17 +1,18 @@
 """Trim of the full nonlinear model: residuals, physics, drift, continuity, clear failures."""
+
 import math
 
 import numpy as np
 import pytest
 
+from helidyn import load_helicopter
 from helidyn.analysis.sweep import COLUMNS, sweep
+from helidyn.analysis.trim import TOL_ACCEL, TOL_ANGULAR, TOL_FLAP, TrimCondition, TrimError, trim
+from helidyn.integrate.rk4 import rk4
 from helidyn.io.plots import plot_sweep
 from helidyn.io.tables import SweepWriter
-from helidyn.analysis.trim import TOL_ACCEL, TOL_ANGULAR, TOL_FLAP, TrimCondition, TrimError, trim
-from helidyn import load_helicopter
-from helidyn.integrate.rk4 import rk4
-from helidyn.units import FPS_PER_KT
 from helidyn.model.indices import X_A1S, X_A1SDOT, X_B1S, X_B1SDOT, X_GOVINT, X_OMEGA, X_P, X_PGAS, X_R, X_U, X_W
+from helidyn.units import FPS_PER_KT
 
 HELI = load_helicopter()
 KT = FPS_PER_KT
@@ -20,32 +21,35 @@ KT = FPS_PER_KT
 def _check_equilibrium(res):
     h = res.helicopter
     xd = h.derivatives(0.0, res.x, res.u)
-    assert np.all(np.abs(xd[X_U:X_W + 1]) <= TOL_ACCEL)
-    assert np.all(np.abs(xd[X_P:X_R + 1]) <= TOL_ANGULAR)
+    assert np.all(np.abs(xd[X_U : X_W + 1]) <= TOL_ACCEL)
+    assert np.all(np.abs(xd[X_P : X_R + 1]) <= TOL_ANGULAR)
     assert np.all(np.abs(xd[[X_A1SDOT, X_B1SDOT]]) <= TOL_FLAP)
-    assert np.all(xd[[X_A1S, X_B1S]] == 0.0)            # flapping rates zero
+    assert np.all(xd[[X_A1S, X_B1S]] == 0.0)  # flapping rates zero
     # rotor speed at its governed value, engine delivering the power required
     assert res.x[X_OMEGA] == h.aircraft.main_rotor.omega
     assert abs(xd[X_OMEGA]) < 1e-9 and abs(xd[X_PGAS]) < 1e-9 and xd[X_GOVINT] == 0.0
 
 
-@pytest.mark.parametrize("cond", [
-    dict(airspeed=0.0),
-    dict(airspeed=0.0, altitude=8000.0),
-    dict(airspeed=60 * KT),
-    dict(airspeed=140 * KT),
-    dict(airspeed=30 * KT, sideslip=math.pi),                 # rearward
-    dict(airspeed=25 * KT, sideslip=math.pi / 2),             # sideward, to the right
-    dict(airspeed=25 * KT, sideslip=-math.pi / 2),            # to the left
-    dict(airspeed=60 * KT, climb_rate=1000 / 60),
-    dict(airspeed=60 * KT, flight_path_angle=math.radians(-6)),
-    dict(airspeed=1000 / 60, climb_rate=1000 / 60),           # vertical climb
-    dict(airspeed=80 * KT, sideslip=math.radians(10)),
-    dict(airspeed=80 * KT, lateral="wings_level"),
-    dict(airspeed=80 * KT, lateral="ball_centred", turn_rate=math.radians(3)),
-    dict(airspeed=80 * KT, turn_rate=math.radians(6)),
-    dict(airspeed=80 * KT, bank=math.radians(-30)),
-])
+@pytest.mark.parametrize(
+    "cond",
+    [
+        dict(airspeed=0.0),
+        dict(airspeed=0.0, altitude=8000.0),
+        dict(airspeed=60 * KT),
+        dict(airspeed=140 * KT),
+        dict(airspeed=30 * KT, sideslip=math.pi),  # rearward
+        dict(airspeed=25 * KT, sideslip=math.pi / 2),  # sideward, to the right
+        dict(airspeed=25 * KT, sideslip=-math.pi / 2),  # to the left
+        dict(airspeed=60 * KT, climb_rate=1000 / 60),
+        dict(airspeed=60 * KT, flight_path_angle=math.radians(-6)),
+        dict(airspeed=1000 / 60, climb_rate=1000 / 60),  # vertical climb
+        dict(airspeed=80 * KT, sideslip=math.radians(10)),
+        dict(airspeed=80 * KT, lateral="wings_level"),
+        dict(airspeed=80 * KT, lateral="ball_centred", turn_rate=math.radians(3)),
+        dict(airspeed=80 * KT, turn_rate=math.radians(6)),
+        dict(airspeed=80 * KT, bank=math.radians(-30)),
+    ],
+)
 def test_trims_are_true_equilibria(cond):
     res = trim(HELI, **cond)
     assert res.success, res.message
@@ -74,16 +78,16 @@ def test_hover_power_is_momentum_plus_profile_power():
     r = trim(HELI, airspeed=0.0)
     ac = HELI.aircraft
     rho, R, om = 0.0023769, ac.main_rotor.radius, ac.main_rotor.omega
-    A = math.pi * R ** 2
+    A = math.pi * R**2
     T = r.torque_ftlb["thrust_lb"]
     ct = T / (rho * A * (om * R) ** 2)
     delta = 0.009 + 0.3 * (6 * ct / (ac.main_rotor.solidity * ac.main_rotor.lift_slope)) ** 2
-    p_ind = T ** 1.5 / math.sqrt(2 * rho * A) / 550
+    p_ind = T**1.5 / math.sqrt(2 * rho * A) / 550
     p_prof = ac.main_rotor.solidity * delta / 8 * rho * A * (om * R) ** 3 / 550
     assert r.power_hp["main_rotor"] == pytest.approx(p_ind + p_prof, rel=0.02)
     # thrust exceeds weight by the fuselage and stabilizer download: a few per cent
     assert 1.01 < T / ac.mass.weight < 1.06
-    assert 700 < r.power_hp["total"] < 820          # model-notes: ~760 hp
+    assert 700 < r.power_hp["total"] < 820  # model-notes: ~760 hp
 
 
 def test_simulation_from_trim_does_not_drift():
@@ -93,7 +97,7 @@ def test_simulation_from_trim_does_not_drift():
         r = trim(HELI, airspeed=kt * KT)
         sim = rk4(r.helicopter.derivatives, r.x, 2.0, 0.005, u=r.u)
         d = sim.x[-1] - r.x
-        assert np.max(np.abs(d[X_U:X_R + 1])) < 1e-4
+        assert np.max(np.abs(d[X_U : X_R + 1])) < 1e-4
         assert np.max(np.abs(d[[X_A1S, X_B1S]])) < 1e-7
 
 
@@ -106,12 +110,13 @@ def test_sweep_continuity_and_either_side(tmp_path):
     assert up.success and down.success
     for col, jump in (("col_in", 0.25), ("lon_in", 0.25), ("theta_deg", 0.6), ("power_hp", 60.0)):
         v = up.column(col)
-        assert np.max(np.abs(np.diff(v))) < jump, col      # no jumps between 5-kt neighbours
+        assert np.max(np.abs(np.diff(v))) < jump, col  # no jumps between 5-kt neighbours
         assert np.allclose(v, down.column(col)[::-1], atol=1e-6), col
     # incremental files
     text = (tmp_path / "up.csv").read_text().splitlines()
     assert len(text) == len(speeds) + 1 and text[0].startswith("airspeed_kt,")
     import json
+
     assert len(json.loads((tmp_path / "up.json").read_text())["points"]) == len(speeds)
     png = plot_sweep(up, tmp_path / "up.png")
     assert (tmp_path / "up.png").stat().st_size > 10000 and png
@@ -126,29 +131,35 @@ def test_sweep_over_weight_and_cg():
     assert c.success and lon[0] > lon[1] > lon[2] or lon[0] < lon[1] < lon[2]
 
 
-@pytest.mark.parametrize("cond,text", [
-    (dict(airspeed=250 * KT), "no equilibrium found"),
-    (dict(airspeed=180 * KT), "lon control"),
-    (dict(airspeed=60 * KT, climb_rate=5000 / 60), "power required"),
-])
+@pytest.mark.parametrize(
+    "cond,text",
+    [
+        (dict(airspeed=250 * KT), "no equilibrium found"),
+        (dict(airspeed=180 * KT), "lon control"),
+        (dict(airspeed=60 * KT, climb_rate=5000 / 60), "power required"),
+    ],
+)
 def test_impossible_requests_say_which_limit_and_by_how_much(cond, text):
     r = trim(HELI, **cond)
     assert not r.success and text in r.message
-    assert r.x is None and r.helicopter is None          # never an unconverged state as a trim
+    assert r.x is None and r.helicopter is None  # never an unconverged state as a trim
     if "power" in text:
         assert "exceeds the power available 1100 hp by" in r.message
     with pytest.raises(TrimError):
         trim(HELI, raise_on_failure=True, **cond)
 
 
-@pytest.mark.parametrize("kw,text", [
-    (dict(airspeed=-5.0), "must be >= 0"),
-    (dict(airspeed=float("nan")), "finite"),
-    (dict(airspeed=10.0, climb_rate=20.0), "exceeds the airspeed"),
-    (dict(airspeed=50.0, climb_rate=1.0, flight_path_angle=0.1), "either climb_rate or flight_path_angle"),
-    (dict(airspeed=50.0, turn_rate=0.1, bank=0.2), "either turn_rate or bank"),
-    (dict(airspeed=50.0, lateral="crabbed"), "lateral"),
-])
+@pytest.mark.parametrize(
+    "kw,text",
+    [
+        (dict(airspeed=-5.0), "must be >= 0"),
+        (dict(airspeed=float("nan")), "finite"),
+        (dict(airspeed=10.0, climb_rate=20.0), "exceeds the airspeed"),
+        (dict(airspeed=50.0, climb_rate=1.0, flight_path_angle=0.1), "either climb_rate or flight_path_angle"),
+        (dict(airspeed=50.0, turn_rate=0.1, bank=0.2), "either turn_rate or bank"),
+        (dict(airspeed=50.0, lateral="crabbed"), "lateral"),
+    ],
+)
 def test_bad_trim_requests(kw, text):
     with pytest.raises(TrimError, match=text):
         trim(HELI, **kw)

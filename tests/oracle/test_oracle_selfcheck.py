@@ -20,15 +20,23 @@ here (nothing from the closed-form rotor model):
 * small-angle mode = limit of exact trig, quadrature convergence.
 Tolerances are stated with the reason for each.
 """
+
 import math
 
 import numpy as np
 import pytest
 
-from helidyn.verification.blade_element import (RotorCase, flap_accelerations, loads, periodic_flapping,
-                                                single_blade_time_history, steady_flapping, tpp_matrices)
+from helidyn.verification.blade_element import (
+    RotorCase,
+    flap_accelerations,
+    loads,
+    periodic_flapping,
+    single_blade_time_history,
+    steady_flapping,
+    tpp_matrices,
+)
 
-BASE = RotorCase()                # AH-1G-like, eps = 0, K_beta = 0, K1 = 0
+BASE = RotorCase()  # AH-1G-like, eps = 0, K_beta = 0, K1 = 0
 LOAD_KEYS = ("T", "H", "Y", "Q", "L_w", "M_w")
 
 
@@ -49,28 +57,47 @@ def _uniform_blade(eps, **kw):
 def _random_state(rng, base, mu):
     u = lambda s: float(rng.uniform(-s, s))  # noqa: E731
     return base.replace(
-        mu=mu, lam=u(0.06), p_w=u(0.8), q_w=u(0.8), pdot_w=u(3.0), qdot_w=u(3.0),
-        theta0=float(rng.uniform(0.05, 0.3)), A1c=u(0.08), B1c=u(0.08),
-        n_H=float(rng.uniform(0.5, 2.0)), a0=float(rng.uniform(0.0, 0.1)),
-        a1=u(0.08), b1=u(0.08), a0d=u(1.5), a1d=u(1.5), b1d=u(1.5),
-        a0dd=u(40.0), a1dd=u(40.0), b1dd=u(40.0))
+        mu=mu,
+        lam=u(0.06),
+        p_w=u(0.8),
+        q_w=u(0.8),
+        pdot_w=u(3.0),
+        qdot_w=u(3.0),
+        theta0=float(rng.uniform(0.05, 0.3)),
+        A1c=u(0.08),
+        B1c=u(0.08),
+        n_H=float(rng.uniform(0.5, 2.0)),
+        a0=float(rng.uniform(0.0, 0.1)),
+        a1=u(0.08),
+        b1=u(0.08),
+        a0d=u(1.5),
+        a1d=u(1.5),
+        b1d=u(1.5),
+        a0dd=u(40.0),
+        a1dd=u(40.0),
+        b1dd=u(40.0),
+    )
 
 
 # ----------------------------------------------------------------------------
 # hover thrust and torque
 # ----------------------------------------------------------------------------
-@pytest.mark.parametrize("n_b,theta0,theta_t,lam,a0,a1,b1,A1c,B1c", [
-    (2, 0.26, -0.17453, -0.046, 0.048, 0.0, 0.0, 0.0, 0.0),
-    (4, 0.15, 0.0, 0.02, 0.0, 0.03, -0.02, 0.04, -0.05),
-    (3, 0.35, -0.3, -0.08, 0.09, -0.05, 0.06, -0.02, 0.03),
-])
+@pytest.mark.parametrize(
+    "n_b,theta0,theta_t,lam,a0,a1,b1,A1c,B1c",
+    [
+        (2, 0.26, -0.17453, -0.046, 0.048, 0.0, 0.0, 0.0, 0.0),
+        (4, 0.15, 0.0, 0.02, 0.0, 0.03, -0.02, 0.04, -0.05),
+        (3, 0.35, -0.3, -0.08, 0.09, -0.05, 0.06, -0.02, 0.03),
+    ],
+)
 def test_hover_thrust_and_torque_coefficients(n_b, theta0, theta_t, lam, a0, a1, b1, A1c, B1c):
     # eps = 0, mu = 0, quasi-steady flapping: C_T/sigma = a/2 (theta0/3 + theta_t/4
     # + lam/2) whatever the coning, the tip-path-plane tilt and cyclic (these only
     # add first harmonics of the strip lift at mu = 0); C_Q = sigma delta/8 - lam C_T
     # (profile + induced/climb power of uniform inflow).  Both exact in the model.
-    c = BASE.replace(n_b=n_b, theta0=theta0, theta_t=theta_t, lam=lam, a0=a0, a1=a1,
-                     b1=b1, A1c=A1c, B1c=B1c, delta=0.011)
+    c = BASE.replace(
+        n_b=n_b, theta0=theta0, theta_t=theta_t, lam=lam, a0=a0, a1=a1, b1=b1, A1c=A1c, B1c=B1c, delta=0.011
+    )
     out = loads(c)
     ct = out["T"] / _f0(c)
     expected = c.a / 2.0 * (theta0 / 3.0 + theta_t / 4.0 + lam / 2.0)
@@ -124,8 +151,7 @@ def test_hover_flap_damping_and_time_constant():
     # the flap modes of the non-rotating frame: coning at omega_d, cyclic at Omega +- omega_d
     wd = Om * math.sqrt(1.0 - (g / 16.0) ** 2)
     im = np.sort(np.abs(eig.imag))
-    np.testing.assert_allclose(im, np.sort([wd, wd, Om - wd, Om - wd, Om + wd, Om + wd]),
-                               rtol=1e-10)
+    np.testing.assert_allclose(im, np.sort([wd, wd, Om - wd, Om - wd, Om + wd, Om + wd]), rtol=1e-10)
 
 
 def test_coning_step_response_time_domain():
@@ -133,6 +159,7 @@ def test_coning_step_response_time_domain():
     # projected equations: a0(t) - a0_ss = -a0_ss e^{-t/tau} (cos wd t + sin wd t/(tau wd))
     # with tau = 16/(gamma Omega).
     from scipy.integrate import solve_ivp
+
     c = BASE.replace(n_H=0.0, lam=0.0, theta_t=0.0, theta0=0.1, a0=0.0)
     a0_ss = steady_flapping(c)[0]
 
@@ -158,17 +185,21 @@ def test_vacuum_flap_frequencies_with_hinge_offset(eps, K_beta):
     eig = np.linalg.eigvals(_system_matrix(c))
     np.testing.assert_allclose(eig.real, 0.0, atol=1e-9 * c.Omega)
     im = np.sort(np.abs(eig.imag)) / c.Omega
-    np.testing.assert_allclose(im, np.sort([nu, nu, nu - 1, nu - 1, nu + 1, nu + 1]),
-                               rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(im, np.sort([nu, nu, nu - 1, nu - 1, nu + 1, nu + 1]), rtol=1e-10, atol=1e-10)
 
 
 # ----------------------------------------------------------------------------
 # classical steady flapping (eps = 0)
 # ----------------------------------------------------------------------------
-@pytest.mark.parametrize("theta0,theta_t,lam,n_H,K1", [
-    (0.26, -0.17453, -0.046, 1.0, 0.0), (0.1, 0.0, 0.03, 1.0, 0.0),
-    (0.3, -0.25, -0.07, 2.5, 0.0), (0.26, -0.17453, -0.046, 1.0, 0.5773),
-])
+@pytest.mark.parametrize(
+    "theta0,theta_t,lam,n_H,K1",
+    [
+        (0.26, -0.17453, -0.046, 1.0, 0.0),
+        (0.1, 0.0, 0.03, 1.0, 0.0),
+        (0.3, -0.25, -0.07, 2.5, 0.0),
+        (0.26, -0.17453, -0.046, 1.0, 0.5773),
+    ],
+)
 def test_hover_steady_coning_with_weight(theta0, theta_t, lam, n_H, K1):
     # Mean flap moment balance, eps = 0, hover:
     #   I Omega^2 a0 = (rho a c R^4 Omega^2/2)(theta0/4 + theta_t/5 + lam/3 - K1 a0/4)
@@ -179,8 +210,9 @@ def test_hover_steady_coning_with_weight(theta0, theta_t, lam, n_H, K1):
     c = BASE.replace(theta0=theta0, theta_t=theta_t, lam=lam, n_H=n_H, K1=K1)
     a0, a1, b1 = steady_flapping(c)
     g = c.gamma
-    expected = ((g / 8.0 * (theta0 + 0.8 * theta_t + 4.0 / 3.0 * lam)
-                 - n_H * c.M_beta / (c.I_beta * c.Omega**2)) / (1.0 + g * K1 / 8.0))
+    expected = (g / 8.0 * (theta0 + 0.8 * theta_t + 4.0 / 3.0 * lam) - n_H * c.M_beta / (c.I_beta * c.Omega**2)) / (
+        1.0 + g * K1 / 8.0
+    )
     assert a0 == pytest.approx(expected, rel=1e-12, abs=1e-15)
     assert abs(a1) < 1e-14 and abs(b1) < 1e-14
     # the coning mode frequency carries the same aerodynamic spring
@@ -198,8 +230,9 @@ def test_forward_flight_classical_flapping(mu):
     c = BASE.replace(mu=mu, lam=-0.03)
     a0, a1, b1 = steady_flapping(c)
     th0, tt, lam, g = c.theta0, c.theta_t, c.lam, c.gamma
-    a0_cl = (g / 8.0 * (th0 * (1 + mu**2) + tt * (0.8 + 2.0 / 3.0 * mu**2) + 4.0 / 3.0 * lam)
-             - c.n_H * c.M_beta / (c.I_beta * c.Omega**2))
+    a0_cl = g / 8.0 * (th0 * (1 + mu**2) + tt * (0.8 + 2.0 / 3.0 * mu**2) + 4.0 / 3.0 * lam) - c.n_H * c.M_beta / (
+        c.I_beta * c.Omega**2
+    )
     a1_cl = 2.0 * mu * (4.0 / 3.0 * th0 + tt + lam) / (1.0 - mu**2 / 2.0)
     b1_cl = 4.0 / 3.0 * mu * a0_cl / (1.0 + mu**2 / 2.0)
     assert a0 == pytest.approx(a0_cl, rel=1e-11)
@@ -239,8 +272,7 @@ def test_hub_moments_of_spring_and_offset():
     # eps = 0: only the spring reaction reaches the hub, M_w = n_b K_beta a1/2,
     # L_w = n_b K_beta b1/2 (aft tilt -> nose-up moment, tilt to psi = 90 deg ->
     # advancing side down), at any mu and whatever the aerodynamics.
-    c = BASE.replace(n_b=4, K_beta=4.0e4, mu=0.2, a1=0.03, b1=-0.02, a1d=0.3, b1d=-0.5,
-                     a1dd=20.0, b1dd=-10.0)
+    c = BASE.replace(n_b=4, K_beta=4.0e4, mu=0.2, a1=0.03, b1=-0.02, a1d=0.3, b1d=-0.5, a1dd=20.0, b1dd=-10.0)
     out = loads(c)
     assert out["M_w"] == pytest.approx(2 * 4.0e4 * 0.03, rel=1e-12)
     assert out["L_w"] == pytest.approx(2 * 4.0e4 * -0.02, rel=1e-12)
@@ -273,8 +305,7 @@ def test_hub_rate_coriolis_completion():
 # ----------------------------------------------------------------------------
 # rotating-frame single blade versus tip-path-plane steady solution
 # ----------------------------------------------------------------------------
-_SB_CASE = _uniform_blade(0.05, K_beta=1.5e4, K1=0.2, lam=-0.02, p_w=0.1, q_w=-0.05,
-                          B1c=0.02, A1c=-0.01)
+_SB_CASE = _uniform_blade(0.05, K_beta=1.5e4, K1=0.2, lam=-0.02, p_w=0.1, q_w=-0.05, B1c=0.02, A1c=-0.01)
 
 
 @pytest.mark.parametrize("mu", [0.0, 0.15, 0.3])
@@ -337,8 +368,14 @@ def test_energy_balance_exact_kinematics(eps, mu):
         c = _random_state(rng, base, mu)
         o = loads(c, exact_trig=True)
         V = c.Omega * c.R
-        rhs = (o["P_profile"] - mu * V * o["H"] - c.lam * V * o["T_aero"]
-               + c.p_w * o["L_aero"] + c.q_w * o["M_aero"] + o["flap_power"])
+        rhs = (
+            o["P_profile"]
+            - mu * V * o["H"]
+            - c.lam * V * o["T_aero"]
+            + c.p_w * o["L_aero"]
+            + c.q_w * o["M_aero"]
+            + o["flap_power"]
+        )
         scale = abs(o["P_profile"]) + abs(o["Q"] * c.Omega)
         assert o["Q"] * c.Omega == pytest.approx(rhs, abs=1e-12 * scale)
 
@@ -349,10 +386,10 @@ def _rotate_frame(c, chi):
     -c cos psi - s sin psi, and (x, y) vector components, transform as below."""
     co, si = math.cos(chi), math.sin(chi)
 
-    def pair(cc, ss):          # (a1, b1), (A1c, B1c) and their rates
+    def pair(cc, ss):  # (a1, b1), (A1c, B1c) and their rates
         return cc * co - ss * si, cc * si + ss * co
 
-    def vec(x, y):             # (p, q), (pdot, qdot)
+    def vec(x, y):  # (p, q), (pdot, qdot)
         return x * co + y * si, -x * si + y * co
 
     a1, b1 = pair(c.a1, c.b1)
@@ -361,8 +398,9 @@ def _rotate_frame(c, chi):
     A1c, B1c = pair(c.A1c, c.B1c)
     p, q = vec(c.p_w, c.q_w)
     pd, qd = vec(c.pdot_w, c.qdot_w)
-    return c.replace(a1=a1, b1=b1, a1d=a1d, b1d=b1d, a1dd=a1dd, b1dd=b1dd, A1c=A1c,
-                     B1c=B1c, p_w=p, q_w=q, pdot_w=pd, qdot_w=qd)
+    return c.replace(
+        a1=a1, b1=b1, a1d=a1d, b1d=b1d, a1dd=a1dd, b1dd=b1dd, A1c=A1c, B1c=B1c, p_w=p, q_w=q, pdot_w=pd, qdot_w=qd
+    )
 
 
 @pytest.mark.parametrize("exact_trig", [False, True])
@@ -404,8 +442,7 @@ def test_reversed_advance_ratio_symmetry(exact_trig):
     r = _rotate_frame(c, math.pi).replace(mu=-c.mu)
     lo, lr = loads(c, exact_trig=exact_trig), loads(r, exact_trig=exact_trig)
     fs, ms = abs(lo["T"]), abs(lo["Q"])
-    for k, sgn, sc in (("T", 1, fs), ("Q", 1, ms), ("H", -1, fs), ("Y", -1, fs),
-                       ("L_w", -1, ms), ("M_w", -1, ms)):
+    for k, sgn, sc in (("T", 1, fs), ("Q", 1, ms), ("H", -1, fs), ("Y", -1, fs), ("L_w", -1, ms), ("M_w", -1, ms)):
         assert lr[k] == pytest.approx(sgn * lo[k], abs=1e-12 * sc), k
     fo = np.array(flap_accelerations(c, exact_trig=exact_trig))
     fr = np.array(flap_accelerations(r, exact_trig=exact_trig))
@@ -424,23 +461,39 @@ def test_small_angle_mode_is_the_limit_of_exact_trig():
 
     def scaled(k):
         return base.replace(
-            lam=-0.5 * k, p_w=3 * k, q_w=-2 * k, pdot_w=10 * k, qdot_w=-8 * k,
-            theta0=2.5 * k, theta_t=-1.5 * k, A1c=0.5 * k, B1c=0.8 * k, n_H=5 * k,
-            delta=0.1 * k, a0=0.8 * k, a1=0.6 * k, b1=-0.4 * k, a0d=20 * k,
-            a1d=-15 * k, b1d=10 * k, a0dd=100 * k, a1dd=-200 * k, b1dd=300 * k)
+            lam=-0.5 * k,
+            p_w=3 * k,
+            q_w=-2 * k,
+            pdot_w=10 * k,
+            qdot_w=-8 * k,
+            theta0=2.5 * k,
+            theta_t=-1.5 * k,
+            A1c=0.5 * k,
+            B1c=0.8 * k,
+            n_H=5 * k,
+            delta=0.1 * k,
+            a0=0.8 * k,
+            a1=0.6 * k,
+            b1=-0.4 * k,
+            a0d=20 * k,
+            a1d=-15 * k,
+            b1d=10 * k,
+            a0dd=100 * k,
+            a1dd=-200 * k,
+            b1dd=300 * k,
+        )
 
     def rel_diff(k):
         c = scaled(k)
         ls, le = loads(c), loads(c, exact_trig=True)
         fs = np.array(flap_accelerations(c))
         fe = np.array(flap_accelerations(c, exact_trig=True))
-        return np.array([abs(le[n] - ls[n]) / abs(ls[n]) for n in LOAD_KEYS]
-                        + list(np.abs(fe - fs) / np.abs(fs)))
+        return np.array([abs(le[n] - ls[n]) / abs(ls[n]) for n in LOAD_KEYS] + list(np.abs(fe - fs) / np.abs(fs)))
 
     d1, d2 = rel_diff(0.01), rel_diff(0.005)
     assert np.all(d1 < 3e-3)
     ratio = d2 / d1
-    first_order = [0, 4, 5, 6, 7, 8]        # T, L_w, M_w, a0dd, a1dd, b1dd
+    first_order = [0, 4, 5, 6, 7, 8]  # T, L_w, M_w, a0dd, a1dd, b1dd
     np.testing.assert_allclose(ratio[first_order], 0.25, atol=0.02)
     assert np.all(ratio[[1, 2, 3]] < 0.55)  # H, Y, Q
 

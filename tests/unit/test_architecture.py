@@ -4,6 +4,7 @@ Layers (CONTRIBUTING.md): config/ reads files; model/ is TM-84281 itself (pure n
 never a file, never an upper layer); environment/ the air; integrate/ the one RK4; analysis/ numbers
 only; sim/, realtime/, study/, report, cli/ the applications; io/ files, figures and sockets.
 """
+
 from __future__ import annotations
 
 import ast
@@ -15,8 +16,19 @@ SRC = Path(__file__).resolve().parents[2] / "src" / "helidyn"
 
 # package -> helidyn packages it must never import (at module level or inside a function)
 FORBIDDEN = {
-    "model": ("config", "io", "sim", "analysis", "realtime", "study", "cli", "report", "api", "integrate",
-              "verification"),
+    "model": (
+        "config",
+        "io",
+        "sim",
+        "analysis",
+        "realtime",
+        "study",
+        "cli",
+        "report",
+        "api",
+        "integrate",
+        "verification",
+    ),
     "environment": ("model", "config", "io", "sim", "analysis", "realtime", "study", "cli", "report", "api"),
     "config": ("io", "sim", "analysis", "realtime", "study", "cli", "report", "api", "integrate", "environment"),
     "integrate": ("config", "io", "sim", "analysis", "realtime", "study", "cli", "report", "api"),
@@ -27,8 +39,10 @@ FORBIDDEN = {
 # config may read the model's pure-data layout tables (names of controls and fed-back states)
 ALLOWED = {("config", "model.layout"), ("config", "model.indices")}
 # one concept each, longer than the ~600-line guide
-LONG_OK = {"sim/inputs/__init__.py": "the pilot-input signal library",
-           "verification/blade_element.py": "the independent blade-element oracle"}
+LONG_OK = {
+    "sim/inputs/__init__.py": "the pilot-input signal library",
+    "verification/blade_element.py": "the independent blade-element oracle",
+}
 
 
 def _modules():
@@ -63,7 +77,7 @@ def _imports(path, top_level_only=False):
             out += [f"{node.module}.{a.name}" for a in node.names]
         elif isinstance(node, ast.Import):
             out += [a.name for a in node.names if a.name.startswith("helidyn")]
-        elif top_level_only and isinstance(node, ast.If):          # if TYPE_CHECKING: imports are not run
+        elif top_level_only and isinstance(node, ast.If):  # if TYPE_CHECKING: imports are not run
             continue
     return out
 
@@ -93,7 +107,7 @@ def test_no_import_cycles_between_modules():
             # the longest module name the import refers to
             while t and t not in names:
                 t = t.rpartition(".")[0]
-            if t and t != name and not name.startswith(t + "."):   # a package's own __init__ is not a cycle
+            if t and t != name and not name.startswith(t + "."):  # a package's own __init__ is not a cycle
                 deps.add(t)
         graph[name] = deps
     state, cycles = {}, []
@@ -102,7 +116,7 @@ def test_no_import_cycles_between_modules():
         state[n] = 1
         for d in graph.get(n, ()):
             if state.get(d) == 1:
-                cycles.append(" -> ".join(stack[stack.index(d):] + [d]) if d in stack else f"{n} -> {d}")
+                cycles.append(" -> ".join(stack[stack.index(d) :] + [d]) if d in stack else f"{n} -> {d}")
             elif not state.get(d):
                 visit(d, stack + [d])
         state[n] = 2
@@ -115,9 +129,13 @@ def test_no_import_cycles_between_modules():
 
 def test_no_matplotlib_outside_io_and_apps():
     allowed = ("io", "study", "report", "cli")
-    bad = [name for name, path in _modules()
-           if "matplotlib" in path.read_text() and name.split(".")[0] not in allowed
-           and "import matplotlib" in path.read_text()]
+    bad = [
+        name
+        for name, path in _modules()
+        if "matplotlib" in path.read_text()
+        and name.split(".")[0] not in allowed
+        and "import matplotlib" in path.read_text()
+    ]
     assert not bad
     assert not [name for name, path in _modules() if "matplotlib.use(" in path.read_text()]
 
@@ -126,7 +144,7 @@ def test_no_globals_writes_and_no_file_opening_in_the_model():
     for name, path in _modules():
         text = path.read_text()
         assert "globals()[" not in text, name
-        if name.split(".")[0] == "model" and name != "model.layout":      # layout writes its generated files
+        if name.split(".")[0] == "model" and name != "model.layout":  # layout writes its generated files
             assert "open(" not in text and "read_text(" not in text and "tomllib" not in text, name
 
 
@@ -152,5 +170,6 @@ def test_compiled_code_lives_in_the_hashed_core():
         if in_core(name):
             for target in _imports(path, top_level_only=True):
                 mod = target.removeprefix("helidyn.").split(".")
-                assert in_core(".".join(mod[:1])) or in_core(".".join(mod[:2])) or mod == ["helidyn"], \
+                assert in_core(".".join(mod[:1])) or in_core(".".join(mod[:2])) or mod == ["helidyn"], (
                     f"{name} (compiled core) imports {target}, outside the hashed core"
+                )

@@ -4,6 +4,7 @@ Reference values: U.S. Standard Atmosphere 1976 (NOAA/NASA/USAF), English-unit
 tables (T in deg R, p in lb/ft^2, rho in slug/ft^3, a in ft/s).  The tables
 print 5 significant figures, so the tolerance is 0.05 %.
 """
+
 import pytest
 
 from helidyn.environment.atmosphere import standard_atmosphere
@@ -30,14 +31,19 @@ def test_table_values(h, T, p, rho, a):
 
 def test_temperature_deviation_keeps_pressure_and_lowers_density():
     r0, p0, t0, _ = standard_atmosphere(4000.0)
-    r1, p1, t1, _ = standard_atmosphere(4000.0, dT=36.0)   # ISA + 20 K
+    r1, p1, t1, _ = standard_atmosphere(4000.0, dT=36.0)  # ISA + 20 K
     assert p1 == p0 and t1 == pytest.approx(t0 + 36.0)
     assert r1 == pytest.approx(r0 * t0 / t1)
 
 
-@pytest.mark.parametrize("h,dT,msg", [(2e5, 0.0, "outside the standard atmosphere's range"),
-                                      (float("nan"), 0.0, "outside"),
-                                      (0.0, -600.0, "temperature deviation")])
+@pytest.mark.parametrize(
+    "h,dT,msg",
+    [
+        (2e5, 0.0, "outside the standard atmosphere's range"),
+        (float("nan"), 0.0, "outside"),
+        (0.0, -600.0, "temperature deviation"),
+    ],
+)
 def test_bad_input(h, dT, msg):
     with pytest.raises(ValueError, match=msg):
         standard_atmosphere(h, dT)

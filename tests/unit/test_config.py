@@ -1,4 +1,5 @@
 """Aircraft configuration: Table J-1 fidelity, validation messages, overrides."""
+
 import math
 import re
 import tomllib
@@ -34,7 +35,7 @@ def _drop_line(text, section, key):
     sec_start = text.index(f"[{section}]")
     line_start = text.index(f"\n{key} = ", sec_start) + 1
     line_end = text.index("\n", line_start)
-    return text[:line_start] + text[line_end + 1:]
+    return text[:line_start] + text[line_end + 1 :]
 
 
 # ---------------------------------------------------------------- Table J-1 fidelity
@@ -53,8 +54,11 @@ def _seed_table_pages():
     pages = re.split(r"TABLE J-1\.", region)[1:]
     out = []
     for page in pages:
-        toks = [t.strip() for t in page.splitlines()
-                if re.fullmatch(r"\s*-?\d+\.?\d*\s*", t) and t.strip() not in _NOT_VALUES]
+        toks = [
+            t.strip()
+            for t in page.splitlines()
+            if re.fullmatch(r"\s*-?\d+\.?\d*\s*", t) and t.strip() not in _NOT_VALUES
+        ]
         out.append(toks)
     return out
 
@@ -80,8 +84,14 @@ def test_every_legible_table_value_is_reproduced_exactly():
         (illegible if "note" in entry else legible).append((section, prm, entry["value"]))
     # The seed's page grouping of the table (main+tail rotor / mass+fuselage forces /
     # fuselage moments+HS+VF / controls).
-    page_of = {"main_rotor": 0, "tail_rotor": 0, "mass": 1, "horizontal_stabilizer": 2,
-               "vertical_fin": 2, "controls": 3}
+    page_of = {
+        "main_rotor": 0,
+        "tail_rotor": 0,
+        "mass": 1,
+        "horizontal_stabilizer": 2,
+        "vertical_fin": 2,
+        "controls": 3,
+    }
     moments_page = {"XM1", "XM2", "XM3", "XN1", "XN2"}
     expected = [[], [], [], []]
     for section, prm, value in legible:
@@ -90,7 +100,7 @@ def test_every_legible_table_value_is_reproduced_exactly():
         else:
             pg = page_of[section]
         expected[pg].append((f"{section}.{prm.key}", value))
-    for pg, (toks, exp) in enumerate(zip(pages, expected)):
+    for pg, (toks, exp) in enumerate(zip(pages, expected, strict=False)):
         remaining = list(toks)
         for key, value in exp:
             match = [t for t in remaining if _same_number(t, value)]
@@ -99,16 +109,46 @@ def test_every_legible_table_value_is_reproduced_exactly():
         assert not remaining, f"page {pg + 1}: OCR values {remaining} not assigned to any parameter"
     # the illegible entries are exactly the ones model-notes 10.2 lists (plus BLADES, stated in the text)
     assert {f"{s}.{p.key}" for s, p, _ in illegible} == {
-        "main_rotor.blades", "main_rotor.hinge_offset", "main_rotor.flap_spring",
-        "main_rotor.pitch_flap_coupling", "main_rotor.shaft_tilt", "tail_rotor.twist",
-        "mass.cg_buttline", "fuselage.YL2", "horizontal_stabilizer.incidence", "vertical_fin.incidence"}
+        "main_rotor.blades",
+        "main_rotor.hinge_offset",
+        "main_rotor.flap_spring",
+        "main_rotor.pitch_flap_coupling",
+        "main_rotor.shaft_tilt",
+        "tail_rotor.twist",
+        "mass.cg_buttline",
+        "fuselage.YL2",
+        "horizontal_stabilizer.incidence",
+        "vertical_fin.incidence",
+    }
 
 
 def test_every_mnemonic_of_the_issue_is_in_the_file():
     data = tomllib.loads(BUILTIN_TEXT)
     mnemonics = {data[s][p.key].get("mnemonic") for s, p in all_params()}
-    for m in ("ROTOR", "CHORD", "OMEGA", "BLADES", "GAMMA", "EPSLN", "AKBETA", "AKONE", "THETT", "AOP",
-              "SIGMA", "ASLOPE", "CTM", "CIS", "STAH", "WLH", "RTR", "OMTR", "C5", "C6", "C7", "C8"):
+    for m in (
+        "ROTOR",
+        "CHORD",
+        "OMEGA",
+        "BLADES",
+        "GAMMA",
+        "EPSLN",
+        "AKBETA",
+        "AKONE",
+        "THETT",
+        "AOP",
+        "SIGMA",
+        "ASLOPE",
+        "CTM",
+        "CIS",
+        "STAH",
+        "WLH",
+        "RTR",
+        "OMTR",
+        "C5",
+        "C6",
+        "C7",
+        "C8",
+    ):
         assert m in mnemonics
 
 
@@ -122,10 +162,10 @@ def test_non_table_parameters_carry_a_source():
 def test_derived_quantities():
     ac = load_aircraft()
     d = ac.derived
-    assert d.solidity_geometric == pytest.approx(0.06511, abs=1e-5)      # model-notes 10.1
+    assert d.solidity_geometric == pytest.approx(0.06511, abs=1e-5)  # model-notes 10.1
     assert d.tip_speed == pytest.approx(723.36)
     assert d.tr_tip_speed == pytest.approx(715.87)
-    assert d.disk_area == pytest.approx(math.pi * 22 ** 2)
+    assert d.disk_area == pytest.approx(math.pi * 22**2)
     assert d.lock_number_sl == pytest.approx(5.216, rel=1e-3)
     assert d.mass == pytest.approx(8000 / 32.17405)
     # hub 4 in ahead of... : STA 200 is aft of the c.g. at 196, WL 152.76 above WL 73
@@ -134,6 +174,7 @@ def test_derived_quantities():
 
 
 # ---------------------------------------------------------------- validation messages
+
 
 def test_unknown_key(tmp_path):
     text = BUILTIN_TEXT.replace("[main_rotor]\n", "[main_rotor]\nradiuss = 22.0\n")
@@ -211,8 +252,9 @@ def test_solidity_inconsistent_with_chord_and_blades(tmp_path):
     p = _write(tmp_path, _replace_value(BUILTIN_TEXT, "main_rotor", "solidity", "0.07"))
     with pytest.raises(ConfigError) as e:
         load_aircraft(p)
-    assert str(e.value) == (f"{p}: main_rotor.solidity = 0.07: inconsistent with blades*chord/(pi*radius) "
-                            "= 0.06511; allowed within 1%")
+    assert str(e.value) == (
+        f"{p}: main_rotor.solidity = 0.07: inconsistent with blades*chord/(pi*radius) = 0.06511; allowed within 1%"
+    )
 
 
 def test_solidity_within_tolerance_is_accepted(tmp_path):
@@ -239,8 +281,9 @@ def test_impossible_inertia(tmp_path):
     p = _write(tmp_path, _replace_value(BUILTIN_TEXT, "mass", "ixz", "6000.0"))
     with pytest.raises(ConfigError) as e:
         load_aircraft(p)
-    assert str(e.value) == (f"{p}: mass.ixz = 6000.0: |ixz| must be below sqrt(ixx*izz) = 5400.0 "
-                            "for a positive-definite inertia tensor")
+    assert str(e.value) == (
+        f"{p}: mass.ixz = 6000.0: |ixz| must be below sqrt(ixx*izz) = 5400.0 for a positive-definite inertia tensor"
+    )
 
 
 def test_unit_mismatch(tmp_path):
@@ -256,7 +299,9 @@ def test_mnemonic_mismatch(tmp_path):
     p = _write(tmp_path, text)
     with pytest.raises(ConfigError) as e:
         load_aircraft(p)
-    assert str(e.value) == f"{p}: main_rotor.chord.mnemonic = 'ROTOR': Table J-1 mnemonic of main_rotor.chord is 'CHORD'"
+    assert (
+        str(e.value) == f"{p}: main_rotor.chord.mnemonic = 'ROTOR': Table J-1 mnemonic of main_rotor.chord is 'CHORD'"
+    )
 
 
 def test_bad_toml_and_missing_file(tmp_path):
@@ -284,6 +329,7 @@ def test_bare_values_are_accepted(tmp_path):
 
 # ---------------------------------------------------------------- overrides
 
+
 def test_overrides():
     ac = load_aircraft(overrides={"weight": 8500, "cg_station": 190.0, "rotor_speed": 33.0})
     assert ac.mass.weight == 8500.0 and ac.mass.cg_station == 190.0 and ac.main_rotor.omega == 33.0
@@ -292,8 +338,8 @@ def test_overrides():
     ac2 = load_aircraft().replace({"WAITIC": 7000, "mass.cg_waterline": 70})
     assert ac2.get("weight") == 7000.0 and ac2.mass.cg_waterline == 70.0
     base = load_aircraft()
-    assert base.mass.weight == 8000.0          # immutable: the original is unchanged
-    with pytest.raises(Exception):
+    assert base.mass.weight == 8000.0  # immutable: the original is unchanged
+    with pytest.raises(AttributeError):  # frozen dataclass: FrozenInstanceError
         base.mass.weight = 1.0
 
 

@@ -6,6 +6,7 @@ paper's prose states (20 %/20 % post-stall rule, zero lift and unit profile
 drag at pi/2, 80 % rearward lift, continuity), and physics (symmetry, a
 passive surface only takes energy from the flow, signs of the lift).
 """
+
 import math
 
 import numpy as np
@@ -13,8 +14,8 @@ import pytest
 
 from helidyn.model import empennage as E
 
-RHO = 0.002377          # slug/ft^3, sea-level standard
-SPEED = 100.0           # ft/s
+RHO = 0.002377  # slug/ft^3, sea-level standard
+SPEED = 100.0  # ft/s
 
 # AH-1G, Table J-1 (model-notes 10.1); incidences read as 0 (notes 10.2).
 HS = dict(area=14.7, aspect_ratio=3.0, cl_max=1.2, eta=0.8)
@@ -33,26 +34,44 @@ STEP = math.radians(STEP_DEG)
 # than SLOPE_BOUND * STEP (1.6 % of qS) between neighbouring 0.1-deg samples,
 # and a jump of a few per cent stands out as an outlier (the printed 0.9415
 # drag fit jumps by 0.30, 19 times the bound; see the meta-test).
-SLOPE_BOUND = 9.0       # 1/rad, relative to q S eta
+SLOPE_BOUND = 9.0  # 1/rad, relative to q S eta
 STEP_BOUND = SLOPE_BOUND * STEP
 
 
 def direction(alpha, beta):
     """Body-axis unit vector of the relative velocity for body alpha, beta."""
-    return (math.cos(alpha) * math.cos(beta), math.sin(beta),
-            math.sin(alpha) * math.cos(beta))
+    return (math.cos(alpha) * math.cos(beta), math.sin(beta), math.sin(alpha) * math.cos(beta))
 
 
 def hs_force(c, speed=SPEED, incidence=0.0, smooth=False):
-    return E.horizontal_stabilizer(speed * c[0], speed * c[1], speed * c[2], RHO,
-                                   HS["area"], HS["aspect_ratio"], HS["cl_max"],
-                                   HS["eta"], incidence, smooth)
+    return E.horizontal_stabilizer(
+        speed * c[0],
+        speed * c[1],
+        speed * c[2],
+        RHO,
+        HS["area"],
+        HS["aspect_ratio"],
+        HS["cl_max"],
+        HS["eta"],
+        incidence,
+        smooth,
+    )
 
 
 def vf_force(c, speed=SPEED, incidence=0.0, smooth=False):
-    return E.vertical_fin(speed * c[0], speed * c[1], speed * c[2], RHO,
-                          VF["area"], VF["aspect_ratio"], VF["sweep"], VF["cl_max"],
-                          VF["eta"], incidence, smooth)
+    return E.vertical_fin(
+        speed * c[0],
+        speed * c[1],
+        speed * c[2],
+        RHO,
+        VF["area"],
+        VF["aspect_ratio"],
+        VF["sweep"],
+        VF["cl_max"],
+        VF["eta"],
+        incidence,
+        smooth,
+    )
 
 
 def qs(surface, speed=SPEED):
@@ -76,7 +95,7 @@ SWEEP = np.append(SWEEP, SWEEP[0])
 # --------------------------------------------------------------------------
 def test_ah1g_lift_curve_slopes_and_stall():
     a_hs = E.lift_curve_slope(3.0, 0.0)
-    assert a_hs == pytest.approx(3.77, abs=5e-3)            # 2 pi 3/5
+    assert a_hs == pytest.approx(3.77, abs=5e-3)  # 2 pi 3/5
     alpha_s, clm = E.stall_angle(a_hs, 1.2)
     assert alpha_s == pytest.approx(0.318, abs=1e-3)
     assert clm == 1.2
@@ -128,11 +147,12 @@ def test_post_stall_shape_near_right_angle():
     alpha_1 = 1.2 * E.stall_angle(a_s, 1.2)[0]
     h = 1e-6
     end = math.pi / 2.0
-    slope = (E.surface_coefficients(end - h, a_s, 1.2, 3.0, False)[0]
-             - E.surface_coefficients(end - 2.0 * h, a_s, 1.2, 3.0, False)[0]) / h
+    slope = (
+        E.surface_coefficients(end - h, a_s, 1.2, 3.0, False)[0]
+        - E.surface_coefficients(end - 2.0 * h, a_s, 1.2, 3.0, False)[0]
+    ) / h
     assert slope == pytest.approx(-1.6, abs=0.05)
-    cls = [E.surface_coefficients(a, a_s, 1.2, 3.0, False)[0]
-           for a in np.linspace(alpha_1, end, 200)]
+    cls = [E.surface_coefficients(a, a_s, 1.2, 3.0, False)[0] for a in np.linspace(alpha_1, end, 200)]
     assert np.all(np.diff(cls) < 0.0)
 
 
@@ -163,8 +183,7 @@ def test_profile_drag_at_zero_and_induced_drag():
     assert cl == 0.0 and cd == pytest.approx(0.009, abs=1e-15)
     alpha = 0.2
     cl, cd = E.surface_coefficients(alpha, a_s, 1.2, 3.0, False)
-    assert cd == pytest.approx(0.009 + 0.11 * alpha ** 2
-                               + cl ** 2 / (0.8 * math.pi * 3.0), rel=1e-12)
+    assert cd == pytest.approx(0.009 + 0.11 * alpha**2 + cl**2 / (0.8 * math.pi * 3.0), rel=1e-12)
 
 
 def test_four_quadrant_lift():
@@ -180,8 +199,7 @@ def test_four_quadrant_lift():
         rear_neg = E.surface_coefficients(-math.pi + alpha, a_s, 1.2, 3.0, False)[0]
         assert rear_neg == pytest.approx(0.8 * cl, abs=1e-12)
         # any real angle: periodic in 2 pi
-        assert E.surface_coefficients(alpha + 4.0 * math.pi, a_s, 1.2, 3.0, False)[0] \
-            == pytest.approx(cl, abs=1e-9)
+        assert E.surface_coefficients(alpha + 4.0 * math.pi, a_s, 1.2, 3.0, False)[0] == pytest.approx(cl, abs=1e-9)
 
 
 def test_drag_even_and_symmetric_about_right_angle():
@@ -191,7 +209,8 @@ def test_drag_even_and_symmetric_about_right_angle():
         assert E.surface_coefficients(-alpha, a_s, 1.2, 3.0, False)[1] == pytest.approx(cd, abs=1e-12)
         # profile part is symmetric about pi/2 (the induced part scales with 0.8^2)
         assert E.profile_drag(E.fold_angle(math.pi - alpha), False) == pytest.approx(
-            E.profile_drag(alpha, False), abs=1e-12)
+            E.profile_drag(alpha, False), abs=1e-12
+        )
 
 
 def test_coefficient_sweep_continuous_and_meta_check():
@@ -201,7 +220,7 @@ def test_coefficient_sweep_continuous_and_meta_check():
     assert max_step(rows, 1.0) < STEP_BOUND
     # The checker must catch a real discontinuity: the printed drag fit.
     printed = []
-    for a, (cl, cd) in zip(SWEEP, rows):
+    for a, (cl, cd) in zip(SWEEP, rows, strict=False):
         ai = E.fold_angle(a)
         if ai > 0.35:
             cd = cd + (0.9415 - 0.09415) * ai
@@ -270,14 +289,14 @@ def test_fin_flow_along_swept_leading_edge_makes_no_lift():
     # leaves no normal velocity, hence no lift; only the drag remains.
     # With the opposite vertical flow the same fin lifts.
     def fin_dir(alpha_w, beta_f):
-        return (math.cos(beta_f) * math.cos(alpha_w), math.cos(beta_f) * math.sin(alpha_w),
-                math.sin(beta_f))
+        return (math.cos(beta_f) * math.cos(alpha_w), math.cos(beta_f) * math.sin(alpha_w), math.sin(beta_f))
+
     a = math.radians(5.0)
     k = qs(VF)
     y_along = vf_force(fin_dir(a, math.radians(45.0)))[1] / k
     y_other = vf_force(fin_dir(a, math.radians(-45.0)))[1] / k
-    assert abs(y_along) < 0.01          # drag only: CD sin(5 deg) cos(45 deg)
-    assert y_other < -0.1               # lift toward -y
+    assert abs(y_along) < 0.01  # drag only: CD sin(5 deg) cos(45 deg)
+    assert y_other < -0.1  # lift toward -y
 
 
 def test_mirror_symmetry():
@@ -310,8 +329,7 @@ def test_zero_speed_gives_exact_zeros():
 
 
 def _sphere_directions():
-    dirs = [direction(math.radians(a), math.radians(b))
-            for a in range(-180, 181, 2) for b in range(-90, 91, 2)]
+    dirs = [direction(math.radians(a), math.radians(b)) for a in range(-180, 181, 2) for b in range(-90, 91, 2)]
     # Exact axes, with signed zeros, where atan2 and asin sit on their edges.
     for s in (1.0, -1.0):
         for z0 in (0.0, -0.0):
@@ -328,7 +346,7 @@ def test_no_nan_and_passive_on_sphere():
                 fx, fy, fz = f(c, incidence=0.03, smooth=smooth)
                 assert math.isfinite(fx) and math.isfinite(fy) and math.isfinite(fz)
                 power = (fx * c[0] + fy * c[1] + fz * c[2]) / k
-                assert power < -0.008     # at least the 0.009 friction drag
+                assert power < -0.008  # at least the 0.009 friction drag
 
 
 @pytest.mark.parametrize("which", ["hs", "hs_smooth", "vf", "vf_smooth"])
@@ -350,8 +368,7 @@ def test_continuity_sweeps(which):
     assert worst < STEP_BOUND, f"largest 0.1-deg step {worst:.4g} of qS"
 
 
-@pytest.mark.parametrize("pole", [(0.0, 1.0, 0.0), (0.0, -1.0, 0.0),
-                                  (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)])
+@pytest.mark.parametrize("pole", [(0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)])
 def test_pole_limit_independent_of_approach(pole):
     # Near spanwise flow the angle of attack is undefined; the loads must
     # still converge to one value from every direction (module deviation 7).

@@ -74,8 +74,20 @@ FDM_OFFSETS = {
     "warp": (360, "i", 1),
     "visibility": (364, "f", 1),
 }
-for _k, _name in enumerate(("elevator", "elevator_trim_tab", "left_flap", "right_flap", "left_aileron",
-                            "right_aileron", "rudder", "nose_wheel", "speedbrake", "spoilers")):
+for _k, _name in enumerate(
+    (
+        "elevator",
+        "elevator_trim_tab",
+        "left_flap",
+        "right_flap",
+        "left_aileron",
+        "right_aileron",
+        "rudder",
+        "nose_wheel",
+        "speedbrake",
+        "spoilers",
+    )
+):
     FDM_OFFSETS[_name] = (368 + 4 * _k, "f", 1)
 
 # FGNetCtrls v27: name -> (offset, code, count), from ecosystem.md sec. 1.5. Groups listed
@@ -99,14 +111,12 @@ _group(160, "d", 4, "throttle", "mixture", "condition")
 _group(256, "I", 4, "fuel_pump_power")
 _group(272, "d", 4, "prop_advance")
 _group(304, "I", 4, "feed_tank_to", "reverse")
-_group(336, "I", 4, "engine_ok", "mag_left_ok", "mag_right_ok", "spark_plugs_ok",
-       "oil_press_status", "fuel_pump_ok")
+_group(336, "I", 4, "engine_ok", "mag_left_ok", "mag_right_ok", "spark_plugs_ok", "oil_press_status", "fuel_pump_ok")
 _group(432, "I", 1, "num_tanks")
 _group(436, "I", 8, "fuel_selector")
 _group(468, "I", 5, "xfer_pump")
 _group(488, "I", 1, "cross_feed")
-_group(496, "d", 1, "brake_left", "brake_right", "copilot_brake_left", "copilot_brake_right",
-       "brake_parking")
+_group(496, "d", 1, "brake_left", "brake_right", "copilot_brake_left", "copilot_brake_right", "brake_parking")
 _group(536, "I", 1, "gear_handle", "master_avionics")
 _group(544, "d", 1, "comm_1", "comm_2", "nav_1", "nav_2")
 _group(576, "d", 1, "wind_speed_kt", "wind_dir_deg", "turbulence_norm")
@@ -137,7 +147,7 @@ def test_offset_tables_tile_the_packet(table, pads, size):
     # Guard the test's own tables: every byte belongs to exactly one field or pad.
     spans = _covered(table, pads)
     assert spans[0][0] == 0
-    for (_, end), (start, _) in zip(spans, spans[1:]):
+    for (_, end), (start, _) in zip(spans, spans[1:], strict=False):
         assert end == start
     assert spans[-1][1] == size
 
@@ -168,17 +178,36 @@ ORIGIN = fg.GeodeticOrigin(lat_deg=45.0, lon_deg=7.5, alt_ft=1000.0)
 def _full_state() -> fg.FDMState:
     # Distinct values per field, so a swapped pair of offsets cannot go unnoticed.
     return fg.FDMState(
-        north_ft=3000.0, east_ft=-2000.0, down_ft=-500.0,
-        phi_rad=0.11, theta_rad=-0.12, psi_rad=1.3,
-        alpha_rad=0.04, beta_rad=-0.05,
-        phi_dot_rps=0.21, theta_dot_rps=-0.22, psi_dot_rps=0.23,
-        airspeed_kt=87.5, climb_rate_fps=8.25,
-        v_north_fps=120.0, v_east_fps=-30.0, v_down_fps=-8.0,
-        u_fps=118.0, v_fps=2.5, w_fps=9.0,
-        ax_pilot_fps2=1.5, ay_pilot_fps2=-0.75, az_pilot_fps2=-32.0,
-        rotor_rpm=324.0, agl_ft=250.0, engine_running=True,
-        visibility_m=12345.0, stall_warning=0.25, slip_deg=-3.5,
-        cur_time=1234567890, warp=-7,
+        north_ft=3000.0,
+        east_ft=-2000.0,
+        down_ft=-500.0,
+        phi_rad=0.11,
+        theta_rad=-0.12,
+        psi_rad=1.3,
+        alpha_rad=0.04,
+        beta_rad=-0.05,
+        phi_dot_rps=0.21,
+        theta_dot_rps=-0.22,
+        psi_dot_rps=0.23,
+        airspeed_kt=87.5,
+        climb_rate_fps=8.25,
+        v_north_fps=120.0,
+        v_east_fps=-30.0,
+        v_down_fps=-8.0,
+        u_fps=118.0,
+        v_fps=2.5,
+        w_fps=9.0,
+        ax_pilot_fps2=1.5,
+        ay_pilot_fps2=-0.75,
+        az_pilot_fps2=-32.0,
+        rotor_rpm=324.0,
+        agl_ft=250.0,
+        engine_running=True,
+        visibility_m=12345.0,
+        stall_warning=0.25,
+        slip_deg=-3.5,
+        cur_time=1234567890,
+        warp=-7,
     )
 
 
@@ -207,19 +236,39 @@ def test_fdm_every_field_at_its_offset():
 
     lon, lat, alt = _expected_geodetic(3000.0, -2000.0, -500.0, ORIGIN)
     expected = {
-        "version": 24, "padding": 0,
-        "longitude": lon, "latitude": lat, "altitude": alt,
+        "version": 24,
+        "padding": 0,
+        "longitude": lon,
+        "latitude": lat,
+        "altitude": alt,
         "agl": f32(250.0 * FT),
-        "phi": f32(0.11), "theta": f32(-0.12), "psi": f32(1.3),
-        "alpha": f32(0.04), "beta": f32(-0.05),
-        "phidot": f32(0.21), "thetadot": f32(-0.22), "psidot": f32(0.23),
-        "vcas": f32(87.5), "climb_rate": f32(8.25),
-        "v_north": f32(120.0), "v_east": f32(-30.0), "v_down": f32(-8.0),
-        "v_body_u": f32(118.0), "v_body_v": f32(2.5), "v_body_w": f32(9.0),
-        "A_X_pilot": f32(1.5), "A_Y_pilot": f32(-0.75), "A_Z_pilot": f32(-32.0),
-        "stall_warning": f32(0.25), "slip_deg": f32(-3.5),
-        "num_engines": 1, "eng_state": (2, 0, 0, 0), "rpm": (324.0, 0.0, 0.0, 0.0),
-        "cur_time": 1234567890, "warp": -7, "visibility": f32(12345.0),
+        "phi": f32(0.11),
+        "theta": f32(-0.12),
+        "psi": f32(1.3),
+        "alpha": f32(0.04),
+        "beta": f32(-0.05),
+        "phidot": f32(0.21),
+        "thetadot": f32(-0.22),
+        "psidot": f32(0.23),
+        "vcas": f32(87.5),
+        "climb_rate": f32(8.25),
+        "v_north": f32(120.0),
+        "v_east": f32(-30.0),
+        "v_down": f32(-8.0),
+        "v_body_u": f32(118.0),
+        "v_body_v": f32(2.5),
+        "v_body_w": f32(9.0),
+        "A_X_pilot": f32(1.5),
+        "A_Y_pilot": f32(-0.75),
+        "A_Z_pilot": f32(-32.0),
+        "stall_warning": f32(0.25),
+        "slip_deg": f32(-3.5),
+        "num_engines": 1,
+        "eng_state": (2, 0, 0, 0),
+        "rpm": (324.0, 0.0, 0.0, 0.0),
+        "cur_time": 1234567890,
+        "warp": -7,
+        "visibility": f32(12345.0),
     }
     for name, value in expected.items():
         if name in ("longitude", "latitude", "altitude"):
@@ -241,8 +290,9 @@ def test_fdm_version_word_and_byte_order():
 
 def test_fdm_units():
     # 1000 ft north/east, 500 ft above a 1000 ft origin, 100 kt.
-    state = fg.FDMState(north_ft=1000.0, east_ft=1000.0, down_ft=-500.0, airspeed_kt=100.0,
-                        v_north_fps=168.78, v_down_fps=-5.0)
+    state = fg.FDMState(
+        north_ft=1000.0, east_ft=1000.0, down_ft=-500.0, airspeed_kt=100.0, v_north_fps=168.78, v_down_fps=-5.0
+    )
     got = read_fields(FDM_OFFSETS, fg.encode_fdm(state, ORIGIN))
     # Position is geodetic rad, not deg: a few thousand ft moves it by ~1e-4 rad.
     assert abs(got["latitude"] - math.radians(45.0)) == pytest.approx(1000 * FT / 6367.4e3, rel=2e-3)
@@ -261,8 +311,9 @@ def test_fdm_heading_wrapped_and_engine_off():
     assert got["eng_state"] == (0, 0, 0, 0)
 
 
-@pytest.mark.parametrize("field,value", [("theta_rad", float("nan")), ("airspeed_kt", float("inf")),
-                                         ("u_fps", 1e39), ("cur_time", -1)])
+@pytest.mark.parametrize(
+    "field,value", [("theta_rad", float("nan")), ("airspeed_kt", float("inf")), ("u_fps", 1e39), ("cur_time", -1)]
+)
 def test_fdm_refuses_unencodable_values(field, value):
     with pytest.raises(ValueError, match="encode_fdm"):
         fg.encode_fdm(fg.FDMState(**{field: value}), ORIGIN)
@@ -437,8 +488,7 @@ def test_sender_rejects_bad_configuration():
 
 def test_controls_receiver_keeps_newest_and_counts_malformed():
     values = _ctrls_values()
-    with fg.ControlsReceiver(host="127.0.0.1", port=0) as rx, \
-            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+    with fg.ControlsReceiver(host="127.0.0.1", port=0) as rx, socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
         assert rx.poll() is None and rx.latest is None  # nothing queued: no block, no error
         dest = ("127.0.0.1", rx.port)
         tx.sendto(b"garbage", dest)
@@ -478,34 +528,38 @@ def test_json_valid_and_clamped():
     assert (c.lon, c.col, c.lat, c.ped, c.throttle) == (5.0, 0.0, 4.0, -3.0, 1.0)
     assert c.clamped == ("lon", "col", "ped", "throttle")  # lat = 4 is exactly the limit
 
-    assert pj.decode_pilot_json(pj.encode_pilot_json(0.5, 1.0, -1.0, 2.0, throttle=0), LIMITS).command == \
-        pj.PilotCommand(0.5, 1.0, -1.0, 2.0, throttle=0.0)
+    assert pj.decode_pilot_json(
+        pj.encode_pilot_json(0.5, 1.0, -1.0, 2.0, throttle=0), LIMITS
+    ).command == pj.PilotCommand(0.5, 1.0, -1.0, 2.0, throttle=0.0)
 
 
 BASE = '"lon": 1, "col": 2, "lat": 3, "ped": 0'
 
 
-@pytest.mark.parametrize("payload,kind", [
-    (b"{not json", "bad_json"),
-    (b"", "bad_json"),
-    (b"[1, 2, 3, 4]", "not_object"),
-    (b"42", "not_object"),
-    (("{" + BASE + ', "yaw": 1}').encode(), "unknown_key"),
-    (b'{"lon": 1, "col": 2, "lat": 3}', "missing_key"),
-    (b'{"lon": "1", "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
-    (b'{"lon": true, "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
-    (b'{"lon": null, "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
-    (b'{"lon": [1], "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
-    (("{" + BASE + ', "throttle": "on"}').encode(), "non_numeric"),
-    (b'{"lon": NaN, "col": 2, "lat": 3, "ped": 0}', "non_finite"),
-    (b'{"lon": -Infinity, "col": 2, "lat": 3, "ped": 0}', "non_finite"),
-    (b'{"lon": 1e999, "col": 2, "lat": 3, "ped": 0}', "non_finite"),
-    (('{"lon": 1' + "0" * 400 + ', "col": 2, "lat": 3, "ped": 0}').encode(), "non_finite"),
-    (("{" + BASE + ', "lon": 2}').encode(), "duplicate_key"),
-    (b'{"lon": 1, "col": 2, "lat": 3, "ped": "\xff"}', "bad_encoding"),
-    (b"[" * 3000 + b"]" * 3000, "too_large"),
-    (b"[" * 2000 + b"]" * 2000, "bad_json"),  # deep nesting within the size limit
-])
+@pytest.mark.parametrize(
+    "payload,kind",
+    [
+        (b"{not json", "bad_json"),
+        (b"", "bad_json"),
+        (b"[1, 2, 3, 4]", "not_object"),
+        (b"42", "not_object"),
+        (("{" + BASE + ', "yaw": 1}').encode(), "unknown_key"),
+        (b'{"lon": 1, "col": 2, "lat": 3}', "missing_key"),
+        (b'{"lon": "1", "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
+        (b'{"lon": true, "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
+        (b'{"lon": null, "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
+        (b'{"lon": [1], "col": 2, "lat": 3, "ped": 0}', "non_numeric"),
+        (("{" + BASE + ', "throttle": "on"}').encode(), "non_numeric"),
+        (b'{"lon": NaN, "col": 2, "lat": 3, "ped": 0}', "non_finite"),
+        (b'{"lon": -Infinity, "col": 2, "lat": 3, "ped": 0}', "non_finite"),
+        (b'{"lon": 1e999, "col": 2, "lat": 3, "ped": 0}', "non_finite"),
+        (('{"lon": 1' + "0" * 400 + ', "col": 2, "lat": 3, "ped": 0}').encode(), "non_finite"),
+        (("{" + BASE + ', "lon": 2}').encode(), "duplicate_key"),
+        (b'{"lon": 1, "col": 2, "lat": 3, "ped": "\xff"}', "bad_encoding"),
+        (b"[" * 3000 + b"]" * 3000, "too_large"),
+        (b"[" * 2000 + b"]" * 2000, "bad_json"),  # deep nesting within the size limit
+    ],
+)
 def test_json_malformed_rejected_by_kind(payload, kind):
     r = pj.decode_pilot_json(payload, LIMITS)
     assert r.command is None
@@ -554,8 +608,10 @@ def test_travel_limits_validation():
 
 def test_json_receiver_loopback_counts():
     limits = {"lon": (-5.0, 5.0), "col": (0.0, 10.0), "lat": (-4.0, 4.0), "ped": (-3.0, 3.0)}
-    with pj.PilotJsonReceiver(limits, host="127.0.0.1", port=0) as rx, \
-            socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx:
+    with (
+        pj.PilotJsonReceiver(limits, host="127.0.0.1", port=0) as rx,
+        socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as tx,
+    ):
         dest = ("127.0.0.1", rx.port)
         tx.sendto(json.dumps({"lon": 1, "col": 2, "lat": 3, "ped": 0}).encode(), dest)
         tx.sendto(b"{oops", dest)

@@ -8,6 +8,7 @@ rotations (the wind-to-body transformation keeps magnitudes), physics
 (left-right symmetry, a passive body takes energy from the flow, the side
 force opposes the sideslip), and the paper's continuity requirement.
 """
+
 import math
 
 import numpy as np
@@ -17,22 +18,34 @@ from helidyn.model import fuselage as F
 
 RHO = 0.002377
 SPEED = 100.0
-Q = 0.5 * RHO * SPEED ** 2
+Q = 0.5 * RHO * SPEED**2
 
 # AH-1G, Table J-1 (model-notes 10.1).  YL2 reads 0 (notes 10.2); the
 # "exercise" set uses the geometry estimate 410 ft^3 so that every term acts.
-TABLE = dict(D1=5.5, D2=-4.01, D3=41.56, D4=141.16, D5=84.7, D6=156.1,
-             XL0=-4.11, XL1=15.64, Y1=93.85, YL1=246.31, YL2=0.0,
-             XM1=-6.901, XM2=280.405, XM3=300.0, XN1=-913.35, XN2=-600.0)
+TABLE = dict(
+    D1=5.5,
+    D2=-4.01,
+    D3=41.56,
+    D4=141.16,
+    D5=84.7,
+    D6=156.1,
+    XL0=-4.11,
+    XL1=15.64,
+    Y1=93.85,
+    YL1=246.31,
+    YL2=0.0,
+    XM1=-6.901,
+    XM2=280.405,
+    XM3=300.0,
+    XN1=-913.35,
+    XN2=-600.0,
+)
 EXERCISE = dict(TABLE, YL2=410.0)
-ORDER = ("D1", "D2", "D3", "D4", "D5", "D6", "XL0", "XL1", "Y1", "YL1", "YL2",
-         "XM1", "XM2", "XM3", "XN1", "XN2")
-SIGN = -1.0     # the project's lateral sign (notes 5.6)
+ORDER = ("D1", "D2", "D3", "D4", "D5", "D6", "XL0", "XL1", "Y1", "YL1", "YL2", "XM1", "XM2", "XM3", "XN1", "XN2")
+SIGN = -1.0  # the project's lateral sign (notes 5.6)
 
-FORCE_SCALE = max(abs(EXERCISE[k]) for k in ("D1", "D2", "D3", "D4", "D5", "D6",
-                                            "XL0", "XL1", "Y1"))        # 156.1 ft^2
-MOMENT_SCALE = max(abs(EXERCISE[k]) for k in ("YL1", "YL2", "XM1", "XM2", "XM3",
-                                             "XN1", "XN2"))             # 913.35 ft^3
+FORCE_SCALE = max(abs(EXERCISE[k]) for k in ("D1", "D2", "D3", "D4", "D5", "D6", "XL0", "XL1", "Y1"))  # 156.1 ft^2
+MOMENT_SCALE = max(abs(EXERCISE[k]) for k in ("YL1", "YL2", "XM1", "XM2", "XM3", "XN1", "XN2"))  # 913.35 ft^3
 
 STEP_DEG = 0.1
 STEP = math.radians(STEP_DEG)
@@ -54,24 +67,21 @@ STEP_BOUND = SLOPE_BOUND * STEP
 
 
 def loads(c, speed=SPEED, params=EXERCISE, sign=SIGN):
-    return F.fuselage_loads(speed * c[0], speed * c[1], speed * c[2], RHO,
-                            *(params[k] for k in ORDER), sign)
+    return F.fuselage_loads(speed * c[0], speed * c[1], speed * c[2], RHO, *(params[k] for k in ORDER), sign)
 
 
 def direction(alpha, beta):
-    return (math.cos(alpha) * math.cos(beta), math.sin(beta),
-            math.sin(alpha) * math.cos(beta))
+    return (math.cos(alpha) * math.cos(beta), math.sin(beta), math.sin(alpha) * math.cos(beta))
 
 
 def max_steps(rows):
     """(largest force step / (q FORCE_SCALE), largest moment step / (q MOMENT_SCALE))."""
     arr = np.abs(np.diff(np.asarray(rows, dtype=float), axis=0))
-    return (float(arr[:, :3].max()) / (Q * FORCE_SCALE),
-            float(arr[:, 3:].max()) / (Q * MOMENT_SCALE))
+    return (float(arr[:, :3].max()) / (Q * FORCE_SCALE), float(arr[:, 3:].max()) / (Q * MOMENT_SCALE))
 
 
 SWEEP = np.radians(np.arange(-1799, 1801) * STEP_DEG)
-SWEEP = np.append(SWEEP, SWEEP[0])      # close the circle across +-180 deg
+SWEEP = np.append(SWEEP, SWEEP[0])  # close the circle across +-180 deg
 
 
 # --------------------------------------------------------------------------
@@ -93,9 +103,9 @@ def test_fuselage_angles():
 # --------------------------------------------------------------------------
 def test_axial_flow_uses_zero_angle_coefficients():
     x, y, z, l, m, n = loads((1.0, 0.0, 0.0), params=TABLE)
-    assert x == pytest.approx(-Q * 5.5)           # drag D1 opposes u
-    assert z == pytest.approx(Q * 4.11)           # lift XL0 = -4.11 ft^2 (down)
-    assert m == pytest.approx(-Q * 6.901)         # XM1
+    assert x == pytest.approx(-Q * 5.5)  # drag D1 opposes u
+    assert z == pytest.approx(Q * 4.11)  # lift XL0 = -4.11 ft^2 (down)
+    assert m == pytest.approx(-Q * 6.901)  # XM1
     assert y == 0.0 and l == 0.0 and n == 0.0
 
 
@@ -103,11 +113,11 @@ def test_hover_download():
     # Air from above (fuselage moving up through it): download q D5.
     x, y, z, l, m, n = loads((0.0, 0.0, -1.0), params=TABLE)
     assert z == pytest.approx(Q * 84.7) and x == 0.0 and y == 0.0
-    assert m == pytest.approx(-Q * 300.0)         # nose-down in the downwash
+    assert m == pytest.approx(-Q * 300.0)  # nose-down in the downwash
     # AH-1G hover at 8000 lb, sea level: momentum theory v_i, seed downwash
     # ratio 1.299 at chi = 0 -> about 190 lb (model-notes 5.1).
     weight, radius = 8000.0, 22.0
-    v_i = math.sqrt(weight / (2.0 * RHO * math.pi * radius ** 2))
+    v_i = math.sqrt(weight / (2.0 * RHO * math.pi * radius**2))
     w_f = -1.299 * v_i
     z = F.fuselage_loads(0.0, 0.0, w_f, RHO, *(TABLE[k] for k in ORDER), SIGN)[2]
     assert z == pytest.approx(190.0, abs=5.0)
@@ -115,13 +125,13 @@ def test_hover_download():
 
 
 def test_crossflow_coefficients():
-    x, y, z, l, m, n = loads((0.0, 0.0, 1.0), params=TABLE)      # alpha = 90 deg
+    x, y, z, l, m, n = loads((0.0, 0.0, 1.0), params=TABLE)  # alpha = 90 deg
     assert z == pytest.approx(-Q * 84.7) and m == pytest.approx(Q * 300.0)
-    x, y, z, l, m, n = loads((0.0, 1.0, 0.0), params=EXERCISE)   # beta = 90 deg
-    assert y == pytest.approx(-Q * 156.1)                        # opposes v
-    assert n == pytest.approx(Q * 600.0)                         # nose into the wind
-    assert l == pytest.approx(-Q * 410.0)                        # sign * YL2
-    x, y, z, l, m, n = loads((-1.0, 0.0, 0.0), params=TABLE)     # rearward
+    x, y, z, l, m, n = loads((0.0, 1.0, 0.0), params=EXERCISE)  # beta = 90 deg
+    assert y == pytest.approx(-Q * 156.1)  # opposes v
+    assert n == pytest.approx(Q * 600.0)  # nose into the wind
+    assert l == pytest.approx(-Q * 410.0)  # sign * YL2
+    x, y, z, l, m, n = loads((-1.0, 0.0, 0.0), params=TABLE)  # rearward
     assert x == pytest.approx(Q * 5.5)
 
 
@@ -179,7 +189,8 @@ def test_lateral_sign_rationale():
     flipped = dict(EXERCISE, **{k: -EXERCISE[k] for k in ("Y1", "YL1", "YL2", "XN1", "XN2")})
     for cc in (c, direction(0.3, -0.4), direction(2.0, 1.0)):
         assert loads(cc, params=EXERCISE, sign=-1.0) == pytest.approx(
-            loads(cc, params=flipped, sign=1.0), rel=1e-14, abs=1e-12)
+            loads(cc, params=flipped, sign=1.0), rel=1e-14, abs=1e-12
+        )
 
 
 def test_mirror_symmetry():
@@ -188,8 +199,7 @@ def test_mirror_symmetry():
             c = direction(a, b)
             x, y, z, l, m, n = loads(c)
             xm, ym, zm, lm, mm, nm = loads((c[0], -c[1], c[2]))
-            assert (xm, ym, zm, lm, mm, nm) == pytest.approx((x, -y, z, -l, m, -n),
-                                                             rel=1e-12, abs=1e-9)
+            assert (xm, ym, zm, lm, mm, nm) == pytest.approx((x, -y, z, -l, m, -n), rel=1e-12, abs=1e-9)
 
 
 def test_dynamic_pressure_scaling():
@@ -206,10 +216,24 @@ def _parts(c):
     a = math.atan2(c[2], c[0])
     b = math.asin(c[1])
     p = EXERCISE
-    lo = F.fuselage_low_angle(a, b, Q, p["D1"], p["D2"], p["D3"], p["D4"], p["XL0"],
-                              p["XL1"], p["Y1"], p["YL1"], p["XM1"], p["XM2"], p["XN1"], SIGN)
-    hi = F.fuselage_high_angle(c[0], c[1], c[2], Q, p["D1"], p["D5"], p["D6"],
-                               p["YL2"], p["XM3"], p["XN2"], SIGN)
+    lo = F.fuselage_low_angle(
+        a,
+        b,
+        Q,
+        p["D1"],
+        p["D2"],
+        p["D3"],
+        p["D4"],
+        p["XL0"],
+        p["XL1"],
+        p["Y1"],
+        p["YL1"],
+        p["XM1"],
+        p["XM2"],
+        p["XN1"],
+        SIGN,
+    )
+    hi = F.fuselage_high_angle(c[0], c[1], c[2], Q, p["D1"], p["D5"], p["D6"], p["YL2"], p["XM3"], p["XN2"], SIGN)
     return np.array(lo), np.array(hi)
 
 
@@ -286,8 +310,7 @@ def test_zero_speed_gives_exact_zeros():
 
 
 def test_no_nan_and_passive_on_sphere():
-    dirs = [direction(math.radians(a), math.radians(b))
-            for a in range(-180, 181, 1) for b in range(-90, 91, 1)]
+    dirs = [direction(math.radians(a), math.radians(b)) for a in range(-180, 181, 1) for b in range(-90, 91, 1)]
     for s in (1.0, -1.0):
         for z0 in (0.0, -0.0):
             dirs += [(s, z0, z0), (z0, s, z0), (z0, z0, s)]

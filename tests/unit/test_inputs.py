@@ -235,17 +235,20 @@ def test_csv_columns_by_name_and_dialect(tmp_path):
     assert CsvInput(headerless)([-5.0, 5.0]).tolist() == [1.0, 1.0]  # one row: held constant
 
 
-@pytest.mark.parametrize("content,pattern", [
-    ("", "is empty"),
-    ("# only a comment\n\n", "is empty"),
-    ("time,value\n", "header but no data rows"),
-    ("0,0\n1,abc\n", r"line 2: value 'abc' is not a number"),
-    ("0,0\nx1,1\n", r"line 2: time 'x1' is not a number"),
-    ("0,0\n1,nan\n", r"line 2: value 'nan' is not finite"),
-    ("0,0\n2,1\n1,2\n", r"line 3: time 1\.0 s does not increase past 2\.0 s \(line 2\)"),
-    ("0,0\n1,1\n1,2\n", r"line 3: time 1\.0 s does not increase"),
-    ("0,0\n1\n", r"line 2: has 1 column\(s\); the value column 1 is missing"),
-])
+@pytest.mark.parametrize(
+    "content,pattern",
+    [
+        ("", "is empty"),
+        ("# only a comment\n\n", "is empty"),
+        ("time,value\n", "header but no data rows"),
+        ("0,0\n1,abc\n", r"line 2: value 'abc' is not a number"),
+        ("0,0\nx1,1\n", r"line 2: time 'x1' is not a number"),
+        ("0,0\n1,nan\n", r"line 2: value 'nan' is not finite"),
+        ("0,0\n2,1\n1,2\n", r"line 3: time 1\.0 s does not increase past 2\.0 s \(line 2\)"),
+        ("0,0\n1,1\n1,2\n", r"line 3: time 1\.0 s does not increase"),
+        ("0,0\n1\n", r"line 2: has 1 column\(s\); the value column 1 is missing"),
+    ],
+)
 def test_csv_errors(tmp_path, content, pattern):
     path = tmp_path / "bad.csv"
     path.write_text(content)
@@ -283,28 +286,37 @@ def test_to_csv_rejects_bad_times(tmp_path):
 # --- parameter validation ------------------------------------------------------------
 
 
-@pytest.mark.parametrize("make,pattern", [
-    (lambda: Pulse(0.0, 1.0, -1.0), r"Pulse: width = -1\.0 is invalid; width must be a finite number > 0 \(s\)"),
-    (lambda: Pulse(0.0, 1.0, 0.0), r"Pulse: width = 0\.0"),
-    (lambda: Doublet(0.0, 1.0, float("inf")), r"width = inf"),
-    (lambda: Step(float("nan"), 1.0), r"Step: start = nan is invalid"),
-    (lambda: Step(0.0, float("nan")), r"Step: amplitude = nan is invalid; amplitude must be a finite number"),
-    (lambda: Step(0.0, True), r"amplitude = True"),
-    (lambda: Step(0.0, "1"), r"amplitude = '1'"),
-    (lambda: Ramp(0.0, 1.0, 0.0), r"Ramp: duration = 0\.0 is invalid; duration must be a finite number > 0"),
-    (lambda: Ramp(0.0, 1.0, -2.0), r"Ramp: duration = -2\.0"),
-    (lambda: MultiStep(0.0, 1.0, 0.5, (3, 0, 1)), r"MultiStep: pattern\[1\] = 0 is invalid"),
-    (lambda: MultiStep(0.0, 1.0, 0.5, ()), r"pattern needs at least one step"),
-    (lambda: MultiStep(0.0, 1.0, -0.5), r"MultiStep: dt = -0\.5"),
-    (lambda: Sweep(0.0, 1.0, 2.0, 2.0, 10.0), r"Sweep: f1 = 2\.0 is invalid; f1 must be greater than f0 = 2\.0"),
-    (lambda: Sweep(0.0, 1.0, 2.0, 1.0, 10.0), r"Sweep: f1 = 1\.0 is invalid"),
-    (lambda: Sweep(0.0, 1.0, 0.0, 1.0, 10.0), r"Sweep: f0 = 0\.0 is invalid; f0 must be a finite number > 0 \(Hz\)"),
-    (lambda: Sweep(0.0, 1.0, 0.1, 1.0, -10.0), r"Sweep: duration = -10\.0"),
-    (lambda: Sweep(0.0, 1.0, 0.1, 1.0, 10.0, fade=6.0), r"Sweep: fade = 6\.0 is invalid; fade must be <= duration/2 = 5\.0"),
-    (lambda: Sweep(0.0, 1.0, 0.1, 1.0, 10.0, fade=-1.0), r"Sweep: fade = -1\.0"),
-    (lambda: Step(0.0, 10.0, percent_of=0.0), r"Step: percent_of = 0\.0 is invalid"),
-    (lambda: Sum(), r"Sum needs at least one Input"),
-])
+@pytest.mark.parametrize(
+    "make,pattern",
+    [
+        (lambda: Pulse(0.0, 1.0, -1.0), r"Pulse: width = -1\.0 is invalid; width must be a finite number > 0 \(s\)"),
+        (lambda: Pulse(0.0, 1.0, 0.0), r"Pulse: width = 0\.0"),
+        (lambda: Doublet(0.0, 1.0, float("inf")), r"width = inf"),
+        (lambda: Step(float("nan"), 1.0), r"Step: start = nan is invalid"),
+        (lambda: Step(0.0, float("nan")), r"Step: amplitude = nan is invalid; amplitude must be a finite number"),
+        (lambda: Step(0.0, True), r"amplitude = True"),
+        (lambda: Step(0.0, "1"), r"amplitude = '1'"),
+        (lambda: Ramp(0.0, 1.0, 0.0), r"Ramp: duration = 0\.0 is invalid; duration must be a finite number > 0"),
+        (lambda: Ramp(0.0, 1.0, -2.0), r"Ramp: duration = -2\.0"),
+        (lambda: MultiStep(0.0, 1.0, 0.5, (3, 0, 1)), r"MultiStep: pattern\[1\] = 0 is invalid"),
+        (lambda: MultiStep(0.0, 1.0, 0.5, ()), r"pattern needs at least one step"),
+        (lambda: MultiStep(0.0, 1.0, -0.5), r"MultiStep: dt = -0\.5"),
+        (lambda: Sweep(0.0, 1.0, 2.0, 2.0, 10.0), r"Sweep: f1 = 2\.0 is invalid; f1 must be greater than f0 = 2\.0"),
+        (lambda: Sweep(0.0, 1.0, 2.0, 1.0, 10.0), r"Sweep: f1 = 1\.0 is invalid"),
+        (
+            lambda: Sweep(0.0, 1.0, 0.0, 1.0, 10.0),
+            r"Sweep: f0 = 0\.0 is invalid; f0 must be a finite number > 0 \(Hz\)",
+        ),
+        (lambda: Sweep(0.0, 1.0, 0.1, 1.0, -10.0), r"Sweep: duration = -10\.0"),
+        (
+            lambda: Sweep(0.0, 1.0, 0.1, 1.0, 10.0, fade=6.0),
+            r"Sweep: fade = 6\.0 is invalid; fade must be <= duration/2 = 5\.0",
+        ),
+        (lambda: Sweep(0.0, 1.0, 0.1, 1.0, 10.0, fade=-1.0), r"Sweep: fade = -1\.0"),
+        (lambda: Step(0.0, 10.0, percent_of=0.0), r"Step: percent_of = 0\.0 is invalid"),
+        (lambda: Sum(), r"Sum needs at least one Input"),
+    ],
+)
 def test_invalid_parameters(make, pattern):
     with pytest.raises(ValueError, match=pattern):
         make()

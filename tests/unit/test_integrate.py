@@ -1,4 +1,5 @@
 """Integrators: accuracy on a known ODE and clear failure on divergence."""
+
 import numpy as np
 import pytest
 
@@ -15,7 +16,7 @@ def test_rk4_fourth_order_convergence():
     for dt in (0.1, 0.05):
         r = rk4(_osc, [1.0, 0.0], 10.0, dt)
         errs.append(abs(r.x[-1, 0] - np.cos(10.0)))
-    assert 12 < errs[0] / errs[1] < 20        # 2^4 = 16
+    assert 12 < errs[0] / errs[1] < 20  # 2^4 = 16
 
 
 def test_adaptive_accuracy():
@@ -40,13 +41,14 @@ def test_divergence_stops_with_message_and_keeps_history(integrator):
     assert "diverged" in r.message and "state y" in r.message and "last good state" in r.message
     assert 0.99 < r.t[-1] <= 1.001
     assert np.all(np.isfinite(r.x)) and np.all(np.abs(r.x) <= 1e6)
-    early = r.t < 0.9                       # away from the pole the solution is accurate
+    early = r.t < 0.9  # away from the pole the solution is accurate
     assert np.allclose(r.x[early, 0], 1.0 / (1.0 - r.t[early]), rtol=1e-6)
 
 
 def test_nan_is_reported_with_time_and_state():
     def f(t, x, u):
         return np.array([np.nan if t > 0.5 else 1.0, 0.0])
+
     r = rk4(f, [0.0, 0.0], 1.0, 0.1, names=("a", "b"))
     assert not r.success and "state a became nan" in r.message
     assert r.t[-1] == pytest.approx(0.5)

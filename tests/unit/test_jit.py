@@ -1,4 +1,5 @@
 """The numba cache is keyed by the source of the compiled core, so it can never be stale."""
+
 import shutil
 from pathlib import Path
 

@@ -1,4 +1,5 @@
 """The layouts: one declarative table (helidyn.model.layout), generated constants that are not stale."""
+
 import helidyn
 from helidyn.model import indices, layout
 
@@ -9,8 +10,14 @@ def test_generated_files_are_current():
 
 
 def test_constants_follow_the_table():
-    for rows in (layout.STATES, layout.PARAMETERS, layout.ROTOR_BLOCK, layout.MAIN_ROTOR_OUTPUTS,
-                 layout.TAIL_ROTOR_OUTPUTS, layout.OUTPUTS):
+    for rows in (
+        layout.STATES,
+        layout.PARAMETERS,
+        layout.ROTOR_BLOCK,
+        layout.MAIN_ROTOR_OUTPUTS,
+        layout.TAIL_ROTOR_OUTPUTS,
+        layout.OUTPUTS,
+    ):
         k = 0
         for name, size, *_ in rows:
             assert getattr(indices, name) == k, name
@@ -27,8 +34,15 @@ def test_constants_follow_the_table():
 
 
 def test_no_layout_row_is_written_twice():
-    for rows in (layout.STATES, layout.CONTROLS + layout.GUSTS, layout.PARAMETERS, layout.ROTOR_BLOCK,
-                 layout.MAIN_ROTOR_OUTPUTS, layout.TAIL_ROTOR_OUTPUTS, layout.OUTPUTS + layout.SCRATCH):
+    for rows in (
+        layout.STATES,
+        layout.CONTROLS + layout.GUSTS,
+        layout.PARAMETERS,
+        layout.ROTOR_BLOCK,
+        layout.MAIN_ROTOR_OUTPUTS,
+        layout.TAIL_ROTOR_OUTPUTS,
+        layout.OUTPUTS + layout.SCRATCH,
+    ):
         names = [r[0] for r in rows]
         assert len(names) == len(set(names))
         assert all(len(r) == 6 and r[1] >= 1 for r in rows)

@@ -1,4 +1,5 @@
 """Pilot-input sources: joystick mapping (fake device + real pygame events), keyboard, network."""
+
 import math
 import os
 import socket
@@ -14,9 +15,20 @@ os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
 from helidyn.io import pilot_json as pj  # noqa: E402
-from helidyn.realtime.pilots import (CONTROL_NAMES, FlightGearPilot, JoystickMapping, JoystickPilot,  # noqa: E402
-                               JsonPilot, KeyboardPilot, MappingError, PilotSource, control_travel,
-                               lever_axis, load_joystick_mapping, shape_axis)
+from helidyn.realtime.pilots import (  # noqa: E402
+    CONTROL_NAMES,
+    FlightGearPilot,
+    JoystickMapping,
+    JoystickPilot,
+    JsonPilot,
+    KeyboardPilot,
+    MappingError,
+    PilotSource,
+    control_travel,
+    lever_axis,
+    load_joystick_mapping,
+    shape_axis,
+)
 
 TRAVEL = np.array([(-5.0, 5.0), (0.0, 9.0), (-5.0, 5.0), (-3.0, 3.0), (0.0, 1.0)])  # AH-1G file values
 TRIM = np.array([1.4273587875391935, 3.127120583933237, -1.2191771709649797, -0.5776726796456307, 1.0])
@@ -47,6 +59,7 @@ def test_travel_comes_from_the_aircraft():
 
 # ------------------------------------------------------------------ axis shaping
 
+
 def test_shape_axis_dead_zone_expo_invert():
     assert shape_axis(0.04, dead_zone=0.05) == 0.0
     assert shape_axis(-0.05, dead_zone=0.05) == 0.0
@@ -57,9 +70,9 @@ def test_shape_axis_dead_zone_expo_invert():
     assert shape_axis(0.5, expo=1.0) == pytest.approx(0.125)
     assert shape_axis(0.5, expo=0.4) == pytest.approx(0.6 * 0.5 + 0.4 * 0.125)
     assert shape_axis(0.3, invert=True) == pytest.approx(-0.3)
-    assert shape_axis(-32768 / 32767) == -1.0           # SDL's end value is clamped
+    assert shape_axis(-32768 / 32767) == -1.0  # SDL's end value is clamped
     assert lever_axis(-1.0) == 0.0 and lever_axis(1.0) == 1.0 and lever_axis(0.0) == 0.5
-    assert lever_axis(-0.97, dead_zone=0.02) == 0.0      # the band at the end reads full down
+    assert lever_axis(-0.97, dead_zone=0.02) == 0.0  # the band at the end reads full down
     assert lever_axis(0.5, invert=True) == pytest.approx(0.25)
 
 
@@ -107,30 +120,33 @@ def test_load_good_mapping(tmp_path):
     assert m.trim_recentre == 0.15 and m.device_index == 0 and m.source == str(f)
 
 
-@pytest.mark.parametrize("text, key, message", [
-    ("[axes.collective]\naxis = 1", "axes.collective", "unknown control 'collective'"),
-    ("[axes.lon]\naxis = 1.5", "axes.lon.axis", "not an integer"),
-    ("[axes.lon]\naxis = \"1\"", "axes.lon.axis", "not an integer"),
-    ("[axes.lon]\naxis = true", "axes.lon.axis", "not an integer"),
-    ("[axes.lon]\naxis = -1", "axes.lon.axis", ">= 0"),
-    ("[axes.lon]\naxis = 1\ndead_zone = 1.0", "axes.lon.dead_zone", "outside [0, 1)"),
-    ("[axes.lon]\naxis = 1\ndead_zone = -0.1", "axes.lon.dead_zone", "outside [0, 1)"),
-    ("[axes.col]\naxis = 1\ndead_zone = 0.5", "axes.col.dead_zone", "outside [0, 0.5)"),
-    ("[axes.lon]\naxis = 1\nexpo = 1.5", "axes.lon.expo", "outside [0, 1]"),
-    ("[axes.lon]\naxis = 1\nscale = 0", "axes.lon.scale", "outside (0, 1]"),
-    ("[axes.col]\naxis = 1\nexpo = 0.3", "axes.col.expo", "centred axes"),
-    ("[axes.lon]\naxis = 1\ndeadzone = 0.1", "axes.lon.deadzone", "unknown key"),
-    ("[axes.lon]\ninvert = true", "axes.lon.axis", "missing"),
-    ("[axes.lon]\naxis = 1\ninvert = 1", "axes.lon.invert", "true or false"),
-    ("[axes.lon]\naxis = 1\n[axes.lat]\naxis = 1", "axes.lat.axis", "already mapped to 'lon'"),
-    ("[buttons]\ncyclic_trim = 2.0", "buttons.cyclic_trim", "not an integer"),
-    ("[buttons]\nfire = 2", "buttons.fire", "unknown button function"),
-    ("[buttons]\ncyclic_trim = 2\nthrottle_toggle = 2", "buttons.throttle_toggle", "already used"),
-    ("[axes.throttle]\naxis = 4\n[buttons]\nthrottle_toggle = 1", "buttons.throttle_toggle", "one or the other"),
-    ("[stick]\nx = 1", "stick", "unknown section"),
-    ("[trim]\nrecentre = 1.0", "trim.recentre", "outside (0, 1)"),
-    ("[axes.lon\naxis = 1", "(syntax)", "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    "text, key, message",
+    [
+        ("[axes.collective]\naxis = 1", "axes.collective", "unknown control 'collective'"),
+        ("[axes.lon]\naxis = 1.5", "axes.lon.axis", "not an integer"),
+        ('[axes.lon]\naxis = "1"', "axes.lon.axis", "not an integer"),
+        ("[axes.lon]\naxis = true", "axes.lon.axis", "not an integer"),
+        ("[axes.lon]\naxis = -1", "axes.lon.axis", ">= 0"),
+        ("[axes.lon]\naxis = 1\ndead_zone = 1.0", "axes.lon.dead_zone", "outside [0, 1)"),
+        ("[axes.lon]\naxis = 1\ndead_zone = -0.1", "axes.lon.dead_zone", "outside [0, 1)"),
+        ("[axes.col]\naxis = 1\ndead_zone = 0.5", "axes.col.dead_zone", "outside [0, 0.5)"),
+        ("[axes.lon]\naxis = 1\nexpo = 1.5", "axes.lon.expo", "outside [0, 1]"),
+        ("[axes.lon]\naxis = 1\nscale = 0", "axes.lon.scale", "outside (0, 1]"),
+        ("[axes.col]\naxis = 1\nexpo = 0.3", "axes.col.expo", "centred axes"),
+        ("[axes.lon]\naxis = 1\ndeadzone = 0.1", "axes.lon.deadzone", "unknown key"),
+        ("[axes.lon]\ninvert = true", "axes.lon.axis", "missing"),
+        ("[axes.lon]\naxis = 1\ninvert = 1", "axes.lon.invert", "true or false"),
+        ("[axes.lon]\naxis = 1\n[axes.lat]\naxis = 1", "axes.lat.axis", "already mapped to 'lon'"),
+        ("[buttons]\ncyclic_trim = 2.0", "buttons.cyclic_trim", "not an integer"),
+        ("[buttons]\nfire = 2", "buttons.fire", "unknown button function"),
+        ("[buttons]\ncyclic_trim = 2\nthrottle_toggle = 2", "buttons.throttle_toggle", "already used"),
+        ("[axes.throttle]\naxis = 4\n[buttons]\nthrottle_toggle = 1", "buttons.throttle_toggle", "one or the other"),
+        ("[stick]\nx = 1", "stick", "unknown section"),
+        ("[trim]\nrecentre = 1.0", "trim.recentre", "outside (0, 1)"),
+        ("[axes.lon\naxis = 1", "(syntax)", "not valid TOML"),
+    ],
+)
 def test_bad_mapping_errors_name_file_key_and_problem(tmp_path, text, key, message):
     f = tmp_path / "bad.toml"
     f.write_text(text)
@@ -147,6 +163,7 @@ def test_missing_mapping_file(tmp_path):
 
 
 # ------------------------------------------------------------------ joystick
+
 
 class FakeJoystick:
     """The part of pygame.joystick.Joystick the pilot uses."""
@@ -175,9 +192,10 @@ class FakeJoystick:
         return "Fake HOTAS"
 
 
-PLAIN = {"axes": {"lon": {"axis": 1}, "lat": {"axis": 0}, "ped": {"axis": 3},
-                  "col": {"axis": 2, "invert": True}},
-         "buttons": {"cyclic_trim": 0, "throttle_toggle": 1, "trim_reset": 2}}
+PLAIN = {
+    "axes": {"lon": {"axis": 1}, "lat": {"axis": 0}, "ped": {"axis": 3}, "col": {"axis": 2, "invert": True}},
+    "buttons": {"cyclic_trim": 0, "throttle_toggle": 1, "trim_reset": 2},
+}
 
 
 def press(pygame, button, instance_id=7):
@@ -187,7 +205,7 @@ def press(pygame, button, instance_id=7):
 def test_joystick_axes_scale_to_travel(pg):
     js = FakeJoystick()
     pilot = JoystickPilot(PLAIN, joystick=js)
-    js.axes = [1.0, 1.0, -1.0, -1.0, 0.0]       # right, aft, lever forward (inverted -> up), left pedal
+    js.axes = [1.0, 1.0, -1.0, -1.0, 0.0]  # right, aft, lever forward (inverted -> up), left pedal
     assert np.array_equal(pilot(), [5.0, 9.0, 5.0, -3.0, 1.0])
     js.axes = [-0.4, 0.5, 0.0, 0.5, 0.0]
     assert pilot() == pytest.approx([2.5, 4.5, -2.0, 1.5, 1.0])
@@ -198,7 +216,7 @@ def test_joystick_axes_scale_to_travel(pg):
 def test_joystick_centre_is_the_trim_and_full_deflection_reaches_the_stops(pg):
     js = FakeJoystick()
     pilot = JoystickPilot(PLAIN, joystick=js, initial=TRIM)
-    js.axes = [0.0, 0.0, -1.0 + 2 * (1 - TRIM[1] / 9.0), 0.0, 0.0]   # lever at the trim collective
+    js.axes = [0.0, 0.0, -1.0 + 2 * (1 - TRIM[1] / 9.0), 0.0, 0.0]  # lever at the trim collective
     assert pilot() == pytest.approx(TRIM)
     js.axes = [1.0, 1.0, 0.0, 1.0, 0.0]
     u = pilot()
@@ -217,7 +235,7 @@ def test_joystick_dead_zone_expo_scale_applied(pg):
     js.axes = [0.0, 0.08, 0.0, 1.0, 0.0]
     u = pilot()
     assert u[0] == 0.0 and u[3] == 1.5
-    js.axes[1] = 0.55                     # (0.55 - 0.1) / 0.9 = 0.5 -> 0.5 * 0.5 + 0.5 * 0.125
+    js.axes[1] = 0.55  # (0.55 - 0.1) / 0.9 = 0.5 -> 0.5 * 0.5 + 0.5 * 0.125
     assert pilot()[0] == pytest.approx(5.0 * 0.3125)
 
 
@@ -228,19 +246,19 @@ def test_cyclic_trim_button_holds_then_follows_from_new_centre(pg):
     u = pilot()
     assert (u[0], u[2]) == pytest.approx((2.0, -1.0))
     press(pg, 0)
-    assert pilot()[[0, 2]] == pytest.approx([2.0, -1.0])      # trimmed where the stick was
-    js.axes[1] = 0.3                                          # spring brings the stick back...
-    assert pilot()[[0, 2]] == pytest.approx([2.0, -1.0])      # ...output held, no jump
-    js.axes[0], js.axes[1] = 0.0, 0.05                        # back within recentre (0.1)
+    assert pilot()[[0, 2]] == pytest.approx([2.0, -1.0])  # trimmed where the stick was
+    js.axes[1] = 0.3  # spring brings the stick back...
+    assert pilot()[[0, 2]] == pytest.approx([2.0, -1.0])  # ...output held, no jump
+    js.axes[0], js.axes[1] = 0.0, 0.05  # back within recentre (0.1)
     assert pilot()[0] == pytest.approx(2.0 + 0.05 * (5.0 - 2.0))
     js.axes[1] = 0.0
-    assert pilot()[[0, 2]] == pytest.approx([2.0, -1.0])      # released stick flies the trim
+    assert pilot()[[0, 2]] == pytest.approx([2.0, -1.0])  # released stick flies the trim
     js.axes[1] = -1.0
-    assert pilot()[0] == -5.0                                 # full authority kept
-    press(pg, 0, instance_id=99)                              # another device's button: ignored
+    assert pilot()[0] == -5.0  # full authority kept
+    press(pg, 0, instance_id=99)  # another device's button: ignored
     js.axes[1] = 0.0
     assert pilot()[0] == pytest.approx(2.0) and pilot.n_trims == 1
-    press(pg, 2)                                              # trim reset
+    press(pg, 2)  # trim reset
     assert pilot()[[0, 2]] == pytest.approx([0.0, 0.0])
 
 
@@ -252,7 +270,7 @@ def test_throttle_toggle_button(pg):
     assert pilot()[4] == 0.0
     press(pg, 1)
     press(pg, 1)
-    press(pg, 1)                    # three presses within one frame: none is lost
+    press(pg, 1)  # three presses within one frame: none is lost
     assert pilot()[4] == 1.0 and pilot.n_throttle_toggles == 4
 
 
@@ -288,7 +306,7 @@ def test_joystick_unplugged_holds_controls(pg):
     pg.event.post(pg.event.Event(pg.JOYDEVICEREMOVED, instance_id=7))
     js.axes[1] = RuntimeError("gone")
     assert pilot()[0] == 2.5 and not pilot.connected and pilot.disconnects == 1
-    assert pilot.n_malformed == 0           # not polled while disconnected
+    assert pilot.n_malformed == 0  # not polled while disconnected
 
 
 def test_mapping_checked_against_the_device(pg):
@@ -308,6 +326,7 @@ def test_no_joystick_is_a_clear_error(pg):
 
 # ------------------------------------------------------------------ keyboard
 
+
 def key(pygame, k, down=True):
     pygame.event.post(pygame.event.Event(pygame.KEYDOWN if down else pygame.KEYUP, key=k))
 
@@ -322,29 +341,29 @@ def frames(pilot, t0, n, dt=0.01):
 def test_keyboard_rate_limited_motion_and_centring(pg):
     kb = KeyboardPilot()
     kb(0.0)
-    key(pg, pg.K_UP)                         # stick forward: lon decreases at 2.5 in/s
+    key(pg, pg.K_UP)  # stick forward: lon decreases at 2.5 in/s
     u = frames(kb, 0.0, 50)
     assert u[0] == pytest.approx(-1.25)
-    key(pg, pg.K_UP, down=False)             # released: springs back at 5 in/s
+    key(pg, pg.K_UP, down=False)  # released: springs back at 5 in/s
     u = frames(kb, 0.5, 10)
     assert u[0] == pytest.approx(-0.75)
     u = frames(kb, 0.6, 30)
-    assert u[0] == 0.0                       # reaches the centre exactly, no overshoot
+    assert u[0] == 0.0  # reaches the centre exactly, no overshoot
     key(pg, pg.K_RIGHT)
     key(pg, pg.K_d)
     u = frames(kb, 0.9, 20)
-    assert u[2] == pytest.approx(0.5) and u[3] == pytest.approx(0.3)   # 2.5 and 1.5 in/s
+    assert u[2] == pytest.approx(0.5) and u[3] == pytest.approx(0.3)  # 2.5 and 1.5 in/s
 
 
 def test_keyboard_collective_holds_and_clamps(pg):
     kb = KeyboardPilot()
     kb(0.0)
     key(pg, pg.K_w)
-    u = frames(kb, 0.0, 100)                 # 2.25 in/s for 1 s
+    u = frames(kb, 0.0, 100)  # 2.25 in/s for 1 s
     assert u[1] == pytest.approx(2.25)
     key(pg, pg.K_w, down=False)
     u = frames(kb, 1.0, 100)
-    assert u[1] == pytest.approx(2.25)       # a lever stays where it is left
+    assert u[1] == pytest.approx(2.25)  # a lever stays where it is left
     key(pg, pg.K_w)
     u = frames(kb, 2.0, 500)
     assert u[1] == 9.0 and within_travel(u)  # stops at full up
@@ -360,7 +379,7 @@ def test_keyboard_centre_is_initial_and_trim_key_moves_it(pg):
     key(pg, pg.K_DOWN, down=False)
     key(pg, pg.K_t)
     u = frames(kb, 0.2, 50)
-    assert u[0] == pytest.approx(TRIM[0] + 0.5)   # trimmed: no centring back
+    assert u[0] == pytest.approx(TRIM[0] + 0.5)  # trimmed: no centring back
 
 
 def test_keyboard_tap_within_one_frame_moves_and_focus_loss_releases(pg):
@@ -374,14 +393,14 @@ def test_keyboard_tap_within_one_frame_moves_and_focus_loss_releases(pg):
     pg.event.post(pg.event.Event(pg.WINDOWFOCUSLOST))
     before = kb.controls[3]
     after = frames(kb, 0.11, 10)[3]
-    assert before < 0 and after > before      # pedal no longer held: it centres
+    assert before < 0 and after > before  # pedal no longer held: it centres
 
 
 def test_keyboard_frozen_when_time_stands_still_and_reset_safe(pg):
     kb = KeyboardPilot()
     kb(1.0)
     key(pg, pg.K_UP)
-    assert kb(1.0)[0] == 0.0                  # paused simulation: t does not advance
+    assert kb(1.0)[0] == 0.0  # paused simulation: t does not advance
     assert kb(1.5)[0] == pytest.approx(-0.25)  # one frame is limited to max_dt = 0.1 s
     assert kb(0.0)[0] == pytest.approx(-0.25)  # time went back (reset): no motion
 
@@ -396,6 +415,7 @@ def test_keyboard_configuration_errors(pg):
 
 
 # ------------------------------------------------------------------ network
+
 
 def ctrls_packet(aileron=0.0, elevator=0.0, rudder=0.0, throttle0=0.0, trims=(0.0, 0.0, 0.0), version=27):
     """FGNetCtrls v27 by its documented byte offsets (ecosystem reference, section 1.5)."""
@@ -428,24 +448,40 @@ def deliver(pilot, sock, packets, until):
 
 def test_flightgear_mapping_signs_and_scaling(udp):
     with FlightGearPilot(port=0, initial=TRIM) as pilot:
-        assert pilot() == pytest.approx(TRIM)                 # nothing received yet
-        u = deliver(pilot, udp, [ctrls_packet(aileron=-0.4, elevator=0.5, rudder=0.5, throttle0=0.25)],
-                    lambda p, u: p.receiver.n_valid == 1)
+        assert pilot() == pytest.approx(TRIM)  # nothing received yet
+        u = deliver(
+            pilot,
+            udp,
+            [ctrls_packet(aileron=-0.4, elevator=0.5, rudder=0.5, throttle0=0.25)],
+            lambda p, u: p.receiver.n_valid == 1,
+        )
         # elevator +0.5 is stick *forward* in FlightGear: lon = -2.5 in (aft positive)
         assert u == pytest.approx([-2.5, 2.25, -2.0, 1.5, 1.0])
-        u = deliver(pilot, udp, [ctrls_packet(elevator=-0.5, trims=(0.1, -0.25, -0.5), throttle0=1.0)],
-                    lambda p, u: p.receiver.n_valid == 2)
+        u = deliver(
+            pilot,
+            udp,
+            [ctrls_packet(elevator=-0.5, trims=(0.1, -0.25, -0.5), throttle0=1.0)],
+            lambda p, u: p.receiver.n_valid == 2,
+        )
         assert u == pytest.approx([3.75, 9.0, 0.5, -1.5, 1.0])  # trims added before scaling
         assert pilot.n_clamped == 0
 
 
 def test_flightgear_out_of_range_clamped_malformed_counted(udp):
     with FlightGearPilot(port=0) as pilot:
-        u = deliver(pilot, udp, [ctrls_packet(aileron=3.0, elevator=-7.0, rudder=-2.0, throttle0=1.5)],
-                    lambda p, u: p.receiver.n_valid == 1)
+        u = deliver(
+            pilot,
+            udp,
+            [ctrls_packet(aileron=3.0, elevator=-7.0, rudder=-2.0, throttle0=1.5)],
+            lambda p, u: p.receiver.n_valid == 1,
+        )
         assert np.array_equal(u, [5.0, 9.0, 5.0, -3.0, 1.0]) and pilot.n_clamped == 4
-        bad = [b"\x00" * 100, ctrls_packet(version=26), ctrls_packet(aileron=float("nan")),
-               pj.encode_pilot_json(0, 0, 0, 0)]
+        bad = [
+            b"\x00" * 100,
+            ctrls_packet(version=26),
+            ctrls_packet(aileron=float("nan")),
+            pj.encode_pilot_json(0, 0, 0, 0),
+        ]
         u2 = deliver(pilot, udp, bad, lambda p, u: p.n_malformed == 4)
         assert np.array_equal(u2, u) and within_travel(u2)
         assert pilot.receiver.errors == {"size": 2, "version": 1, "value": 1}
@@ -453,14 +489,20 @@ def test_flightgear_out_of_range_clamped_malformed_counted(udp):
 
 def test_json_pilot_clamps_counts_and_keeps_throttle(udp):
     with JsonPilot(port=0, initial=TRIM) as pilot:
-        u = deliver(pilot, udp, [pj.encode_pilot_json(1.0, 4.0, -0.5, 0.25)],
-                    lambda p, u: p.receiver.n_valid == 1)
-        assert np.array_equal(u, [1.0, 4.0, -0.5, 0.25, 1.0])          # throttle kept at 1
-        u = deliver(pilot, udp, [pj.encode_pilot_json(99.0, -3.0, 0.0, 0.0, throttle=0)],
-                    lambda p, u: p.receiver.n_valid == 2)
+        u = deliver(pilot, udp, [pj.encode_pilot_json(1.0, 4.0, -0.5, 0.25)], lambda p, u: p.receiver.n_valid == 1)
+        assert np.array_equal(u, [1.0, 4.0, -0.5, 0.25, 1.0])  # throttle kept at 1
+        u = deliver(
+            pilot, udp, [pj.encode_pilot_json(99.0, -3.0, 0.0, 0.0, throttle=0)], lambda p, u: p.receiver.n_valid == 2
+        )
         assert np.array_equal(u, [5.0, 0.0, 0.0, 0.0, 0.0]) and pilot.n_clamped == 1
-        bad = [b"{not json", b'{"lon": 1, "col": 2, "lat": 3}', b'{"lon": NaN, "col": 2, "lat": 3, "ped": 0}',
-               b'{"lon": "1", "col": 2, "lat": 3, "ped": 0}', b"\xff\xfe", b"[1, 2, 3, 4]"]
+        bad = [
+            b"{not json",
+            b'{"lon": 1, "col": 2, "lat": 3}',
+            b'{"lon": NaN, "col": 2, "lat": 3, "ped": 0}',
+            b'{"lon": "1", "col": 2, "lat": 3, "ped": 0}',
+            b"\xff\xfe",
+            b"[1, 2, 3, 4]",
+        ]
         u2 = deliver(pilot, udp, bad, lambda p, u: p.n_malformed == len(bad))
         assert np.array_equal(u2, u)
 
@@ -468,7 +510,7 @@ def test_json_pilot_clamps_counts_and_keeps_throttle(udp):
 def test_every_source_returns_a_fresh_full_vector(udp):
     with JsonPilot(port=0) as pilot:
         a = pilot()
-        a[0] = 123.0                      # the caller may scribble on it
+        a[0] = 123.0  # the caller may scribble on it
         b = pilot(0.0, np.zeros(23))
         assert b.shape == (5,) and b[0] == 0.0 and within_travel(b)
         assert tuple(CONTROL_NAMES) == ("lon", "col", "lat", "ped", "throttle")

@@ -4,13 +4,14 @@ Integration: fixed-step RK4 (error O(dt^4)); tolerances below are a few
 orders above the measured truncation error at the chosen steps and far below
 any modelling effect (e.g. 1e-8 relative energy drift over 200 s).
 """
+
 import math
 
 import numpy as np
 import pytest
 
-from helidyn.model.rigid_body import RigidBody, euler_from_quat, inertia_tensor, dcm_body_to_ned
 from helidyn.integrate.rk4 import rk4
+from helidyn.model.rigid_body import RigidBody, dcm_body_to_ned, euler_from_quat, inertia_tensor
 
 G = 32.17405
 
@@ -29,7 +30,7 @@ def test_torque_free_symmetric_top_precession():
     x0 = RigidBody.state(p=w0, r=w3)
     res = rk4(lambda t, x, u: body.derivatives(t, x), x0, 20.0, 1e-3)
     assert res.success
-    lam = (ia - it) / it * w3          # body-frame precession rate of the rate vector
+    lam = (ia - it) / it * w3  # body-frame precession rate of the rate vector
     # Euler's equations: p' = -lam q, q' = lam p  ->  p = w0 cos(lam t), q = w0 sin(lam t)
     assert np.allclose(res.x[:, 3], w0 * np.cos(lam * res.t), atol=1e-9)
     assert np.allclose(res.x[:, 4], w0 * np.sin(lam * res.t), atol=1e-9)
@@ -54,20 +55,20 @@ def test_uniform_gravity_drop():
     x0 = RigidBody.state(u=50.0)
     res = rk4(lambda t, x, u: body.derivatives(t, x), x0, 5.0, 0.01)
     t = res.t
-    assert np.allclose(res.x[:, 2], G * t, atol=1e-9)             # w = g t
-    assert np.allclose(res.x[:, 12], 0.5 * G * t ** 2, atol=1e-8)  # z_d = g t^2 / 2
+    assert np.allclose(res.x[:, 2], G * t, atol=1e-9)  # w = g t
+    assert np.allclose(res.x[:, 12], 0.5 * G * t**2, atol=1e-8)  # z_d = g t^2 / 2
     assert np.allclose(res.x[:, 10], 50.0 * t, atol=1e-9)
 
 
 def test_constant_moment_spin_up_and_no_singularity_at_90_deg_pitch():
     iyy = 12800.0
-    m = 3200.0                           # lb ft -> q_dot = 0.25 rad/s^2
+    m = 3200.0  # lb ft -> q_dot = 0.25 rad/s^2
     body = RigidBody(250.0, inertia_tensor(2700.0, iyy, 10800.0), loads=lambda t, x: (0, 0, 0, 0, m, 0), g=0.0)
     res = rk4(lambda t, x, u: body.derivatives(t, x), RigidBody.state(), 6.0, 1e-3)
     t = res.t
     assert np.allclose(res.x[:, 4], m / iyy * t, atol=1e-10)
     # theta = a t^2/2 passes 90 deg at t = sqrt(pi/a) = 3.54 s; the quaternion stays exact
-    expected = 0.5 * m / iyy * t ** 2
+    expected = 0.5 * m / iyy * t**2
     q = res.x[:, 6:10]
     assert np.allclose(q[:, 0], np.cos(expected / 2), atol=1e-8)
     assert np.allclose(q[:, 2], np.sin(expected / 2), atol=1e-8)
@@ -78,6 +79,7 @@ def test_constant_moment_spin_up_and_no_singularity_at_90_deg_pitch():
 def test_euler_quaternion_round_trip():
     rng = np.random.default_rng(1)
     from helidyn.model.rigid_body import quat_from_euler
+
     for _ in range(200):
         phi, psi = rng.uniform(-math.pi + 1e-6, math.pi - 1e-6, 2)
         theta = rng.uniform(-math.pi / 2 + 1e-6, math.pi / 2 - 1e-6)

@@ -3,6 +3,7 @@
 (The term-by-term check against an independent blade-element integration is
 in test_rotor_oracle.py.)
 """
+
 import math
 
 import numpy as np
@@ -10,9 +11,34 @@ import pytest
 
 from helidyn.config.loader import load_aircraft
 from helidyn.model import rotor
+from helidyn.model.indices import (
+    MR_A0DD,
+    MR_A1SDD,
+    MR_B1SDD,
+    MR_FLAG,
+    MR_L,
+    MR_M,
+    MR_MU,
+    MR_N,
+    MR_Q,
+    MR_T,
+    MR_VI,
+    MR_X,
+    MR_Y,
+    MR_Z,
+    NMR_OUT,
+    NRP,
+    P_TR,
+    RP_A,
+    RP_G,
+    RP_IBETA,
+    RP_K1,
+    RP_MBETA,
+    RP_PRECONE,
+    RP_R,
+    RP_THETA_T,
+)
 from helidyn.model.params import build_parameters
-from helidyn.model.indices import P_TR
-from helidyn.model.indices import MR_A0DD, MR_A1SDD, MR_B1SDD, MR_FLAG, MR_L, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_Z, NMR_OUT, NRP, RP_A, RP_G, RP_IBETA, RP_K1, RP_MBETA, RP_PRECONE, RP_R, RP_THETA_T
 
 AC = load_aircraft()
 RHO0 = 0.0023769
@@ -20,33 +46,90 @@ RHO0 = 0.0023769
 
 def _rp(eps=0.0, kbeta=0.0, k1=0.0, teeter=True, mbeta=3308.9):
     mr = AC.main_rotor
-    return rotor.rotor_parameters(mr.radius, mr.lift_slope, mr.solidity, mr.blades, mr.chord, eps, mr.flap_inertia,
-                              mbeta, kbeta, k1, mr.twist, mr.precone, teeter)
+    return rotor.rotor_parameters(
+        mr.radius,
+        mr.lift_slope,
+        mr.solidity,
+        mr.blades,
+        mr.chord,
+        eps,
+        mr.flap_inertia,
+        mbeta,
+        kbeta,
+        k1,
+        mr.twist,
+        mr.precone,
+        teeter,
+    )
 
 
-def _mr(rp, u, v, w, p=0.0, q=0.0, r=0.0, theta0=0.25, a1s_c=0.0, b1s_c=0.0, a0=0.048, a1s=0.0, b1s=0.0,
-        a1sd=0.0, b1sd=0.0, a0d=0.0, cw=False, omega=32.88, tilt=0.0):
+def _mr(
+    rp,
+    u,
+    v,
+    w,
+    p=0.0,
+    q=0.0,
+    r=0.0,
+    theta0=0.25,
+    a1s_c=0.0,
+    b1s_c=0.0,
+    a0=0.048,
+    a1s=0.0,
+    b1s=0.0,
+    a1sd=0.0,
+    b1sd=0.0,
+    a0d=0.0,
+    cw=False,
+    omega=32.88,
+    tilt=0.0,
+):
     out = np.zeros(NMR_OUT)
-    rotor.main_rotor(rp, RHO0, omega, math.cos(tilt), math.sin(tilt), u, v, w, p, q, r, 0.0, 0.0, 0.0, 1.0, theta0,
-                 a1s_c, b1s_c,
-                 a0, a1s, b1s, a0d, a1sd, b1sd, cw, out)
+    rotor.main_rotor(
+        rp,
+        RHO0,
+        omega,
+        math.cos(tilt),
+        math.sin(tilt),
+        u,
+        v,
+        w,
+        p,
+        q,
+        r,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        theta0,
+        a1s_c,
+        b1s_c,
+        a0,
+        a1s,
+        b1s,
+        a0d,
+        a1sd,
+        b1sd,
+        cw,
+        out,
+    )
     return out
 
 
 def test_hover_induced_velocity_is_momentum_theory():
     out = _mr(_rp(), 0.0, 0.0, 0.0, theta0=0.2)
     T = out[MR_T]
-    A = math.pi * AC.main_rotor.radius ** 2
+    A = math.pi * AC.main_rotor.radius**2
     assert out[MR_VI] == pytest.approx(math.sqrt(T / (2 * RHO0 * A)), rel=1e-10)
     assert out[MR_FLAG] == 0
 
 
 def test_climb_induced_velocity_is_momentum_theory():
-    vc = 20.0                                  # climb: air comes down through the disk, w_hub = -vc
+    vc = 20.0  # climb: air comes down through the disk, w_hub = -vc
     out = _mr(_rp(), 0.0, 0.0, -vc, theta0=0.25)
     T = out[MR_T]
-    vh2 = T / (2 * RHO0 * math.pi * 22 ** 2)
-    vi = -vc / 2 + math.sqrt((vc / 2) ** 2 + vh2)          # classical axial-climb momentum result
+    vh2 = T / (2 * RHO0 * math.pi * 22**2)
+    vi = -vc / 2 + math.sqrt((vc / 2) ** 2 + vh2)  # classical axial-climb momentum result
     assert out[MR_VI] == pytest.approx(vi, rel=1e-9)
 
 
@@ -72,9 +155,9 @@ def test_flap_frequency_matches_blade_dynamics_without_aerodynamics():
     rp = _rp(eps=eps, kbeta=kb, teeter=False)
     s = rotor.flap_system(rp, 0.0, om, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     ib, sb, e = rp[RP_IBETA], rp[RP_MBETA] / rp[RP_G], eps * rp[RP_R]
-    assert s[9] == pytest.approx(kb / ib + om ** 2 * (1 + e * sb / ib), rel=1e-12)
+    assert s[9] == pytest.approx(kb / ib + om**2 * (1 + e * sb / ib), rel=1e-12)
     # lateral/longitudinal rows: the rotating natural frequency seen in the non-rotating frame is (p - 1) Omega
-    assert s[13] == pytest.approx(s[9] - om ** 2, rel=1e-12)
+    assert s[13] == pytest.approx(s[9] - om**2, rel=1e-12)
 
 
 @pytest.mark.parametrize("psi", [0.3, 1.2, 2.5, -2.0])
@@ -85,11 +168,12 @@ def test_invariance_under_rotation_of_the_flight_direction(psi):
     ref = _mr(rp, V, 0.0, w, p=0.1, q=-0.05, a1s_c=0.02, b1s_c=-0.04, a1s=0.03, b1s=-0.01, a1sd=0.1, b1sd=0.2)
     c, s = math.cos(psi), math.sin(psi)
 
-    def rot(x, y):          # vectors (velocity, rates, forces) rotate with the frame
+    def rot(x, y):  # vectors (velocity, rates, forces) rotate with the frame
         return x * c - y * s, x * s + y * c
 
-    def flap(a, b):         # flapping/cyclic pairs: hub-wind values unchanged, a = a_s cos - b_s sin
+    def flap(a, b):  # flapping/cyclic pairs: hub-wind values unchanged, a = a_s cos - b_s sin
         return a * c + b * s, -a * s + b * c
+
     pr, qr = rot(0.1, -0.05)
     ac_, bc_ = flap(0.02, -0.04)
     a_, b_ = flap(0.03, -0.01)
@@ -107,7 +191,8 @@ def test_invariance_under_rotation_of_the_flight_direction(psi):
     assert out[MR_M] == pytest.approx(mm, abs=1e-8 * ref[MR_Q])
     assert out[MR_N] == pytest.approx(ref[MR_N], rel=1e-12)
     assert math.hypot(out[MR_A1SDD], out[MR_B1SDD]) == pytest.approx(
-        math.hypot(ref[MR_A1SDD], ref[MR_B1SDD]), rel=1e-10)
+        math.hypot(ref[MR_A1SDD], ref[MR_B1SDD]), rel=1e-10
+    )
 
 
 def test_mirror_symmetry_clockwise_rotor():
@@ -115,8 +200,18 @@ def test_mirror_symmetry_clockwise_rotor():
     rp = _rp(eps=0.04, kbeta=1e4, teeter=False)
     a = _mr(rp, 100.0, 10.0, 5.0, p=0.1, q=0.05, r=-0.2, a1s_c=0.02, b1s_c=-0.03, a1s=0.01, b1s=0.02, cw=False)
     b = _mr(rp, 100.0, -10.0, 5.0, p=-0.1, q=0.05, r=0.2, a1s_c=-0.02, b1s_c=-0.03, a1s=0.01, b1s=-0.02, cw=True)
-    for k, sgn in ((MR_X, 1), (MR_Y, -1), (MR_Z, 1), (MR_L, -1), (MR_M, 1), (MR_N, -1),
-                   (MR_A1SDD, 1), (MR_B1SDD, -1), (MR_T, 1), (MR_Q, 1)):
+    for k, sgn in (
+        (MR_X, 1),
+        (MR_Y, -1),
+        (MR_Z, 1),
+        (MR_L, -1),
+        (MR_M, 1),
+        (MR_N, -1),
+        (MR_A1SDD, 1),
+        (MR_B1SDD, -1),
+        (MR_T, 1),
+        (MR_Q, 1),
+    ):
         assert b[k] == pytest.approx(sgn * a[k], rel=1e-12, abs=1e-12)
 
 
@@ -125,12 +220,13 @@ def test_tail_rotor_delta3_and_quasi_static_flapping():
     of the flapping equation with all derivatives zero."""
     assert AC.tail_rotor.pitch_flap_coupling == pytest.approx(math.tan(math.radians(30.0)), abs=1e-4)
     p = build_parameters(AC)
-    rp = p[P_TR:P_TR + NRP]
+    rp = p[P_TR : P_TR + NRP]
     gam = rotor.lock_number(rp, RHO0)
     for mu, lam, pb, qb in ((0.0, -0.04, 0.0, 0.0), (0.2, -0.01, 0.002, -0.003), (0.3, 0.01, -0.004, 0.001)):
         a1, b1 = rotor.tail_rotor_flapping(gam, rp[RP_K1], mu, rp[RP_PRECONE], 0.2, 0.0, lam, pb, qb)
-        dd = rotor.flap_accelerations(rp, gam, 1.0, mu, lam, pb, qb, 0.0, 0.0, 0.2, 0.0, 0.0, 1.0,
-                                  rp[RP_PRECONE], a1, b1, 0.0, 0.0, 0.0)
+        dd = rotor.flap_accelerations(
+            rp, gam, 1.0, mu, lam, pb, qb, 0.0, 0.0, 0.2, 0.0, 0.0, 1.0, rp[RP_PRECONE], a1, b1, 0.0, 0.0, 0.0
+        )
         assert abs(dd[1]) < 1e-12 and abs(dd[2]) < 1e-12
 
 
@@ -143,7 +239,7 @@ def test_inflow_never_nan_and_bounded_over_all_conditions():
                 lam, nu, c, flag = rotor.solve_inflow(mu, mu_z, ct, 0.004)
                 assert math.isfinite(lam) and abs(nu) < 0.5
                 flags.add(flag)
-                if flag == 0:      # pure momentum theory: the equation holds
+                if flag == 0:  # pure momentum theory: the equation holds
                     assert abs(lam - mu_z + c / (2 * math.hypot(mu, lam) + 1e-300)) < 1e-9
     assert 1 in flags
 
@@ -160,7 +256,7 @@ def test_vortex_ring_curve_is_continuous_with_momentum_theory_at_its_ends():
     # beyond 2 v_h: windmill-brake momentum root  nu = (Vz - sqrt(Vz^2 - 4))/2 v_h
     vz = 3.0
     nu = rotor.solve_inflow(0.0, vz * lh, ct, 0.0)[1]
-    assert nu / lh == pytest.approx((vz - math.sqrt(vz ** 2 - 4)) / 2, rel=1e-6)
+    assert nu / lh == pytest.approx((vz - math.sqrt(vz**2 - 4)) / 2, rel=1e-6)
 
 
 def test_inflow_residual_slope_is_its_derivative():
@@ -184,7 +280,7 @@ def test_inflow_residual_slope_is_its_derivative():
         ge = rng.choice([0.0, rng.uniform(0.0, 0.5)])
         lam = rng.uniform(-0.15, 0.1)
         if abs(lam) < 2e-4 or math.hypot(mu, lam) < 1e-3:
-            continue           # the 1e-9 clamp of sqrt(mu^2 + lam^2) and the ge kink at lam = 0
+            continue  # the 1e-9 clamp of sqrt(mu^2 + lam^2) and the ge kink at lam = 0
         h = 1e-6
         g, dg, d2g, exact = rotor._inflow_residual(lam, mu, mu_z, ct0, ctl, vrs_w, ge)
         _gp, dgp, _, _ = rotor._inflow_residual(lam + h, mu, mu_z, ct0, ctl, vrs_w, ge)
@@ -203,8 +299,9 @@ def test_inflow_residual_slope_is_its_derivative():
     assert n_exact > 500 and worst2 < 1e-4, (n_exact, worst2)
 
 
-@pytest.mark.parametrize("teeter, cw, tilt", [(True, False, 0.0), (True, True, 0.05), (False, False, 0.08),
-                                              (False, True, -0.03)])
+@pytest.mark.parametrize(
+    "teeter, cw, tilt", [(True, False, 0.0), (True, True, 0.05), (False, False, 0.08), (False, True, -0.03)]
+)
 def test_flap_acceleration_increment_equals_a_reevaluation(teeter, cw, tilt):
     """The closed-form second pass: the change of the flapping accelerations with the airframe
     angular accelerations (and, for the teetering rotor, the load factor) equals evaluating the
@@ -216,16 +313,55 @@ def test_flap_acceleration_increment_equals_a_reevaluation(teeter, cw, tilt):
     increments (about 0.3-2 rad/s^2) and far above round-off.
     """
     rp = _rp(eps=0.0 if teeter else 0.05, kbeta=0.0 if teeter else 3000.0, k1=0.3, teeter=teeter)
-    base = dict(u=150.0, v=-20.0, w=12.0, p=0.2, q=-0.1, r=0.15, theta0=0.22, a1s_c=0.03, b1s_c=-0.02,
-                a1s=0.02, b1s=-0.01, a1sd=0.05, b1sd=-0.04, cw=cw, tilt=tilt)
+    base = dict(
+        u=150.0,
+        v=-20.0,
+        w=12.0,
+        p=0.2,
+        q=-0.1,
+        r=0.15,
+        theta0=0.22,
+        a1s_c=0.03,
+        b1s_c=-0.02,
+        a1s=0.02,
+        b1s=-0.01,
+        a1sd=0.05,
+        b1sd=-0.04,
+        cw=cw,
+        tilt=tilt,
+    )
     ci, si = math.cos(tilt), math.sin(tilt)
     pd, qd, rd = 0.7, -0.4, 0.3
-    dnh = 0.2 if teeter else 0.0        # with coning, the load factor also moves the inflow
+    dnh = 0.2 if teeter else 0.0  # with coning, the load factor also moves the inflow
     out0 = np.zeros(NMR_OUT)
     out1 = np.zeros(NMR_OUT)
-    args = lambda b, pd_, qd_, rd_, nh: (rp, RHO0, 32.88, ci, si, b["u"], b["v"], b["w"], b["p"], b["q"], b["r"],  # noqa: E731
-                                         pd_, qd_, rd_, nh, b["theta0"], b["a1s_c"], b["b1s_c"], 0.048, b["a1s"],
-                                         b["b1s"], 0.01, b["a1sd"], b["b1sd"], b["cw"])
+    args = lambda b, pd_, qd_, rd_, nh: (
+        rp,
+        RHO0,
+        32.88,
+        ci,
+        si,
+        b["u"],
+        b["v"],
+        b["w"],
+        b["p"],
+        b["q"],
+        b["r"],  # noqa: E731
+        pd_,
+        qd_,
+        rd_,
+        nh,
+        b["theta0"],
+        b["a1s_c"],
+        b["b1s_c"],
+        0.048,
+        b["a1s"],
+        b["b1s"],
+        0.01,
+        b["a1sd"],
+        b["b1sd"],
+        b["cw"],
+    )
     rotor.main_rotor(*args(base, 0.0, 0.0, 0.0, 1.0), out0)
     rotor.main_rotor(*args(base, pd, qd, rd, 1.0 + dnh), out1)
     da0, da1, db1 = rotor.flap_acceleration_increment(rp, pd, qd, rd, dnh, ci, si)
@@ -253,15 +389,15 @@ def test_tail_rotor_reduced_forms_equal_the_main_rotor_forms_in_their_limit():
         theta0, a0, gam = rng.uniform(-0.1, 0.4), rng.uniform(-0.02, 0.06), rng.uniform(2.0, 8.0)
         a1, b1 = rotor.tail_rotor_flapping(gam, k1, mu, a0, theta0, rp[RP_THETA_T], lam, pb, qb)
         delta = rng.uniform(0.008, 0.02)
-        t, h, y, q = rotor.tail_rotor_forces(mu, lam, pb, qb, theta0, rp[RP_THETA_T], k1, a0, a1, b1,
-                                         delta / rp[RP_A])
+        t, h, y, q = rotor.tail_rotor_forces(mu, lam, pb, qb, theta0, rp[RP_THETA_T], k1, a0, a1, b1, delta / rp[RP_A])
         tg = rotor.thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, 0.0, a0, a1, b1, 0.0, 0.0)
         hg, yg, qg = rotor.hub_wind_forces(rp, mu, lam, pb, qb, theta0, 0.0, 0.0, delta, a0, a1, b1, 0.0, 0.0, 0.0)
         assert (t, h, y, q) == pytest.approx((tg, hg, yg, qg), abs=1e-14)
         # the flapping from its inflow-linear form solves rows 2-3 of the flapping equation
         # (accelerations of order 10 with the unit rotor speed used here: 1e-12 is round-off)
-        dd = rotor.flap_accelerations(rp, gam, 1.0, mu, lam, pb, qb, 0.0, 0.0, theta0, 0.0, 0.0, 0.0,
-                                  a0, a1, b1, 0.0, 0.0, 0.0)
+        dd = rotor.flap_accelerations(
+            rp, gam, 1.0, mu, lam, pb, qb, 0.0, 0.0, theta0, 0.0, 0.0, 0.0, a0, a1, b1, 0.0, 0.0, 0.0
+        )
         assert abs(dd[1]) < 1e-12 and abs(dd[2]) < 1e-12
 
 
@@ -270,10 +406,17 @@ def test_inflow_pair_equals_two_single_solves():
     over hover, climb, descent through the vortex ring, windmill brake, negative thrust and edgewise
     flight (so every branch after the iteration, bisection included, is exercised)."""
     rng = np.random.default_rng(2)
-    cases = [(rng.choice([0.0, rng.uniform(0.0, 0.4)]), rng.uniform(-0.15, 0.15), rng.uniform(-0.004, 0.016),
-              rng.uniform(0.0, 0.17)) for _ in range(400)]
+    cases = [
+        (
+            rng.choice([0.0, rng.uniform(0.0, 0.4)]),
+            rng.uniform(-0.15, 0.15),
+            rng.uniform(-0.004, 0.016),
+            rng.uniform(0.0, 0.17),
+        )
+        for _ in range(400)
+    ]
     flags = set()
-    for a, b in zip(cases[::2], cases[1::2]):
+    for a, b in zip(cases[::2], cases[1::2], strict=False):
         got = rotor.solve_inflow_pair(*a, *b)
         want = rotor.solve_inflow(*a) + rotor.solve_inflow(*b)
         assert got == pytest.approx(want, rel=1e-14, abs=1e-16)

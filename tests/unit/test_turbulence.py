@@ -13,6 +13,7 @@ comparisons the chance of a false failure for an arbitrary seed is below 1e-3; t
 fixed, so the tests are deterministic).  The runs start from the stationary distribution
 (stationary_start), so no warm-up is discarded.
 """
+
 from __future__ import annotations
 
 import math
@@ -36,24 +37,23 @@ LEN = (300.0, 200.0, 100.0)  # L_u, L_v, L_w (ft): distinct, so a mix-up shows
 SIG = (5.0, 4.0, 3.0)  # sigma_u, sigma_v, sigma_w (ft/s)
 B_FT = 44.0  # 2R of the AH-1G
 DT = 0.05
-N_STEPS = 2 ** 20  # 52 429 s: about 17 000 correlation times of u
+N_STEPS = 2**20  # 52 429 s: about 17 000 correlation times of u
 SEED = 20240611
 IDX = {name: i for i, name in enumerate(filt.GUST_NAMES)}
 
 
 # ----------------------------------------------------------------- closed-form 8785C spectra
 def phi_u(w, s=SIG[0], L=LEN[0], v=V):
-    return s ** 2 * 2 * L / (math.pi * v) / (1 + (L * w / v) ** 2)
+    return s**2 * 2 * L / (math.pi * v) / (1 + (L * w / v) ** 2)
 
 
 def phi_vw(w, s, L, v=V):
     x = (L * w / v) ** 2
-    return s ** 2 * L / (math.pi * v) * (1 + 3 * x) / (1 + x) ** 2
+    return s**2 * L / (math.pi * v) * (1 + 3 * x) / (1 + x) ** 2
 
 
 def phi_p(w, sw=SIG[2], Lw=LEN[2], b=B_FT, v=V):
-    return (sw ** 2 * 0.8 / v * (math.pi / (4 * b)) ** (1 / 3) / Lw ** (2 / 3)
-            / (1 + (4 * b * w / (math.pi * v)) ** 2))
+    return sw**2 * 0.8 / v * (math.pi / (4 * b)) ** (1 / 3) / Lw ** (2 / 3) / (1 + (4 * b * w / (math.pi * v)) ** 2)
 
 
 def phi_q(w, b=B_FT, v=V):
@@ -102,8 +102,12 @@ def h_pi(name, s, v=V):
     if name == "w_g":
         return hvw(sw, Lw)
     if name == "p_g":
-        return (sw * np.sqrt(0.8 / v) * (math.pi / (4 * B_FT)) ** (1 / 6)
-                / (Lw ** (1 / 3) * (1 + 4 * B_FT / (math.pi * v) * s)))
+        return (
+            sw
+            * np.sqrt(0.8 / v)
+            * (math.pi / (4 * B_FT)) ** (1 / 6)
+            / (Lw ** (1 / 3) * (1 + 4 * B_FT / (math.pi * v) * s))
+        )
     if name == "q_g":
         return -(s / v) / (1 + 4 * B_FT / (math.pi * v) * s) * hvw(sw, Lw)
     return (s / v) / (1 + 3 * B_FT / (math.pi * v) * s) * hvw(sv, Lv)
@@ -164,8 +168,7 @@ def test_exact_discretisation_matches_expm_and_van_loan(case):
     P = sl.solve_continuous_lyapunov(A, -B @ B.T)
     if dt > 1e-3:  # at tiny dt the identity itself loses digits to cancellation
         np.testing.assert_allclose(Q, P - Phi @ P @ Phi.T, rtol=0, atol=1e-10 * np.abs(P).max())
-    np.testing.assert_allclose(filt.dryden_stationary_covariance(Lu, Lv, Lw, b), P,
-                               rtol=0, atol=1e-10)
+    np.testing.assert_allclose(filt.dryden_stationary_covariance(Lu, Lv, Lw, b), P, rtol=0, atol=1e-10)
     # the noise factor reproduces Q_d, is lower triangular and keeps the channels separate
     G = filt.psd_cholesky(Q)
     np.testing.assert_allclose(G @ G.T, Q, rtol=0, atol=1e-13 * np.abs(Q).max())
@@ -207,7 +210,7 @@ def test_stationary_variances_equal_the_spectrum_integrals():
     var = np.diag(C @ P @ C.T)
     for name, i in IDX.items():
         assert var[i] == pytest.approx(VARIANCE[name], rel=1e-8), name
-    assert var[:3] == pytest.approx([s ** 2 for s in SIG], rel=1e-12)
+    assert var[:3] == pytest.approx([s**2 for s in SIG], rel=1e-12)
 
 
 def test_rate_gust_sign_follows_frozen_field_ramp():
@@ -265,14 +268,18 @@ def test_halving_the_step_leaves_statistics_unchanged(runs):
         va, vb = np.mean(ya[:, i] ** 2), np.mean(yb[:, i] ** 2)
         tol = Z_SIGMA * math.sqrt(2 * 2.0 / n_eff(name, T)) * VARIANCE[name]
         assert abs(va - vb) < tol, name
+
     def rho_long(t, tau):
         return math.exp(-t / tau)
 
     def rho_transverse(t, tau):
         return (1 - t / (2 * tau)) * math.exp(-t / tau)
 
-    for name, rho_fn, tau in (("u_g", rho_long, LEN[0] / V), ("v_g", rho_transverse, LEN[1] / V),
-                              ("w_g", rho_transverse, LEN[2] / V)):
+    for name, rho_fn, tau in (
+        ("u_g", rho_long, LEN[0] / V),
+        ("v_g", rho_transverse, LEN[1] / V),
+        ("w_g", rho_transverse, LEN[2] / V),
+    ):
         i = IDX[name]
         tol = Z_SIGMA * math.sqrt(2.0 / n_eff(name, T))
         for lag_s in (0.5, 2.0, 4.0):
@@ -323,7 +330,7 @@ def test_welch_psd_matches_dryden_spectra(runs, dt):
     for name, phi in SPECTRA.items():
         f, pxx, edges = _welch_bands(y[:, IDX[name]], dt, nperseg)
         theory = _aliased_one_sided_per_hz(phi, f, 1.0 / dt)
-        for lo, hi in zip(edges[:-1], edges[1:]):
+        for lo, hi in zip(edges[:-1], edges[1:], strict=False):
             sel = (f >= lo) & (f < hi)
             m = int(sel.sum())
             ratio = pxx[sel].mean() / theory[sel].mean()
@@ -351,20 +358,33 @@ def test_cross_correlations_near_zero_except_rates_with_their_source(runs):
             xa, xb = xa[-k:], xb[:k]
         return np.mean(xa * xb) / math.sqrt(VARIANCE[a] * VARIANCE[b])
 
-    independent = [("u_g", "v_g"), ("u_g", "w_g"), ("v_g", "w_g"), ("p_g", "u_g"),
-                   ("p_g", "v_g"), ("p_g", "w_g"), ("q_g", "u_g"), ("q_g", "v_g"),
-                   ("r_g", "u_g"), ("r_g", "w_g"), ("q_g", "r_g"), ("p_g", "q_g"),
-                   ("p_g", "r_g")]
+    independent = [
+        ("u_g", "v_g"),
+        ("u_g", "w_g"),
+        ("v_g", "w_g"),
+        ("p_g", "u_g"),
+        ("p_g", "v_g"),
+        ("p_g", "w_g"),
+        ("q_g", "u_g"),
+        ("q_g", "v_g"),
+        ("r_g", "u_g"),
+        ("r_g", "w_g"),
+        ("q_g", "r_g"),
+        ("p_g", "q_g"),
+        ("p_g", "r_g"),
+    ]
     for a, b in independent:
         bound = Z_SIGMA * (n_eff(a, T) * n_eff(b, T)) ** -0.25
         for k in lags:
             assert abs(corr(a, b, k)) < bound, (a, b, k)
 
     tq, tr = 4 * B_FT / (math.pi * V), 3 * B_FT / (math.pi * V)
-    expect_qw = _quad(lambda w: -(w * w * tq / V) / (1 + (w * tq) ** 2)
-                      * SPECTRA["w_g"](w)) / math.sqrt(VARIANCE["q_g"] * VARIANCE["w_g"])
-    expect_rv = _quad(lambda w: (w * w * tr / V) / (1 + (w * tr) ** 2)
-                      * SPECTRA["v_g"](w)) / math.sqrt(VARIANCE["r_g"] * VARIANCE["v_g"])
+    expect_qw = _quad(lambda w: -(w * w * tq / V) / (1 + (w * tq) ** 2) * SPECTRA["w_g"](w)) / math.sqrt(
+        VARIANCE["q_g"] * VARIANCE["w_g"]
+    )
+    expect_rv = _quad(lambda w: (w * w * tr / V) / (1 + (w * tr) ** 2) * SPECTRA["v_g"](w)) / math.sqrt(
+        VARIANCE["r_g"] * VARIANCE["v_g"]
+    )
     assert expect_qw < -0.5 and expect_rv > 0.4  # strongly correlated, opposite signs
     for a, b, expect in (("q_g", "w_g", expect_qw), ("r_g", "v_g", expect_rv)):
         bound = Z_SIGMA * math.sqrt(2.0) * (n_eff(a, T) * n_eff(b, T)) ** -0.25
@@ -447,8 +467,7 @@ def test_rotor_size_length_defaults_to_rotor_diameter():
     from helidyn.config.loader import load_aircraft
 
     ac = load_aircraft()
-    assert DrydenTurbulence.for_aircraft(ac, 0.01, sigmas=SIG, scale_lengths=LEN).b_ft == \
-        2 * ac.main_rotor.radius
+    assert DrydenTurbulence.for_aircraft(ac, 0.01, sigmas=SIG, scale_lengths=LEN).b_ft == 2 * ac.main_rotor.radius
     with pytest.raises(ValueError, match="rotor_radius_ft"):
         DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN)  # no hidden default aircraft
     assert DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN, rotor_radius_ft=30.0).b_ft == 60.0
@@ -459,10 +478,8 @@ def test_low_altitude_law_and_interpolation():
     w20 = 30.0 * FPS_PER_KT
     p = dryden_parameters(500.0, severity="moderate")
     f = 0.177 + 0.000823 * 500.0
-    assert p == pytest.approx((500 / f ** 1.2, 500 / f ** 1.2, 500.0,
-                               0.1 * w20 / f ** 0.4, 0.1 * w20 / f ** 0.4, 0.1 * w20))
-    assert dryden_parameters(3.0, severity="moderate") == \
-        dryden_parameters(10.0, severity="moderate")
+    assert p == pytest.approx((500 / f**1.2, 500 / f**1.2, 500.0, 0.1 * w20 / f**0.4, 0.1 * w20 / f**0.4, 0.1 * w20))
+    assert dryden_parameters(3.0, severity="moderate") == dryden_parameters(10.0, severity="moderate")
     # continuous at 1000 and 2000 ft, linear in between
     lo = dryden_parameters(1000.0, severity=4, w20_fps=w20)
     hi = dryden_parameters(2000.0, severity=4)
@@ -470,7 +487,7 @@ def test_low_altitude_law_and_interpolation():
     poe_2000 = 9.6 + (2000 - 1750) / (3750 - 1750) * (10.6 - 9.6)
     assert hi == pytest.approx((1750.0,) * 3 + (poe_2000,) * 3)
     mid = dryden_parameters(1500.0, severity="moderate")
-    assert mid == pytest.approx(tuple(0.5 * (a + b) for a, b in zip(lo, hi)))
+    assert mid == pytest.approx(tuple(0.5 * (a + b) for a, b in zip(lo, hi, strict=False)))
     assert dryden_parameters(1000.0 + 1e-9, severity="moderate") == pytest.approx(lo)
     assert dryden_parameters(2000.0 - 1e-9, severity="moderate") == pytest.approx(hi)
     # aloft: POE rows 3/4/6 for light/moderate/severe

@@ -5,15 +5,16 @@ just touching, rotor at its governed speed, collective full down and the
 other controls centred, and lets it settle (fixed-step RK4) until it is at
 rest.  It needs a helicopter built with ``ground_contact=True``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
+from helidyn.integrate.rk4 import rk4
 from helidyn.model import state
 from helidyn.model.helicopter import Helicopter
-from helidyn.integrate.rk4 import rk4
 from helidyn.model.indices import P_CP0_Z, P_GROUND_ELEV, P_GROUND_ON, P_PE0, STATE_NAMES, X_PGAS, X_R, X_U
 
 
@@ -32,7 +33,7 @@ def on_ground(heli: Helicopter, heading=0.0, controls=None, settle_time=8.0, dt=
     if heli.prm[P_GROUND_ON] < 0.5:
         raise ValueError("on_ground needs a helicopter with ground contact: load_helicopter(ground_contact=True)")
     u = heli.controls() if controls is None else np.asarray(controls, dtype=float)
-    lowest = max(heli.prm[P_CP0_Z + 3 * k] for k in range(4))         # deepest point below the c.g., ft
+    lowest = max(heli.prm[P_CP0_Z + 3 * k] for k in range(4))  # deepest point below the c.g., ft
     x = heli.state(psi=heading, altitude=heli.prm[P_GROUND_ELEV] + lowest)
     # the engine delivers the flat-pitch power: start the gas generator at the power required
     h = heli.with_parameters(heli.prm.copy())
@@ -41,10 +42,13 @@ def on_ground(heli: Helicopter, heading=0.0, controls=None, settle_time=8.0, dt=
     x[X_PGAS] = out["p_req"]
     r = rk4(h.derivatives, x, settle_time, dt, u=u, names=STATE_NAMES, limits=state.RUNAWAY_LIMITS)
     xf = r.x[-1].copy()
-    speed = float(np.max(np.abs(xf[X_U:X_R + 1])))
+    speed = float(np.max(np.abs(xf[X_U : X_R + 1])))
     ok = r.success and speed < tol
-    msg = "at rest on the ground" if ok else (r.message if not r.success else
-                                             f"not settled after {settle_time} s: largest velocity/rate {speed:.3g}")
+    msg = (
+        "at rest on the ground"
+        if ok
+        else (r.message if not r.success else f"not settled after {settle_time} s: largest velocity/rate {speed:.3g}")
+    )
     h.prm[P_PE0] = h.outputs(xf, u)["p_req"]
     xf[X_PGAS] = h.prm[P_PE0]
     return GroundStart(ok, msg, xf, u, h, settle_time)

@@ -25,19 +25,51 @@ control or state they carry.  Central differences have O(h^2) error; halving
 these steps changes the AH-1G derivatives by less than 1e-4 of each column's
 scale (test_linearize.py).
 """
-from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from helidyn.model import state
-from helidyn.model.indices import D_TOTAL
+from helidyn.model.indices import (
+    D_TOTAL,
+    GUST_NAMES,
+    NU,
+    NU_GUST,
+    P_G,
+    P_IXX,
+    P_IXZ,
+    P_IYY,
+    P_IZZ,
+    P_MASS,
+    P_RPM_MODE,
+    P_SCAS_AUTH,
+    P_SCAS_AXIS,
+    P_SCAS_ON,
+    P_SCAS_TAU_ACT,
+    P_SCAS_TAU_WO,
+    STATE_UNITS,
+    U_GUST,
+    X_A0,
+    X_A0DOT,
+    X_A1S,
+    X_A1SDOT,
+    X_B1S,
+    X_B1SDOT,
+    X_P,
+    X_Q,
+    X_Q0,
+    X_Q3,
+    X_R,
+    X_U,
+    X_V,
+    X_W,
+)
 from helidyn.model.rigid_body import euler_from_quat, quat_from_euler
-from helidyn.model.indices import GUST_NAMES, NU, NU_GUST, P_G, P_IXX, P_IXZ, P_IYY, P_IZZ, P_MASS, P_RPM_MODE, P_SCAS_AUTH, P_SCAS_AXIS, P_SCAS_ON, P_SCAS_TAU_ACT, P_SCAS_TAU_WO, STATE_UNITS, U_GUST, X_A0, X_A0DOT, X_A1S, X_A1SDOT, X_B1S, X_B1SDOT, X_P, X_Q, X_Q0, X_Q3, X_R, X_U, X_V, X_W
 
 if TYPE_CHECKING:
     from helidyn.analysis.trim import TrimResult
@@ -47,12 +79,39 @@ STATES_6DOF = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 UNITS_6DOF = ("ft/s", "ft/s", "rad/s", "rad", "ft/s", "rad/s", "rad", "rad/s")
 CONTROLS = ("lon", "col", "lat", "ped")
 CONTROL_UNITS = ("in", "in", "in", "in")
-STEP = {"u": 0.5, "v": 0.5, "w": 0.5, "p": 0.005, "q": 0.005, "r": 0.005, "theta": 0.002, "phi": 0.002,
-        "psi": 0.002, "control": 0.05, "a0": 1e-4, "a1s": 1e-4, "b1s": 1e-4, "a0_dot": 0.01,
-        "a1s_dot": 0.01, "b1s_dot": 0.01, "omega": 0.01, "p_gas": 1.0, "gov_int": 1e-4,
-        "act_lon": 0.05, "act_col": 0.05, "act_lat": 0.05, "act_ped": 0.05,
-        "wo_u": 0.5, "wo_w": 0.5, "wo_v": 0.5, "wo_p": 0.005, "wo_q": 0.005, "wo_r": 0.005,
-        "wo_theta": 0.002, "wo_phi": 0.002}
+STEP = {
+    "u": 0.5,
+    "v": 0.5,
+    "w": 0.5,
+    "p": 0.005,
+    "q": 0.005,
+    "r": 0.005,
+    "theta": 0.002,
+    "phi": 0.002,
+    "psi": 0.002,
+    "control": 0.05,
+    "a0": 1e-4,
+    "a1s": 1e-4,
+    "b1s": 1e-4,
+    "a0_dot": 0.01,
+    "a1s_dot": 0.01,
+    "b1s_dot": 0.01,
+    "omega": 0.01,
+    "p_gas": 1.0,
+    "gov_int": 1e-4,
+    "act_lon": 0.05,
+    "act_col": 0.05,
+    "act_lat": 0.05,
+    "act_ped": 0.05,
+    "wo_u": 0.5,
+    "wo_w": 0.5,
+    "wo_v": 0.5,
+    "wo_p": 0.005,
+    "wo_q": 0.005,
+    "wo_r": 0.005,
+    "wo_theta": 0.002,
+    "wo_phi": 0.002,
+}
 
 
 class LinearizationError(ValueError):
@@ -67,6 +126,7 @@ class LinearModel:
     ``x0``/``u0`` the trim values (same order); ``kind`` "6dof" (App. I),
     "full" or "residualized".
     """
+
     A: np.ndarray
     B: np.ndarray
     states: tuple
@@ -78,7 +138,7 @@ class LinearModel:
     kind: str
     trim: object = None
     info: dict = field(default_factory=dict)
-    E: np.ndarray | None = None          # disturbance (gust) input matrix, columns = disturbances
+    E: np.ndarray | None = None  # disturbance (gust) input matrix, columns = disturbances
     disturbances: tuple = ()
 
     @property
@@ -104,8 +164,15 @@ class LinearModel:
         except ImportError:  # pragma: no cover - optional dependency
             raise ImportError("python-control is not installed: pip install 'helidyn[control]'") from None
         n = self.A.shape[0]
-        return control.ss(self.A, self.B, np.eye(n), np.zeros((n, self.B.shape[1])),
-                          states=list(self.states), inputs=list(self.controls), outputs=list(self.states))
+        return control.ss(
+            self.A,
+            self.B,
+            np.eye(n),
+            np.zeros((n, self.B.shape[1])),
+            states=list(self.states),
+            inputs=list(self.controls),
+            outputs=list(self.states),
+        )
 
     def simulate(self, t, du):
         """Response of the perturbation states to control perturbations ``du(t)`` (n x 4), exact ZOH."""
@@ -119,12 +186,13 @@ class LinearModel:
 
 def _require_zero_rates(tr):
     x = tr.x
-    rates = x[X_P:X_R + 1]
+    rates = x[X_P : X_R + 1]
     if np.max(np.abs(rates)) > 1e-9:
         raise LinearizationError(
             f"the Appendix I model needs a trim with zero angular rates (p, q, r = "
             f"{', '.join(f'{v:.4g}' for v in rates)} rad/s here, a turning trim); use linearize_full() "
-            "for turning flight")
+            "for turning flight"
+        )
 
 
 def steady_flapping(heli, x, u, tol=1e-12, max_iter=20):
@@ -157,7 +225,7 @@ def _aero_loads(heli, x, u):
     """Total aerodynamic force and moment (body axes, about the c.g.) with quasi-static flapping."""
     xs = steady_flapping(heli, x, u)
     _, dg = heli.evaluate(xs, u)
-    return dg[D_TOTAL:D_TOTAL + 6]
+    return dg[D_TOTAL : D_TOTAL + 6]
 
 
 def _trim_point(tr: TrimResult) -> tuple[Helicopter, np.ndarray, np.ndarray]:
@@ -181,7 +249,7 @@ def linearize_6dof(tr: TrimResult, steps: dict[str, float] | None = None) -> Lin
     ixx, izz, ixz = prm[P_IXX], prm[P_IZZ], prm[P_IXZ]
     iyy = prm[P_IYY]
     gam = ixx * izz - ixz * ixz
-    phi0, th0, _ = euler_from_quat(*x0[X_Q0:X_Q3 + 1])
+    phi0, th0, _ = euler_from_quat(*x0[X_Q0 : X_Q3 + 1])
     u_0, v_0, w_0 = x0[X_U], x0[X_V], x0[X_W]
     # columns: perturbations of u, w, q, v, p, r (aerodynamic) and of the controls
     cols = {"u": X_U, "w": X_W, "q": X_Q, "v": X_V, "p": X_P, "r": X_R}
@@ -203,7 +271,7 @@ def linearize_6dof(tr: TrimResult, steps: dict[str, float] | None = None) -> Lin
         X, Y, Z, L, M, N = d
         return (X / m, Y / m, Z / m, (izz * L + ixz * N) / gam, M / iyy, (ixz * L + ixx * N) / gam)
 
-    D = {k: row_derivs(v) for k, v in dF.items()}     # (X, Y, Z, L', M, N') per column
+    D = {k: row_derivs(v) for k, v in dF.items()}  # (X, Y, Z, L', M, N') per column
     cth, sth, cph, sph = math.cos(th0), math.sin(th0), math.cos(phi0), math.sin(phi0)
     A = np.zeros((8, 8))
     iu, iw, iq, it, iv, ip, iph, ir = range(8)
@@ -237,8 +305,9 @@ def linearize_6dof(tr: TrimResult, steps: dict[str, float] | None = None) -> Lin
         X, Y, Z, Lp, M, Np = D[name]
         B[iu, j], B[iw, j], B[iq, j], B[iv, j], B[ip, j], B[ir, j] = X, Z, M, Y, Lp, Np
     xv = np.array([u_0, w_0, 0.0, th0, v_0, 0.0, phi0, 0.0])
-    return LinearModel(A, B, STATES_6DOF, UNITS_6DOF, CONTROLS, CONTROL_UNITS, xv, u0[:4].copy(), "6dof", tr,
-                       info={"steps": st})
+    return LinearModel(
+        A, B, STATES_6DOF, UNITS_6DOF, CONTROLS, CONTROL_UNITS, xv, u0[:4].copy(), "6dof", tr, info={"steps": st}
+    )
 
 
 def _closed_loop_6dof(tr, steps):
@@ -251,8 +320,10 @@ def _closed_loop_6dof(tr, steps):
     heli = tr.helicopter
     sc = heli.scas
     if sc.has_filters:
-        raise LinearizationError("the SCAS has actuator or washout dynamics, which the 6-DOF App. I model cannot "
-                                 "hold; use linearize_full() (its states include the SCAS filters)")
+        raise LinearizationError(
+            "the SCAS has actuator or washout dynamics, which the 6-DOF App. I model cannot "
+            "hold; use linearize_full() (its states include the SCAS filters)"
+        )
     from types import SimpleNamespace
 
     pb = heli.prm.copy()
@@ -264,15 +335,27 @@ def _closed_loop_6dof(tr, steps):
             kff[j] = 0.0
             kfb[j] = 0.0
     u_eff = tr.u.copy()
-    u_eff[:4] = tr.u[:4] + np.clip(kff @ tr.u[:4], -heli.prm[P_SCAS_AUTH:P_SCAS_AUTH + 4],
-                                   heli.prm[P_SCAS_AUTH:P_SCAS_AUTH + 4])
-    open_loop = linearize_6dof(SimpleNamespace(success=True, message="", x=tr.x, u=u_eff, helicopter=bare,
-                                               condition=tr.condition), steps)
+    u_eff[:4] = tr.u[:4] + np.clip(
+        kff @ tr.u[:4], -heli.prm[P_SCAS_AUTH : P_SCAS_AUTH + 4], heli.prm[P_SCAS_AUTH : P_SCAS_AUTH + 4]
+    )
+    open_loop = linearize_6dof(
+        SimpleNamespace(success=True, message="", x=tr.x, u=u_eff, helicopter=bare, condition=tr.condition), steps
+    )
     A = open_loop.A + open_loop.B @ kfb
     B = open_loop.B @ (np.eye(4) + kff)
-    return LinearModel(A, B, STATES_6DOF, UNITS_6DOF, CONTROLS, CONTROL_UNITS, open_loop.x0, tr.u[:4].copy(),
-                       "6dof", tr, info={"steps": open_loop.info["steps"], "open_loop": open_loop, "K_FB": kfb,
-                                         "K_FF": kff})
+    return LinearModel(
+        A,
+        B,
+        STATES_6DOF,
+        UNITS_6DOF,
+        CONTROLS,
+        CONTROL_UNITS,
+        open_loop.x0,
+        tr.u[:4].copy(),
+        "6dof",
+        tr,
+        info={"steps": open_loop.info["steps"], "open_loop": open_loop, "K_FB": kfb, "K_FF": kff},
+    )
 
 
 # ------------------------------------------------------------------ full order
@@ -297,9 +380,9 @@ def full_state_names(heli):
 def _to_model_state(heli, xr, names, x_ref):
     """Reduced (Euler-angle) vector -> full model state, around a reference state."""
     x = x_ref.copy()
-    d = dict(zip(names, xr))
-    phi_r, th_r, psi_r = euler_from_quat(*x_ref[X_Q0:X_Q3 + 1])
-    x[X_Q0:X_Q3 + 1] = quat_from_euler(d["phi"], d["theta"], psi_r)
+    d = dict(zip(names, xr, strict=False))
+    phi_r, th_r, psi_r = euler_from_quat(*x_ref[X_Q0 : X_Q3 + 1])
+    x[X_Q0 : X_Q3 + 1] = quat_from_euler(d["phi"], d["theta"], psi_r)
     for n, v in d.items():
         if n in ("phi", "theta"):
             continue
@@ -310,7 +393,7 @@ def _to_model_state(heli, xr, names, x_ref):
 def _reduced_derivative(heli, xr, u, names, x_ref):
     x = _to_model_state(heli, xr, names, x_ref)
     xd = heli.derivatives(0.0, x, u)
-    phi, th, _ = euler_from_quat(*x[X_Q0:X_Q3 + 1])
+    phi, th, _ = euler_from_quat(*x[X_Q0 : X_Q3 + 1])
     pr, qr, rr = x[X_P], x[X_Q], x[X_R]
     out = []
     for n in names:
@@ -341,7 +424,7 @@ def linearize_full(tr: TrimResult, steps: dict[str, float] | None = None, gusts:
     heli, x_trim, u_trim = _trim_point(tr)
     names = full_state_names(heli)
     x_ref = x_trim
-    phi0, th0, _ = euler_from_quat(*x_ref[X_Q0:X_Q3 + 1])
+    phi0, th0, _ = euler_from_quat(*x_ref[X_Q0 : X_Q3 + 1])
     xr0 = np.array([th0 if n == "theta" else phi0 if n == "phi" else x_ref[state.index(n)] for n in names])
     n = len(names)
     A = np.zeros((n, n))
@@ -350,15 +433,24 @@ def linearize_full(tr: TrimResult, steps: dict[str, float] | None = None, gusts:
         xp, xm = xr0.copy(), xr0.copy()
         xp[j] += h
         xm[j] -= h
-        A[:, j] = (_reduced_derivative(heli, xp, u_trim, names, x_ref) - _reduced_derivative(heli, xm, u_trim, names, x_ref)) / (2 * h)
+        A[:, j] = (
+            _reduced_derivative(heli, xp, u_trim, names, x_ref) - _reduced_derivative(heli, xm, u_trim, names, x_ref)
+        ) / (2 * h)
     B = np.zeros((n, 4))
     for j in range(4):
         h = st["control"]
         up, um = u_trim.copy(), u_trim.copy()
         up[j] += h
         um[j] -= h
-        B[:, j] = (_reduced_derivative(heli, xr0, up, names, x_ref) - _reduced_derivative(heli, xr0, um, names, x_ref)) / (2 * h)
-    units = tuple(dict(zip(STATES_6DOF, UNITS_6DOF)).get(nm, STATE_UNITS[state.index(nm)] if nm in state.INDEX else "") for nm in names)
+        B[:, j] = (
+            _reduced_derivative(heli, xr0, up, names, x_ref) - _reduced_derivative(heli, xr0, um, names, x_ref)
+        ) / (2 * h)
+    units = tuple(
+        dict(zip(STATES_6DOF, UNITS_6DOF, strict=False)).get(
+            nm, STATE_UNITS[state.index(nm)] if nm in state.INDEX else ""
+        )
+        for nm in names
+    )
     E = None
     if gusts:
         E = np.zeros((n, 6))
@@ -369,9 +461,24 @@ def linearize_full(tr: TrimResult, steps: dict[str, float] | None = None, gusts:
             up, um = ug0.copy(), ug0.copy()
             up[U_GUST + j] += h
             um[U_GUST + j] -= h
-            E[:, j] = (_reduced_derivative(heli, xr0, up, names, x_ref) - _reduced_derivative(heli, xr0, um, names, x_ref)) / (2 * h)
-    return LinearModel(A, B, names, units, CONTROLS, CONTROL_UNITS, xr0, u_trim[:4].copy(), "full", tr,
-                       info={"steps": st}, E=E, disturbances=GUST_NAMES if gusts else ())
+            E[:, j] = (
+                _reduced_derivative(heli, xr0, up, names, x_ref) - _reduced_derivative(heli, xr0, um, names, x_ref)
+            ) / (2 * h)
+    return LinearModel(
+        A,
+        B,
+        names,
+        units,
+        CONTROLS,
+        CONTROL_UNITS,
+        xr0,
+        u_trim[:4].copy(),
+        "full",
+        tr,
+        info={"steps": st},
+        E=E,
+        disturbances=GUST_NAMES if gusts else (),
+    )
 
 
 def residualize(lm: LinearModel, keep=STATES_6DOF):
@@ -386,8 +493,9 @@ def residualize(lm: LinearModel, keep=STATES_6DOF):
     Ar = Ass - Asf @ np.linalg.solve(Aff, Afs)
     Br = B[ks] - Asf @ np.linalg.solve(Aff, B[fs])
     units = tuple(lm.state_units[i] for i in ks)
-    return LinearModel(Ar, Br, tuple(keep), units, lm.controls, lm.control_units, lm.x0[ks], lm.u0,
-                       "residualized", lm.trim)
+    return LinearModel(
+        Ar, Br, tuple(keep), units, lm.controls, lm.control_units, lm.x0[ks], lm.u0, "residualized", lm.trim
+    )
 
 
 # ------------------------------------------------------------------ derivative table

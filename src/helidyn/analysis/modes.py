@@ -24,6 +24,7 @@ flapping, rotor speed/engine) then decide:
 * when the other axis holds more than 30 % of the content the name says so,
   "(coupled with r)": the honest description of many helicopter modes.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,21 +46,28 @@ RATES = ("q", "p", "r", "a0_dot", "a1s_dot", "b1s_dot")
 class Mode:
     eigenvalue: complex
     name: str
-    wn: float             # natural frequency, rad/s
-    zeta: float           # damping ratio (1 for a stable real root, -1 for unstable)
-    period: float         # s, inf for real roots
-    time_to_half: float   # s, inf if unstable
+    wn: float  # natural frequency, rad/s
+    zeta: float  # damping ratio (1 for a stable real root, -1 for unstable)
+    period: float  # s, inf for real roots
+    time_to_half: float  # s, inf if unstable
     time_to_double: float  # s, inf if stable
-    content: dict         # fraction of the eigenvector per state
+    content: dict  # fraction of the eigenvector per state
 
     @property
     def stable(self):
         return self.eigenvalue.real < 0
 
     def as_dict(self):
-        return {"name": self.name, "real": self.eigenvalue.real, "imag": self.eigenvalue.imag,
-                "wn_rad_s": self.wn, "zeta": self.zeta, "period_s": self.period,
-                "time_to_half_s": self.time_to_half, "time_to_double_s": self.time_to_double}
+        return {
+            "name": self.name,
+            "real": self.eigenvalue.real,
+            "imag": self.eigenvalue.imag,
+            "wn_rad_s": self.wn,
+            "zeta": self.zeta,
+            "period_s": self.period,
+            "time_to_half_s": self.time_to_half,
+            "time_to_double_s": self.time_to_double,
+        }
 
 
 def _characteristics(lam):
@@ -84,23 +92,27 @@ def _content(vec, states, v_ref, lam, scales):
             w[i] = 1.0 / scales[s]
     c = (mag * w) ** 2
     tot = c.sum()
-    return {s: float(ci / tot) for s, ci in zip(states, c)} if tot > 0 else {s: 0.0 for s in states}
+    return {s: float(ci / tot) for s, ci in zip(states, c, strict=False)} if tot > 0 else {s: 0.0 for s in states}
 
 
 def _group(content, names):
     return sum(v for k, v in content.items() if k in names)
 
 
-HOVER_SPEED = 25.0   # ft/s (about 15 kt): below this, hover mode names
+HOVER_SPEED = 25.0  # ft/s (about 15 kt): below this, hover mode names
 
 
 def _name(lam, content, airspeed, participation):
     # a complex pair with damping ratio above 0.99 behaves as two real roots
     osc = abs(lam.imag) > 0.14 * abs(lam.real) and abs(lam.imag) > 1e-6
     # which subsystem the mode belongs to: modal participation factors (unit-free)
-    pg = {"body": _group(participation, LON + LAT), "flap": _group(participation, FLAP),
-          "rotor": _group(participation, ROTOR), "act": _group(participation, SCAS_ACT),
-          "wo": _group(participation, SCAS_WO)}
+    pg = {
+        "body": _group(participation, LON + LAT),
+        "flap": _group(participation, FLAP),
+        "rotor": _group(participation, ROTOR),
+        "act": _group(participation, SCAS_ACT),
+        "wo": _group(participation, SCAS_WO),
+    }
     top = max(pg, key=pg.get)
     if top == "act":
         return "SCAS actuator"
@@ -115,7 +127,7 @@ def _name(lam, content, airspeed, participation):
     body = g["lon"] + g["lat"]
     hover = airspeed < HOVER_SPEED
     if osc:
-        dv = max(VELOCITIES, key=lambda k: sub[k])          # dominant velocity component
+        dv = max(VELOCITIES, key=lambda k: sub[k])  # dominant velocity component
         if dv == "v":
             grp, name = "lat", "lateral hover oscillation" if hover else "Dutch roll"
         elif hover:
@@ -165,7 +177,7 @@ def modes(lm, airspeed=None):
     # rotor speed and engine states as fractions of their trim values (a 1 % rpm
     # change weighs like a 0.01 rad angle); the governor integrator (rad) as the
     # speed error it integrates, via the eigenvalue
-    ref = dict(zip(states, lm.x0))
+    ref = dict(zip(states, lm.x0, strict=False))
     om0 = abs(ref.get("omega", 1.0)) or 1.0
     scales = {"omega": om0, "p_gas": max(abs(ref.get("p_gas", 1.0)), 1.0)}
     out = []
@@ -176,10 +188,9 @@ def modes(lm, airspeed=None):
         sc["gov_int"] = om0 / max(abs(lam[k]), 1e-3)
         content = _content(vec[:, k], states, v_ref, lam[k], sc)
         part = np.abs(vec[:, k] * left[k, :])
-        part = dict(zip(states, part / part.sum()))
+        part = dict(zip(states, part / part.sum(), strict=False))
         wn, zeta, period, th, td = _characteristics(lam[k])
-        out.append(Mode(complex(lam[k]), _name(lam[k], content, airspeed, part), wn, zeta, period, th, td,
-                        content))
+        out.append(Mode(complex(lam[k]), _name(lam[k], content, airspeed, part), wn, zeta, period, th, td, content))
     out.sort(key=lambda m: abs(m.eigenvalue))
     return out
 
@@ -190,5 +201,8 @@ def mode_table(mode_list):
     for m in mode_list:
         ev = f"{m.eigenvalue.real:9.4f} {'+' if m.eigenvalue.imag >= 0 else '-'} {abs(m.eigenvalue.imag):8.4f}i"
         f = lambda v: f"{v:8.2f}" if math.isfinite(v) else f"{'-':>8}"
-        lines.append(f"{m.name:<34} {ev:>22} {m.wn:9.4f} {m.zeta:7.3f} {f(m.period):>9} {f(m.time_to_half)} {f(m.time_to_double)}")
+        lines.append(
+            f"{m.name:<34} {ev:>22} {m.wn:9.4f} {m.zeta:7.3f} {f(m.period):>9} {f(m.time_to_half)} "
+            f"{f(m.time_to_double)}"
+        )
     return "\n".join(lines)

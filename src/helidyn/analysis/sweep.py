@@ -5,6 +5,7 @@ appended to a CSV file row by row (flushed), and a JSON file with the
 metadata and all rows so far is rewritten after every point, so an
 interrupted sweep keeps every point it computed.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -12,28 +13,71 @@ import math
 
 import numpy as np
 
+from helidyn.analysis.trim import TrimCondition, TrimResult, trim
 from helidyn.config.loader import load_aircraft
 from helidyn.model.helicopter import Helicopter
 from helidyn.units import DEG_PER_RAD, FPS_PER_KT
-from helidyn.analysis.trim import TrimCondition, TrimResult, trim
 
 CONDITION_VARIABLES = ("airspeed", "altitude", "climb_rate", "flight_path_angle", "sideslip", "turn_rate", "bank")
 AIRCRAFT_VARIABLES = {"weight": "mass.weight", "cg_station": "mass.cg_station", "cg_waterline": "mass.cg_waterline"}
 
-COLUMNS = ("airspeed_kt", "altitude_ft", "climb_rate_fpm", "sideslip_deg", "turn_rate_deg_s", "weight_lb",
-           "cg_station_in", "success", "message", "lon_in", "col_in", "lat_in", "ped_in", "lon_pct", "col_pct",
-           "lat_pct", "ped_pct", "theta0_deg", "A1s_deg", "B1s_deg", "theta0_tr_deg", "theta_deg", "phi_deg",
-           "a1s_deg", "b1s_deg", "a1_deg", "b1_deg", "mu", "power_hp", "power_mr_hp", "power_tr_hp",
-           "torque_mr_ftlb", "thrust_lb", "tr_thrust_lb", "max_residual", "nfev", "ms")
+COLUMNS = (
+    "airspeed_kt",
+    "altitude_ft",
+    "climb_rate_fpm",
+    "sideslip_deg",
+    "turn_rate_deg_s",
+    "weight_lb",
+    "cg_station_in",
+    "success",
+    "message",
+    "lon_in",
+    "col_in",
+    "lat_in",
+    "ped_in",
+    "lon_pct",
+    "col_pct",
+    "lat_pct",
+    "ped_pct",
+    "theta0_deg",
+    "A1s_deg",
+    "B1s_deg",
+    "theta0_tr_deg",
+    "theta_deg",
+    "phi_deg",
+    "a1s_deg",
+    "b1s_deg",
+    "a1_deg",
+    "b1_deg",
+    "mu",
+    "power_hp",
+    "power_mr_hp",
+    "power_tr_hp",
+    "torque_mr_ftlb",
+    "thrust_lb",
+    "tr_thrust_lb",
+    "max_residual",
+    "nfev",
+    "ms",
+)
 
 
 def row_of(res: TrimResult, weight, cg_station):
     c = res.condition
-    r = {"airspeed_kt": c.airspeed / FPS_PER_KT, "altitude_ft": c.altitude,
-         "climb_rate_fpm": c.airspeed * math.sin(c.gamma) * 60.0, "sideslip_deg": res.sideslip * DEG_PER_RAD,
-         "turn_rate_deg_s": res.turn_rate * DEG_PER_RAD, "weight_lb": weight, "cg_station_in": cg_station,
-         "success": res.success, "message": res.message, "max_residual": res.max_residual, "nfev": res.nfev,
-         "ms": res.seconds * 1e3}
+    r = {
+        "airspeed_kt": c.airspeed / FPS_PER_KT,
+        "altitude_ft": c.altitude,
+        "climb_rate_fpm": c.airspeed * math.sin(c.gamma) * 60.0,
+        "sideslip_deg": res.sideslip * DEG_PER_RAD,
+        "turn_rate_deg_s": res.turn_rate * DEG_PER_RAD,
+        "weight_lb": weight,
+        "cg_station_in": cg_station,
+        "success": res.success,
+        "message": res.message,
+        "max_residual": res.max_residual,
+        "nfev": res.nfev,
+        "ms": res.seconds * 1e3,
+    }
     for k, v in res.controls_in.items():
         r[f"{k}_in"] = v
     for k, v in res.controls_percent.items():
@@ -58,8 +102,8 @@ def row_of(res: TrimResult, weight, cg_station):
 class SweepResult:
     variable: str
     values: list
-    results: list          # TrimResult per point
-    rows: list             # flat dicts (COLUMNS)
+    results: list  # TrimResult per point
+    rows: list  # flat dicts (COLUMNS)
 
     @property
     def success(self):
@@ -69,8 +113,15 @@ class SweepResult:
         return np.array([r[name] for r in self.rows], dtype=float)
 
 
-def sweep(heli: Helicopter | None = None, variable="airspeed", values=(), base: TrimCondition | None = None,
-          progress=None, on_point=None, stop_on_failure=False) -> SweepResult:
+def sweep(
+    heli: Helicopter | None = None,
+    variable="airspeed",
+    values=(),
+    base: TrimCondition | None = None,
+    progress=None,
+    on_point=None,
+    stop_on_failure=False,
+) -> SweepResult:
     """Trim at each value of ``variable`` (internal units), each starting from its neighbour.
 
     ``variable``: a :class:`TrimCondition` field (airspeed, altitude,
@@ -82,7 +133,9 @@ def sweep(heli: Helicopter | None = None, variable="airspeed", values=(), base: 
     heli = heli or Helicopter(load_aircraft())
     base = base or TrimCondition()
     if variable not in CONDITION_VARIABLES and variable not in AIRCRAFT_VARIABLES:
-        raise ValueError(f"cannot sweep {variable!r}; allowed: {', '.join(CONDITION_VARIABLES + tuple(AIRCRAFT_VARIABLES))}")
+        raise ValueError(
+            f"cannot sweep {variable!r}; allowed: {', '.join(CONDITION_VARIABLES + tuple(AIRCRAFT_VARIABLES))}"
+        )
     values = [float(v) for v in values]
     if not values or not all(math.isfinite(v) for v in values):
         raise ValueError("sweep values must be a non-empty list of finite numbers")
@@ -98,7 +151,7 @@ def sweep(heli: Helicopter | None = None, variable="airspeed", values=(), base: 
             cond = dataclasses.replace(base, **{variable: v})
         res = trim(h, cond, guess=prev)
         if not res.success and prev is not None and res.max_residual > 1.0:
-            res = trim(h, cond)                   # continuation failed: start afresh
+            res = trim(h, cond)  # continuation failed: start afresh
         results.append(res)
         row = row_of(res, h.aircraft.mass.weight, h.aircraft.mass.cg_station)
         rows.append(row)

@@ -20,6 +20,7 @@ reported as successful only if every residual is below the stated tolerance
 *and* every control is within its travel *and* the power required does not
 exceed the power available.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -30,21 +31,69 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import root
 
+from helidyn.config.loader import load_aircraft
 from helidyn.model.controls import NAMES as CONTROL_NAMES
 from helidyn.model.controls import check_travel, to_percent
-from helidyn.config.loader import load_aircraft
 from helidyn.model.helicopter import Helicopter
-from helidyn.model.indices import D_A1W, D_B1W, D_CT, D_MU, D_P_MR, D_P_REQ, D_P_TR, D_Q, D_THETA0, D_THETA0_TR, D_A1S, D_B1S, D_TOTAL, D_TR_Q, D_TR_T, D_T
+from helidyn.model.indices import (
+    D_A1S,
+    D_A1W,
+    D_B1S,
+    D_B1W,
+    D_CT,
+    D_MU,
+    D_P_MR,
+    D_P_REQ,
+    D_P_TR,
+    D_Q,
+    D_T,
+    D_THETA0,
+    D_THETA0_TR,
+    D_TOTAL,
+    D_TR_Q,
+    D_TR_T,
+    NX,
+    P_G,
+    P_MASS,
+    P_OMEGA0,
+    P_PE0,
+    P_SCAS_AUTH,
+    P_SCAS_AXIS,
+    P_SCAS_TAU_ACT,
+    P_SCAS_XREF,
+    P_WIND_D,
+    P_WIND_E,
+    P_WIND_N,
+    X_A0,
+    X_A0DOT,
+    X_A1S,
+    X_A1SDOT,
+    X_ACT0,
+    X_B1S,
+    X_B1SDOT,
+    X_OMEGA,
+    X_P,
+    X_PGAS,
+    X_Q,
+    X_Q0,
+    X_Q3,
+    X_R,
+    X_THROTTLE,
+    X_U,
+    X_V,
+    X_W,
+    X_WO0,
+    X_ZD,
+)
 from helidyn.model.rigid_body import quat_from_euler
 from helidyn.units import DEG_PER_RAD, FPS_PER_KT
-from helidyn.model.indices import NX, P_G, P_MASS, P_OMEGA0, P_PE0, P_SCAS_AUTH, P_SCAS_AXIS, P_SCAS_TAU_ACT, P_SCAS_XREF, P_WIND_D, P_WIND_E, P_WIND_N, X_A0, X_A0DOT, X_A1S, X_A1SDOT, X_ACT0, X_B1S, X_B1SDOT, X_OMEGA, X_P, X_PGAS, X_Q, X_Q0, X_Q3, X_R, X_THROTTLE, X_U, X_V, X_W, X_WO0, X_ZD
 
 # Convergence tolerances on the residuals (internal units).  Chosen far below
 # anything observable: 1e-6 ft/s^2 of acceleration is 3e-8 g; 1e-7 rad/s^2 of
 # angular acceleration would take 10 s to build 0.0003 deg/s of rate.
-TOL_ACCEL = 1e-6      # ft/s^2
-TOL_ANGULAR = 1e-7    # rad/s^2
-TOL_FLAP = 1e-6       # rad/s^2 (flapping accelerations)
+TOL_ACCEL = 1e-6  # ft/s^2
+TOL_ANGULAR = 1e-7  # rad/s^2
+TOL_FLAP = 1e-6  # rad/s^2 (flapping accelerations)
 
 
 class TrimError(ValueError):
@@ -61,6 +110,7 @@ class TrimCondition:
     (rad/s, right positive) or ``bank`` (rad) for a steady turn; ``lateral``
     one of "sideslip", "wings_level", "ball_centred".
     """
+
     airspeed: float = 0.0
     altitude: float = 0.0
     climb_rate: float | None = None
@@ -75,17 +125,22 @@ class TrimCondition:
         def finite(name, v):
             if v is not None and not math.isfinite(float(v)):
                 raise TrimError(f"trim condition {name} = {v!r}: must be a finite number")
+
         for f in dataclasses.fields(self):
             if f.name != "lateral":
                 finite(f.name, getattr(self, f.name))
         if self.airspeed < 0:
-            raise TrimError(f"trim condition airspeed = {self.airspeed!r} ft/s: must be >= 0 "
-                            "(use sideslip = 180 deg for rearward flight)")
+            raise TrimError(
+                f"trim condition airspeed = {self.airspeed!r} ft/s: must be >= 0 "
+                "(use sideslip = 180 deg for rearward flight)"
+            )
         if self.climb_rate is not None and self.flight_path_angle is not None:
             raise TrimError("give either climb_rate or flight_path_angle, not both")
         if self.climb_rate is not None and abs(self.climb_rate) > self.airspeed + 1e-12:
-            raise TrimError(f"climb rate {self.climb_rate:.4g} ft/s exceeds the airspeed "
-                            f"{self.airspeed:.4g} ft/s: the airspeed includes the vertical component")
+            raise TrimError(
+                f"climb rate {self.climb_rate:.4g} ft/s exceeds the airspeed "
+                f"{self.airspeed:.4g} ft/s: the airspeed includes the vertical component"
+            )
         if self.turn_rate is not None and self.bank is not None:
             raise TrimError("give either turn_rate or bank, not both")
         if self.lateral not in ("sideslip", "wings_level", "ball_centred"):
@@ -128,6 +183,7 @@ class TrimResult:
     (the helicopter's parameter vector carries the trim engine power);
     ``last_iterate`` keeps the solver's final point for diagnosis.
     """
+
     success: bool
     message: str
     condition: TrimCondition
@@ -156,9 +212,11 @@ class TrimResult:
             return f"trim failed at {self.condition.describe()}: {self.message}"
         c = self.controls_in
         a = self.attitude_deg
-        return (f"{self.condition.describe()}: lon {c['lon']:.3f} in, col {c['col']:.3f} in, "
-                f"lat {c['lat']:.3f} in, ped {c['ped']:.3f} in; theta {a['theta']:.2f} deg, "
-                f"phi {a['phi']:.2f} deg; power {self.power_hp['total']:.0f} hp")
+        return (
+            f"{self.condition.describe()}: lon {c['lon']:.3f} in, col {c['col']:.3f} in, "
+            f"lat {c['lat']:.3f} in, ped {c['ped']:.3f} in; theta {a['theta']:.2f} deg, "
+            f"phi {a['phi']:.2f} deg; power {self.power_hp['total']:.0f} hp"
+        )
 
 
 def _kinematics(cond, theta, phi, beta_f, psidot):
@@ -205,16 +263,16 @@ class _Problem:
         assert len(rnames) == len(names)
         g = heli.prm[P_G]
         om = heli.prm[P_OMEGA0]
-        scale = [1 / g, 1 / g, 1 / g, 1.0, 1.0, 1.0, 1 / om ** 2, 1 / om ** 2]
+        scale = [1 / g, 1 / g, 1 / g, 1.0, 1.0, 1.0, 1 / om**2, 1 / om**2]
         if self.articulated:
-            scale.append(1 / om ** 2)
+            scale.append(1 / om**2)
         if cond.lateral == "ball_centred":
             scale.append(1 / g)
         self.scale = np.array(scale)
         self.nfev = 0
 
     def unpack(self, z):
-        d = dict(zip(self.names, z))
+        d = dict(zip(self.names, z, strict=False))
         cond = self.cond
         theta = d["theta"]
         phi = d.get("phi", 0.0 if cond.bank is None else cond.bank)
@@ -233,9 +291,9 @@ class _Problem:
         q = quat_from_euler(phi, theta, self.cond.heading)
         c = dcm_body_to_ned(*q)
         wind = heli.prm[[P_WIND_N, P_WIND_E, P_WIND_D]]
-        x[X_U:X_W + 1] = vb + c.T @ wind
-        x[X_P:X_R + 1] = rates
-        x[X_Q0:X_Q3 + 1] = q
+        x[X_U : X_W + 1] = vb + c.T @ wind
+        x[X_P : X_R + 1] = rates
+        x[X_Q0 : X_Q3 + 1] = q
         x[X_ZD] = -self.cond.altitude
         x[X_A0] = d.get("a0", heli.aircraft.main_rotor.precone)
         x[X_A1S] = d["a1s"]
@@ -250,14 +308,14 @@ class _Problem:
     def _scas_at_reference(self, x, u, theta, phi):
         """SCAS at its reference: feedback zero, washouts settled, actuators at the feed-forward command."""
         prm = self.heli.prm
-        prm[P_SCAS_XREF:P_SCAS_XREF + 8] = (x[X_U], x[X_W], x[X_Q], theta, x[X_V], x[X_P], phi, x[X_R])
+        prm[P_SCAS_XREF : P_SCAS_XREF + 8] = (x[X_U], x[X_W], x[X_Q], theta, x[X_V], x[X_P], phi, x[X_R])
         kff, _ = self.scas.gains_at(self.cond.airspeed)
         cmd = kff @ u[:4]
         for j in range(4):
             on = prm[P_SCAS_AXIS + j] > 0.5
             lim = prm[P_SCAS_AUTH + j]
             x[X_ACT0 + j] = min(max(cmd[j], -lim), lim) if on and prm[P_SCAS_TAU_ACT + j] > 0 else 0.0
-        x[X_WO0:X_WO0 + 8] = 0.0
+        x[X_WO0 : X_WO0 + 8] = 0.0
 
     def residual(self, z, scaled=True):
         self.nfev += 1
@@ -272,9 +330,19 @@ class _Problem:
         return r * self.scale if scaled else r
 
     def guess(self):
-        d = {"lon": 0.0, "col": 0.5 * self.heli.aircraft.controls.col_travel, "lat": 0.0, "ped": 0.0,
-             "theta": 0.0, "phi": 0.0, "a1s": 0.0, "b1s": 0.0, "a0": self.heli.aircraft.main_rotor.precone,
-             "sideslip": self.cond.sideslip, "turn_rate": 0.0}
+        d = {
+            "lon": 0.0,
+            "col": 0.5 * self.heli.aircraft.controls.col_travel,
+            "lat": 0.0,
+            "ped": 0.0,
+            "theta": 0.0,
+            "phi": 0.0,
+            "a1s": 0.0,
+            "b1s": 0.0,
+            "a0": self.heli.aircraft.main_rotor.precone,
+            "sideslip": self.cond.sideslip,
+            "turn_rate": 0.0,
+        }
         return np.array([d[n] for n in self.names])
 
 
@@ -301,8 +369,9 @@ def _solve(prob, z0):
     return z, r, ok
 
 
-def trim(heli: Helicopter | None = None, condition: TrimCondition | None = None, *, guess=None,
-         raise_on_failure=False, **kw) -> TrimResult:
+def trim(
+    heli: Helicopter | None = None, condition: TrimCondition | None = None, *, guess=None, raise_on_failure=False, **kw
+) -> TrimResult:
     """Trim the helicopter at a steady condition.
 
     ``condition`` or keyword arguments of :class:`TrimCondition` (internal
@@ -315,20 +384,30 @@ def trim(heli: Helicopter | None = None, condition: TrimCondition | None = None,
     cond = (condition or TrimCondition(**kw)).validate()
     prob = _Problem(heli, cond)
     if isinstance(guess, TrimResult):
-        guess = guess.last_iterate if guess.last_iterate is not None and len(guess.last_iterate) == len(prob.names) else None
+        guess = (
+            guess.last_iterate
+            if guess.last_iterate is not None and len(guess.last_iterate) == len(prob.names)
+            else None
+        )
     z0 = prob.guess() if guess is None else np.asarray(guess, dtype=float)
     z, r, ok = _solve(prob, z0)
     if not ok and guess is None and cond.airspeed > 0:
         # continuation from hover: march the airspeed up in steps
         zc = prob.guess()
         for frac in np.linspace(0.2, 1.0, 5):
-            sub = _Problem(heli, dataclasses.replace(cond, airspeed=cond.airspeed * frac,
-                                                     climb_rate=None if cond.climb_rate is None else cond.climb_rate * frac))
+            sub = _Problem(
+                heli,
+                dataclasses.replace(
+                    cond,
+                    airspeed=cond.airspeed * frac,
+                    climb_rate=None if cond.climb_rate is None else cond.climb_rate * frac,
+                ),
+            )
             zc, _, okc = _solve(sub, zc)
             prob.nfev += sub.nfev
         z, r, ok = _solve(prob, zc)
     res = TrimResult(success=False, message="", condition=cond, last_iterate=z, nfev=prob.nfev)
-    res.residuals = dict(zip(prob.rnames, (float(v) for v in r)))
+    res.residuals = dict(zip(prob.rnames, (float(v) for v in r), strict=False))
     tol = _tolerances(prob)
     res.max_residual = float(np.max(np.abs(r) / tol)) if np.all(np.isfinite(r)) else math.inf
     x, u = prob.build(z)
@@ -338,15 +417,19 @@ def trim(heli: Helicopter | None = None, condition: TrimCondition | None = None,
     limits = []
     if not ok:
         worst = max(range(len(r)), key=lambda i: abs(r[i]) / tol[i]) if np.all(np.isfinite(r)) else 0
-        res.message = (f"no equilibrium found: residual {prob.rnames[worst]} = {r[worst]:.3g} "
-                       f"(tolerance {tol[worst]:.1g}) after {prob.nfev} evaluations")
+        res.message = (
+            f"no equilibrium found: residual {prob.rnames[worst]} = {r[worst]:.3g} "
+            f"(tolerance {tol[worst]:.1g}) after {prob.nfev} evaluations"
+        )
     else:
         for name, v, lo, hi in check_travel(ac, u):
             over = v - hi if v > hi else lo - v
             limits.append(f"{name} control {v:.3f} in is outside its travel [{lo:g}, {hi:g}] in by {over:.3f} in")
         if p_req > ac.engine.power_max:
-            limits.append(f"power required {p_req:.0f} hp exceeds the power available "
-                          f"{ac.engine.power_max:.0f} hp by {p_req - ac.engine.power_max:.0f} hp")
+            limits.append(
+                f"power required {p_req:.0f} hp exceeds the power available "
+                f"{ac.engine.power_max:.0f} hp by {p_req - ac.engine.power_max:.0f} hp"
+            )
         if limits:
             res.message = "equilibrium exists but is not flyable: " + "; ".join(limits)
         else:
@@ -356,21 +439,37 @@ def trim(heli: Helicopter | None = None, condition: TrimCondition | None = None,
     # Table J-1's CTM read as a blade-loading limit (C_T/sigma)max: the model has no stall, so only warn
     ct_sigma = float(dg[D_CT]) / ac.main_rotor.solidity
     if ct_sigma > ac.main_rotor.ct_max:
-        res.warnings.append(f"blade loading C_T/sigma = {ct_sigma:.3f} exceeds CTM = {ac.main_rotor.ct_max:g}: "
-                            "the real rotor would stall; the model (no stall, App. C) does not")
+        res.warnings.append(
+            f"blade loading C_T/sigma = {ct_sigma:.3f} exceeds CTM = {ac.main_rotor.ct_max:g}: "
+            "the real rotor would stall; the model (no stall, App. C) does not"
+        )
     d, theta, phi, beta_f, psidot = prob.unpack(z)
     res.sideslip = float(beta_f)
     res.turn_rate = float(psidot)
-    res.controls_in = dict(zip(CONTROL_NAMES, (float(v) for v in u[:4])))
-    res.controls_percent = dict(zip(CONTROL_NAMES, to_percent(ac, u)))
-    res.blade_angles_deg = {"theta0": dg[D_THETA0] * DEG_PER_RAD, "A1s": dg[D_A1S] * DEG_PER_RAD,
-                            "B1s": dg[D_B1S] * DEG_PER_RAD, "theta0_tr": dg[D_THETA0_TR] * DEG_PER_RAD}
-    res.flapping_deg = {"a0": x[X_A0] * DEG_PER_RAD, "a1s": x[X_A1S] * DEG_PER_RAD, "b1s": x[X_B1S] * DEG_PER_RAD,
-                        "a1": dg[D_A1W] * DEG_PER_RAD, "b1": dg[D_B1W] * DEG_PER_RAD, "mu": float(dg[D_MU])}
+    res.controls_in = dict(zip(CONTROL_NAMES, (float(v) for v in u[:4]), strict=False))
+    res.controls_percent = dict(zip(CONTROL_NAMES, to_percent(ac, u), strict=False))
+    res.blade_angles_deg = {
+        "theta0": dg[D_THETA0] * DEG_PER_RAD,
+        "A1s": dg[D_A1S] * DEG_PER_RAD,
+        "B1s": dg[D_B1S] * DEG_PER_RAD,
+        "theta0_tr": dg[D_THETA0_TR] * DEG_PER_RAD,
+    }
+    res.flapping_deg = {
+        "a0": x[X_A0] * DEG_PER_RAD,
+        "a1s": x[X_A1S] * DEG_PER_RAD,
+        "b1s": x[X_B1S] * DEG_PER_RAD,
+        "a1": dg[D_A1W] * DEG_PER_RAD,
+        "b1": dg[D_B1W] * DEG_PER_RAD,
+        "mu": float(dg[D_MU]),
+    }
     res.attitude_deg = {"theta": theta * DEG_PER_RAD, "phi": phi * DEG_PER_RAD, "psi": cond.heading * DEG_PER_RAD}
     res.power_hp = {"main_rotor": float(dg[D_P_MR]), "tail_rotor": float(dg[D_P_TR]), "total": p_req}
-    res.torque_ftlb = {"main_rotor": float(dg[D_Q]), "tail_rotor": float(dg[D_TR_Q]),
-                       "thrust_lb": float(dg[D_T]), "tail_rotor_thrust_lb": float(dg[D_TR_T])}
+    res.torque_ftlb = {
+        "main_rotor": float(dg[D_Q]),
+        "tail_rotor": float(dg[D_TR_Q]),
+        "thrust_lb": float(dg[D_T]),
+        "tail_rotor_thrust_lb": float(dg[D_TR_T]),
+    }
     if res.success:
         pnew = prob.heli.prm.copy()
         pnew[P_PE0] = p_req

@@ -1,4 +1,5 @@
 """``python -m helidyn.cli``: the command line."""
+
 import sys
 
 from helidyn.cli.main import main

@@ -4,6 +4,7 @@
 Only light modules are imported here; the model (numpy, numba) is imported inside the functions that
 need it, so building the parser (``helidyn --help``) stays fast.
 """
+
 from __future__ import annotations
 
 import json
@@ -19,11 +20,21 @@ class CliError(ValueError):
 # ----------------------------------------------------------------------------- options
 def add_common_options(p):
     """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format``."""
-    p.add_argument("--aircraft", metavar="FILE", default=None, help="aircraft TOML file or built-in name (default: ah1g)")
-    p.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="override a parameter (section.key, alias such as weight, or Table J-1 mnemonic); repeatable")
-    p.add_argument("--rpm", choices=("governed", "constant"), default="governed",
-                   help="rotor-speed model: governed (10-DOF, default) or constant (9-DOF)")
+    p.add_argument(
+        "--aircraft", metavar="FILE", default=None, help="aircraft TOML file or built-in name (default: ah1g)"
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="override a parameter (section.key, alias such as weight, or Table J-1 mnemonic); repeatable",
+    )
+    p.add_argument(
+        "--rpm",
+        choices=("governed", "constant"),
+        default="governed",
+        help="rotor-speed model: governed (10-DOF, default) or constant (9-DOF)",
+    )
     p.add_argument("--scas", metavar="FILE", help="SCAS configuration (TOML) or built-in name, e.g. ah1g_example")
     p.add_argument("--quiet", action="store_true", help="print less")
     p.add_argument("--output", metavar="DIR", help="write results into DIR")
@@ -36,12 +47,18 @@ def add_condition_options(p):
     p.add_argument("--altitude", default="0ft", help="altitude above sea level, e.g. 2000ft")
     p.add_argument("--climb", help="climb rate, e.g. 500fpm (negative: descent)")
     p.add_argument("--gamma", help="flight-path angle, e.g. -6deg")
-    p.add_argument("--sideslip", default="0deg", help="track angle from the heading (180deg: rearward, 90deg: to the right)")
+    p.add_argument(
+        "--sideslip", default="0deg", help="track angle from the heading (180deg: rearward, 90deg: to the right)"
+    )
     p.add_argument("--heading", default="0deg", help="heading, e.g. 90deg")
     p.add_argument("--turn-rate", dest="turn_rate", help="steady turn rate, e.g. 3deg/s (right positive)")
     p.add_argument("--bank", help="steady turn with this bank angle, e.g. 30deg")
-    p.add_argument("--lateral", choices=("sideslip", "wings_level", "ball_centred"), default="sideslip",
-                   help="lateral trim option (default: given sideslip)")
+    p.add_argument(
+        "--lateral",
+        choices=("sideslip", "wings_level", "ball_centred"),
+        default="sideslip",
+        help="lateral trim option (default: given sideslip)",
+    )
 
 
 # ----------------------------------------------------------------------------- values
@@ -99,7 +116,8 @@ def condition(args):
         heading=quantity(args.heading, "angle", "deg", "--heading") or 0.0,
         turn_rate=quantity(args.turn_rate, "angular_rate", "deg/s", "--turn-rate"),
         bank=quantity(args.bank, "angle", "deg", "--bank"),
-        lateral=args.lateral)
+        lateral=args.lateral,
+    )
 
 
 def trim_from_args(args, heli=None):
@@ -133,6 +151,7 @@ def write_output(args, name, payload_rows, json_payload):
         path.write_text(json.dumps(json_payload, indent=1, default=str))
     else:
         import csv
+
         path = out / f"{name}.csv"
         with open(path, "w", newline="") as f:
             w = csv.writer(f)

@@ -11,6 +11,7 @@ the verbs share is in :mod:`helidyn.cli.common`.  :func:`main` can be called in 
 and again: it keeps no state, writes to ``sys.stdout``/``sys.stderr`` as they are when it runs,
 returns the exit code (never calls ``sys.exit``) and leaves the signal handlers as it found them.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -39,9 +40,14 @@ __all__ = ["CliError", "COMMANDS", "EPILOG", "build_parser", "main"]
 
 
 def build_parser():
-    ap = argparse.ArgumentParser(prog="helidyn", description="NASA TM-84281 helicopter model (AH-1G built in).",
-                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EPILOG)
+    ap = argparse.ArgumentParser(
+        prog="helidyn",
+        description="NASA TM-84281 helicopter model (AH-1G built in).",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG,
+    )
     from helidyn import __version__
+
     ap.add_argument("--version", action="version", version=f"helidyn {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
@@ -56,7 +62,13 @@ def _join_negative_values(argv):
     while i < len(argv):
         a = argv[i]
         nxt = argv[i + 1] if i + 1 < len(argv) else ""
-        if a.startswith("--") and "=" not in a and len(nxt) > 1 and nxt[0] == "-" and (nxt[1].isdigit() or nxt[1] == "."):
+        if (
+            a.startswith("--")
+            and "=" not in a
+            and len(nxt) > 1
+            and nxt[0] == "-"
+            and (nxt[1].isdigit() or nxt[1] == ".")
+        ):
             out.append(f"{a}={nxt}")
             i += 2
             continue
@@ -76,7 +88,7 @@ def main(argv=None) -> int:
     with _SignalsRestored():
         try:
             return _run(argv)
-        except SystemExit as exc:          # argparse: usage errors (2), --help and --version (0)
+        except SystemExit as exc:  # argparse: usage errors (2), --help and --version (0)
             return _exit_code(exc)
 
 
@@ -87,10 +99,15 @@ def _run(argv):
     args = build_parser().parse_args(_join_negative_values(argv))
     if args.command != "info" and not getattr(args, "quiet", False):
         from helidyn._jit import cache_is_cold
+
         if cache_is_cold():
-            print("helidyn: compiling the model (first run after install or upgrade; about 20 s, "
-                  "then cached)...", file=sys.stderr, flush=True)
+            print(
+                "helidyn: compiling the model (first run after install or upgrade; about 20 s, then cached)...",
+                file=sys.stderr,
+                flush=True,
+            )
     from helidyn.config.loader import ConfigError
+
     try:
         return args.func(args)
     except (ConfigError, CliError, ValueError, ImportError) as exc:
@@ -101,10 +118,14 @@ def _run(argv):
         return 130
     except Exception as exc:  # an internal error: one line, the traceback on request
         import os
+
         if os.environ.get("HELIDYN_DEBUG"):
             raise
-        print(f"helidyn: internal error: {type(exc).__name__}: {exc} (set HELIDYN_DEBUG=1 for the traceback; "
-              "please report it)", file=sys.stderr)
+        print(
+            f"helidyn: internal error: {type(exc).__name__}: {exc} (set HELIDYN_DEBUG=1 for the traceback; "
+            "please report it)",
+            file=sys.stderr,
+        )
         return 3
 
 

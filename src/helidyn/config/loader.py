@@ -14,17 +14,19 @@ that catches a value typed in the wrong unit.  ``source`` and ``note`` are free
 text.  Every problem raises :class:`ConfigError` naming the file, the key, the
 value and what is allowed.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
 import tomllib
+from collections.abc import Mapping
 from importlib import resources
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
-from helidyn.constants import RHO_SL
 from helidyn.config.schema import SECTIONS, Param, all_params, lookup
+from helidyn.constants import RHO_SL
 
 BUILTIN = {"ah1g": "ah1g.toml", "bo105": "bo105.toml"}
 SOLIDITY_TOL = 0.01  # 1 %: Table J-1 rounds sigma to 3 significant figures (0.0651 vs 0.06511)
@@ -75,6 +77,7 @@ class Aircraft:
     Sections are attributes (``ac.main_rotor.radius``); ``derived`` holds the
     quantities computed once from them (:mod:`helidyn.config.derived`).
     """
+
     name: str
     description: str
     source_file: str
@@ -95,7 +98,7 @@ class Aircraft:
         section, prm = lookup(name)
         return getattr(getattr(self, section), prm.key)
 
-    def replace(self, overrides: Mapping[str, Any] | None = None, **kw) -> "Aircraft":
+    def replace(self, overrides: Mapping[str, Any] | None = None, **kw) -> Aircraft:
         """A new validated aircraft with some parameters changed.
 
         Keys are ``section.key`` (``"mass.weight"``), aliases (``weight``,
@@ -107,13 +110,22 @@ class Aircraft:
             try:
                 section, prm = lookup(name)
             except KeyError:
-                raise ConfigError("override", name, value,
-                                  "unknown parameter; use section.key (e.g. mass.weight), an alias "
-                                  "(weight, cg_station, cg_waterline, cg_buttline, rotor_speed) or a "
-                                  "Table J-1 mnemonic (e.g. WAITIC)") from None
+                raise ConfigError(
+                    "override",
+                    name,
+                    value,
+                    "unknown parameter; use section.key (e.g. mass.weight), an alias "
+                    "(weight, cg_station, cg_waterline, cg_buttline, rotor_speed) or a "
+                    "Table J-1 mnemonic (e.g. WAITIC)",
+                ) from None
             data[section][prm.key] = value
-        return from_dict(data, source=f"{self.source_file} (with overrides)", name=self.name,
-                         description=self.description, file_label="override")
+        return from_dict(
+            data,
+            source=f"{self.source_file} (with overrides)",
+            name=self.name,
+            description=self.description,
+            file_label="override",
+        )
 
 
 def as_dict(ac: Aircraft) -> dict:
@@ -127,25 +139,33 @@ def _check_value(file, section, prm: Param, raw):
     if isinstance(raw, dict):
         extra = set(raw) - _META_KEYS
         if extra:
-            raise ConfigError(file, f"{key}.{sorted(extra)[0]}", raw[sorted(extra)[0]],
-                              f"unknown field; a parameter table may hold {', '.join(sorted(_META_KEYS))}")
+            raise ConfigError(
+                file,
+                f"{key}.{sorted(extra)[0]}",
+                raw[sorted(extra)[0]],
+                f"unknown field; a parameter table may hold {', '.join(sorted(_META_KEYS))}",
+            )
         if "value" not in raw:
             raise ConfigError(file, key, _MISSING, "the parameter table has no 'value'")
         if "unit" in raw and raw["unit"] != prm.unit:
-            raise ConfigError(file, f"{key}.unit", raw["unit"],
-                              f"this parameter is given in {prm.unit!r}; convert the value")
+            raise ConfigError(
+                file, f"{key}.unit", raw["unit"], f"this parameter is given in {prm.unit!r}; convert the value"
+            )
         if "mnemonic" in raw and prm.mnemonic and str(raw["mnemonic"]).upper() != prm.mnemonic:
-            raise ConfigError(file, f"{key}.mnemonic", raw["mnemonic"],
-                              f"Table J-1 mnemonic of {key} is {prm.mnemonic!r}")
+            raise ConfigError(
+                file, f"{key}.mnemonic", raw["mnemonic"], f"Table J-1 mnemonic of {key} is {prm.mnemonic!r}"
+            )
         value = raw["value"]
     if prm.kind == "str":
         if not isinstance(value, str) or value not in prm.choices:
             raise ConfigError(file, key, value, prm.allowed())
         return value
     if prm.kind == "vector4":
-        if (not isinstance(value, (list, tuple)) or len(value) != 4
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                           and math.isfinite(v) for v in value)):
+        if (
+            not isinstance(value, (list, tuple))
+            or len(value) != 4
+            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+        ):
             raise ConfigError(file, key, value, prm.allowed())
         return tuple(float(v) for v in value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -170,35 +190,63 @@ def _check_consistency(file, v):
     mr, tr, m = v["main_rotor"], v["tail_rotor"], v["mass"]
     sig = mr["blades"] * mr["chord"] / (math.pi * mr["radius"])
     if abs(mr["solidity"] - sig) > SOLIDITY_TOL * sig:
-        raise ConfigError(file, "main_rotor.solidity", mr["solidity"],
-                          f"inconsistent with blades*chord/(pi*radius) = {sig:.5f}; allowed within "
-                          f"{SOLIDITY_TOL:.0%}")
+        raise ConfigError(
+            file,
+            "main_rotor.solidity",
+            mr["solidity"],
+            f"inconsistent with blades*chord/(pi*radius) = {sig:.5f}; allowed within {SOLIDITY_TOL:.0%}",
+        )
     sig_tr = tr["blades"] * tr["chord"] / (math.pi * tr["radius"])
     if abs(tr["solidity"] - sig_tr) > SOLIDITY_TOL * sig_tr:
-        raise ConfigError(file, "tail_rotor.solidity", tr["solidity"],
-                          f"inconsistent with blades*chord/(pi*radius) = {sig_tr:.5f}; allowed within "
-                          f"{SOLIDITY_TOL:.0%}")
+        raise ConfigError(
+            file,
+            "tail_rotor.solidity",
+            tr["solidity"],
+            f"inconsistent with blades*chord/(pi*radius) = {sig_tr:.5f}; allowed within {SOLIDITY_TOL:.0%}",
+        )
     gam = RHO_SL * mr["lift_slope"] * mr["chord"] * mr["radius"] ** 4 / mr["flap_inertia"]
     if abs(mr["lock_number"] - gam) > LOCK_TOL * gam:
-        raise ConfigError(file, "main_rotor.flap_inertia", mr["flap_inertia"],
-                          f"inconsistent with the Lock number: rho0*a*c*R^4/I_beta = {gam:.4f} against "
-                          f"lock_number = {mr['lock_number']}; allowed within {LOCK_TOL:.0%}")
+        raise ConfigError(
+            file,
+            "main_rotor.flap_inertia",
+            mr["flap_inertia"],
+            f"inconsistent with the Lock number: rho0*a*c*R^4/I_beta = {gam:.4f} against "
+            f"lock_number = {mr['lock_number']}; allowed within {LOCK_TOL:.0%}",
+        )
     if mr["type"] == "teetering" and (mr["hinge_offset"] != 0.0 or mr["flap_spring"] != 0.0):
-        raise ConfigError(file, "main_rotor.hinge_offset", mr["hinge_offset"],
-                          "a teetering rotor flaps about the rotor centre: hinge_offset and "
-                          "flap_spring must be 0 (use type = 'articulated' for a hinged or hingeless rotor)")
+        raise ConfigError(
+            file,
+            "main_rotor.hinge_offset",
+            mr["hinge_offset"],
+            "a teetering rotor flaps about the rotor centre: hinge_offset and "
+            "flap_spring must be 0 (use type = 'articulated' for a hinged or hingeless rotor)",
+        )
     ixx, iyy, izz, ixz = m["ixx"], m["iyy"], m["izz"], m["ixz"]
     if ixx * izz - ixz * ixz <= 0.0:
-        raise ConfigError(file, "mass.ixz", ixz, f"|ixz| must be below sqrt(ixx*izz) = "
-                          f"{math.sqrt(ixx * izz):.1f} for a positive-definite inertia tensor")
+        raise ConfigError(
+            file,
+            "mass.ixz",
+            ixz,
+            f"|ixz| must be below sqrt(ixx*izz) = {math.sqrt(ixx * izz):.1f} for a positive-definite inertia tensor",
+        )
     for a, b, c, name in ((ixx, iyy, izz, "izz"), (iyy, izz, ixx, "ixx"), (izz, ixx, iyy, "iyy")):
         if a + b < c:
-            raise ConfigError(file, f"mass.{name}", c, "violates the triangle inequality of principal "
-                              "inertias (each must not exceed the sum of the other two)")
+            raise ConfigError(
+                file,
+                f"mass.{name}",
+                c,
+                "violates the triangle inequality of principal "
+                "inertias (each must not exceed the sum of the other two)",
+            )
 
 
-def from_dict(data: Mapping[str, Any], source: str = "<dict>", name: str = "", description: str = "",
-              file_label: str | None = None) -> Aircraft:
+def from_dict(
+    data: Mapping[str, Any],
+    source: str = "<dict>",
+    name: str = "",
+    description: str = "",
+    file_label: str | None = None,
+) -> Aircraft:
     """Validate a nested mapping (as read from TOML) into an :class:`Aircraft`."""
     file = source if file_label is None else file_label
     meta = data.get("aircraft", {})
@@ -206,8 +254,7 @@ def from_dict(data: Mapping[str, Any], source: str = "<dict>", name: str = "", d
         raise ConfigError(file, "aircraft", meta, "must be a table with name and description")
     for top in data:
         if top not in SECTIONS and top != "aircraft":
-            raise ConfigError(file, top, _MISSING, "unknown section; allowed: aircraft, "
-                              + ", ".join(SECTIONS))
+            raise ConfigError(file, top, _MISSING, "unknown section; allowed: aircraft, " + ", ".join(SECTIONS))
     values: dict[str, dict] = {}
     for section, params in SECTIONS.items():
         raw = data.get(section)
@@ -218,14 +265,19 @@ def from_dict(data: Mapping[str, Any], source: str = "<dict>", name: str = "", d
         known = {p.key for p in params}
         for k in raw:
             if k not in known:
-                raise ConfigError(file, f"{section}.{k}", raw[k], "unknown key; allowed keys: "
-                                  + ", ".join(sorted(known)))
+                raise ConfigError(
+                    file, f"{section}.{k}", raw[k], "unknown key; allowed keys: " + ", ".join(sorted(known))
+                )
         out = {}
         for prm in params:
             if prm.key not in raw:
                 if prm.required:
-                    raise ConfigError(file, f"{section}.{prm.key}", _MISSING,
-                                      f"missing; required ({prm.name}, {prm.unit}, {prm.allowed()})")
+                    raise ConfigError(
+                        file,
+                        f"{section}.{prm.key}",
+                        _MISSING,
+                        f"missing; required ({prm.name}, {prm.unit}, {prm.allowed()})",
+                    )
                 out[prm.key] = prm.default
                 continue
             out[prm.key] = _check_value(file, section, prm, raw[prm.key])
@@ -234,8 +286,12 @@ def from_dict(data: Mapping[str, Any], source: str = "<dict>", name: str = "", d
     sections = {s: SECTION_CLASSES[s](**values[s]) for s in SECTIONS}
     from helidyn.config.derived import compute_derived  # local import: derived depends on this module's classes
 
-    ac = Aircraft(name=str(meta.get("name", name)), description=str(meta.get("description", description)),
-                  source_file=source, **sections)
+    ac = Aircraft(
+        name=str(meta.get("name", name)),
+        description=str(meta.get("description", description)),
+        source_file=source,
+        **sections,
+    )
     object.__setattr__(ac, "derived", compute_derived(ac))
     return ac
 
@@ -252,8 +308,7 @@ def load_aircraft(path: str | Path | None = None, overrides: Mapping[str, Any] |
     else:
         p = Path(path)
         if not p.is_file():
-            raise ConfigError(str(p), "file", _MISSING, "no such file (built-in aircraft: "
-                              + ", ".join(BUILTIN) + ")")
+            raise ConfigError(str(p), "file", _MISSING, "no such file (built-in aircraft: " + ", ".join(BUILTIN) + ")")
         text = p.read_text()
         label = str(p)
     try:

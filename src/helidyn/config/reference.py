@@ -11,6 +11,7 @@ is refreshed with::
 
 and checked (exit code 1 when out of date, nothing written) with ``--check``.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -97,14 +98,30 @@ def _description(prm: Param) -> str:
 def render_section(section: str) -> str:
     """Markdown for one schema section: a heading and a table of its parameters."""
     title = SECTION_TITLES.get(section, section.replace("_", " ").capitalize())
-    lines = [f"### `[{section}]`: {title}", "",
-             "| key | description | symbol | mnemonic | unit | allowed | default | Table J-1 | notes |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"### `[{section}]`: {title}",
+        "",
+        "| key | description | symbol | mnemonic | unit | allowed | default | Table J-1 | notes |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for prm in SECTIONS[section]:
-        lines.append("| " + " | ".join((
-            f"`{prm.key}`", _description(prm), _code(prm.symbol), _code(prm.mnemonic), _code(prm.unit),
-            allowed_values(prm), default_value(prm), "yes" if prm.table else "no",
-            _text(prm.source) if prm.source else "")) + " |")
+        lines.append(
+            "| "
+            + " | ".join(
+                (
+                    f"`{prm.key}`",
+                    _description(prm),
+                    _code(prm.symbol),
+                    _code(prm.mnemonic),
+                    _code(prm.unit),
+                    allowed_values(prm),
+                    default_value(prm),
+                    "yes" if prm.table else "no",
+                    _text(prm.source) if prm.source else "",
+                )
+            )
+            + " |"
+        )
     return "\n".join(lines)
 
 
@@ -115,18 +132,23 @@ def render_reference() -> str:
     parts = [
         f"{n} parameters in {len(SECTIONS)} sections; {n_table} are the entries of Table J-1 of "
         f"NASA TM-84281 (mnemonic given), {n - n_table} are parameters the model needs that the "
-        "table does not list (\"no\" in the Table J-1 column; the notes say what the AH-1G value "
-        "rest on).  Units are those of the aircraft file.  \"required\" parameters must be "
+        'table does not list ("no" in the Table J-1 column; the notes say what the AH-1G value '
+        'rest on).  Units are those of the aircraft file.  "required" parameters must be '
         "present in every file; the others take the default shown.",
         "",
     ]
     for section in SECTIONS:
         parts += [render_section(section), ""]
-    parts += ["### Short names for overrides", "",
-              "`Aircraft.replace`, `load_aircraft(..., overrides=...)` and `--set NAME=VALUE` accept "
-              "`section.key`, a Table J-1 mnemonic (`WAITIC`, case-insensitive) or one of these "
-              "aliases:", "",
-              "| alias | parameter |", "|---|---|"]
+    parts += [
+        "### Short names for overrides",
+        "",
+        "`Aircraft.replace`, `load_aircraft(..., overrides=...)` and `--set NAME=VALUE` accept "
+        "`section.key`, a Table J-1 mnemonic (`WAITIC`, case-insensitive) or one of these "
+        "aliases:",
+        "",
+        "| alias | parameter |",
+        "|---|---|",
+    ]
     parts += [f"| `{a}` | `{t}` |" for a, t in ALIASES.items()]
     return "\n".join(parts).rstrip() + "\n"
 
@@ -141,7 +163,7 @@ def extract_block(page: str) -> str:
     i, j = page.find(BEGIN_MARKER), page.find(END_MARKER)
     if i < 0 or j < i:
         raise ValueError(f"the page has no generated block between {BEGIN_MARKER!r} and {END_MARKER!r}")
-    return page[i:j + len(END_MARKER)]
+    return page[i : j + len(END_MARKER)]
 
 
 def update_page(path, check: bool = False) -> bool:
@@ -158,8 +180,10 @@ def update_page(path, check: bool = False) -> bool:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m helidyn.config.reference",
-                                 description="Refresh the generated configuration reference of a page.")
+    ap = argparse.ArgumentParser(
+        prog="python -m helidyn.config.reference",
+        description="Refresh the generated configuration reference of a page.",
+    )
     ap.add_argument("page", nargs="?", help="Markdown page with the markers; without it, print the reference")
     ap.add_argument("--check", action="store_true", help="only check; exit 1 if the page is out of date")
     args = ap.parse_args(argv)
@@ -169,8 +193,11 @@ def main(argv=None) -> int:
     changed = update_page(args.page, check=args.check)
     if args.check:
         if changed:
-            print(f"{args.page}: the configuration reference is out of date; run "
-                  f"python -m helidyn.config.reference {args.page}", file=sys.stderr)
+            print(
+                f"{args.page}: the configuration reference is out of date; run "
+                f"python -m helidyn.config.reference {args.page}",
+                file=sys.stderr,
+            )
         return 1 if changed else 0
     print(f"{args.page}: {'updated' if changed else 'up to date'}")
     return 0

@@ -4,6 +4,7 @@ The file format is described in :mod:`helidyn.model.scas` (the compiled control 
 gives one clear error naming the file, key and value.  :func:`helidyn.model.params.apply_scas` writes
 a configuration into the model's parameter vector.
 """
+
 from __future__ import annotations
 
 import math
@@ -29,13 +30,14 @@ class ScasError(ValueError):
 @dataclass(frozen=True)
 class ScasConfig:
     """A validated SCAS description (gains in in per state unit, breakpoints in ft/s)."""
+
     name: str
-    breakpoints: tuple                    # schedule variable: airspeed, ft/s
-    kff: np.ndarray                       # (n, 4, 4) row = control commanded, column = pilot control
-    kfb: np.ndarray                       # (n, 4, 8) row = control, column = FEEDBACK state
-    authority: tuple = (math.inf,) * 4    # in
-    actuator_tau: tuple = (0.0,) * 4      # s
-    washout_tau: tuple = (0.0,) * 8       # s
+    breakpoints: tuple  # schedule variable: airspeed, ft/s
+    kff: np.ndarray  # (n, 4, 4) row = control commanded, column = pilot control
+    kfb: np.ndarray  # (n, 4, 8) row = control, column = FEEDBACK state
+    authority: tuple = (math.inf,) * 4  # in
+    actuator_tau: tuple = (0.0,) * 4  # s
+    washout_tau: tuple = (0.0,) * 8  # s
     source: str = ""
     axes: tuple = (True, True, True, True)
     extra: dict = field(default_factory=dict)
@@ -75,8 +77,17 @@ def scas_from_dict(d, file="<dict>"):
     if "scas" not in d or not isinstance(d["scas"], dict):
         raise _err(file, "scas", d.get("scas"), "the file needs a [scas] table")
     sc = d["scas"]
-    known = {"name", "breakpoints_kt", "authority_in", "actuator_tau_s", "washout_tau_s", "feedback", "feedforward",
-             "axes", "source"}
+    known = {
+        "name",
+        "breakpoints_kt",
+        "authority_in",
+        "actuator_tau_s",
+        "washout_tau_s",
+        "feedback",
+        "feedforward",
+        "axes",
+        "source",
+    }
     for k in sc:
         if k not in known:
             raise _err(file, f"scas.{k}", sc[k], "unknown key; allowed: " + ", ".join(sorted(known)))
@@ -84,7 +95,7 @@ def scas_from_dict(d, file="<dict>"):
     if not isinstance(bp, list) or not bp or len(bp) > SCAS_MAX_BREAKPOINTS:
         raise _err(file, "scas.breakpoints_kt", bp, f"a list of 1 to {SCAS_MAX_BREAKPOINTS} airspeeds in kt")
     bp = [_num(file, "scas.breakpoints_kt", v) for v in bp]
-    if any(b2 <= b1 for b1, b2 in zip(bp, bp[1:])):
+    if any(b2 <= b1 for b1, b2 in zip(bp, bp[1:], strict=False)):
         raise _err(file, "scas.breakpoints_kt", bp, "must be strictly increasing")
     n = len(bp)
 
@@ -119,8 +130,7 @@ def scas_from_dict(d, file="<dict>"):
                     raise _err(file, f"scas.{table}.{row}.{col}", vals, "unknown name; allowed: " + ", ".join(cols))
                 v = vals if isinstance(vals, list) else [vals]
                 if len(v) not in (1, n):
-                    raise _err(file, f"scas.{table}.{row}.{col}", vals,
-                               f"needs 1 value or one per breakpoint ({n})")
+                    raise _err(file, f"scas.{table}.{row}.{col}", vals, f"needs 1 value or one per breakpoint ({n})")
                 v = [_num(file, f"scas.{table}.{row}.{col}", x) for x in v]
                 m[:, CONTROLS.index(row), cols.index(col)] = v if len(v) == n else v * n
         return m
@@ -130,9 +140,17 @@ def scas_from_dict(d, file="<dict>"):
     axes = sc.get("axes", {})
     if not isinstance(axes, dict) or any(k not in CONTROLS or not isinstance(v, bool) for k, v in axes.items()):
         raise _err(file, "scas.axes", axes, "a table of true/false per control (lon, col, lat, ped)")
-    return ScasConfig(name=str(sc.get("name", "")), breakpoints=tuple(b * FPS_PER_KT for b in bp), kff=kff, kfb=kfb,
-                      authority=authority, actuator_tau=act_tau, washout_tau=wo_tau, source=file,
-                      axes=tuple(axes.get(c, True) for c in CONTROLS))
+    return ScasConfig(
+        name=str(sc.get("name", "")),
+        breakpoints=tuple(b * FPS_PER_KT for b in bp),
+        kff=kff,
+        kfb=kfb,
+        authority=authority,
+        actuator_tau=act_tau,
+        washout_tau=wo_tau,
+        source=file,
+        axes=tuple(axes.get(c, True) for c in CONTROLS),
+    )
 
 
 def load_scas(path):

@@ -3,6 +3,7 @@
 Every check raises ``ValueError("<name>=<value!r> is not allowed: <what is allowed>")``, naming
 the argument, the value given and what would be accepted.
 """
+
 from __future__ import annotations
 
 import math

@@ -7,6 +7,7 @@ geometric; the standard's layers are defined in geopotential altitude
 shifts the temperature at constant pressure altitude, the usual "ISA + dT"
 convention: pressure is the standard value, density follows from the gas law.
 """
+
 from __future__ import annotations
 
 import math
@@ -16,14 +17,14 @@ import numpy as np
 from helidyn._jit import njit
 from helidyn.constants import G0
 
-R_AIR = 1716.49          # ft*lb/(slug*deg R), specific gas constant of air
+R_AIR = 1716.49  # ft*lb/(slug*deg R), specific gas constant of air
 GAMMA_AIR = 1.4
-R0_EARTH = 20855531.5    # ft, effective Earth radius of the standard (6,356,766 m)
-T0 = 518.67              # deg R (288.15 K)
-P0 = 2116.2166           # lb/ft^2 (101,325 Pa)
+R0_EARTH = 20855531.5  # ft, effective Earth radius of the standard (6,356,766 m)
+T0 = 518.67  # deg R (288.15 K)
+P0 = 2116.2166  # lb/ft^2 (101,325 Pa)
 RHO0 = P0 / (R_AIR * T0)  # 0.0023769 slug/ft^3
-H_MAX = 104986.9         # ft, top of the layers implemented (32 km geopotential)
-H_MIN = -16404.0         # ft (-5 km), below which the standard is not defined
+H_MAX = 104986.9  # ft, top of the layers implemented (32 km geopotential)
+H_MIN = -16404.0  # ft (-5 km), below which the standard is not defined
 
 # Layer bases (geopotential ft), base temperature (deg R), lapse rate (deg R/ft)
 _HB = (0.0, 36089.24, 65616.80)
@@ -89,9 +90,9 @@ def standard_atmosphere(h, dT=0.0):
     h = float(h)
     dT = float(dT)
     if not math.isfinite(h) or not (H_MIN <= h <= H_MAX):
-        raise ValueError(f"altitude {h!r} ft is outside the standard atmosphere's range "
-                         f"[{H_MIN:.0f}, {H_MAX:.0f}] ft")
+        raise ValueError(f"altitude {h!r} ft is outside the standard atmosphere's range [{H_MIN:.0f}, {H_MAX:.0f}] ft")
     if not math.isfinite(dT) or dT <= -300.0 or dT >= 300.0:
-        raise ValueError(f"temperature deviation {dT!r} deg R is not allowed; use a finite "
-                         "value between -300 and 300 deg R")
+        raise ValueError(
+            f"temperature deviation {dT!r} deg R is not allowed; use a finite value between -300 and 300 deg R"
+        )
     return atmosphere(h, dT)

@@ -60,6 +60,7 @@ H_r = +(s/V)/(1 + 3bs/(pi V)) H_v (the general form in docs/equations 9.2 carrie
 wants the "equivalent body rate" convention (gust rates *added* to the body rates) negates
 (p_g, q_g, r_g).  JSBSim uses + for both q and r, i.e. a different convention.
 """
+
 from __future__ import annotations
 
 import math
@@ -177,8 +178,7 @@ def dryden_output_matrix(sigma_u, sigma_v, sigma_w, L_w, b):
     air-rotation convention of the module docstring.
     """
     C = np.zeros((6, 8))
-    sigma_p = sigma_w * math.sqrt(0.1 * math.pi ** 2 * (math.pi / (4.0 * b)) ** (1.0 / 3.0)
-                                  / (b * L_w ** (2.0 / 3.0)))
+    sigma_p = sigma_w * math.sqrt(0.1 * math.pi**2 * (math.pi / (4.0 * b)) ** (1.0 / 3.0) / (b * L_w ** (2.0 / 3.0)))
     kq = math.pi / (4.0 * b)  # 1/(V tau_q)
     kr = math.pi / (3.0 * b)  # 1/(V tau_r)
     C[0, 0] = sigma_u
@@ -222,7 +222,7 @@ def _van_loan_exact(A, B, dt):
     s = 0
     if norm > 0.5:
         s = int(math.ceil(math.log2(norm / 0.5)))
-    scale = 0.5 ** s
+    scale = 0.5**s
     for i in range(2 * n):
         for j in range(2 * n):
             M[i, j] *= scale

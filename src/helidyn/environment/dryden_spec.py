@@ -20,6 +20,7 @@ Units throughout: ft, ft/s.
   the 8785C filters (:mod:`helidyn.environment.dryden_filter`), not the MIL-HDBK-1797 ones,
   which halve L_v and L_w and modify the filters accordingly.
 """
+
 from __future__ import annotations
 
 from typing import NamedTuple
@@ -40,17 +41,19 @@ __all__ = [
 # Probability-of-exceedance chart, MIL-F-8785C Fig. 7, as carried by JSBSim:
 # rows 1..7, sigma in ft/s against altitude in ft.
 POE_ALTITUDES_FT = np.array(
-    [500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0,
-     75000.0, 80000.0])
-POE_SIGMA_FPS = np.array([
-    [3.2, 2.2, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [4.2, 3.6, 3.3, 1.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [8.6, 9.6, 10.6, 10.1, 8.0, 6.6, 5.0, 4.2, 2.7, 0.0, 0.0, 0.0],
-    [11.8, 13.0, 16.0, 15.1, 11.6, 9.7, 8.1, 8.2, 7.9, 4.9, 3.2, 2.1],
-    [15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1],
-    [18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2],
-])
+    [500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0, 75000.0, 80000.0]
+)
+POE_SIGMA_FPS = np.array(
+    [
+        [3.2, 2.2, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [4.2, 3.6, 3.3, 1.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [8.6, 9.6, 10.6, 10.1, 8.0, 6.6, 5.0, 4.2, 2.7, 0.0, 0.0, 0.0],
+        [11.8, 13.0, 16.0, 15.1, 11.6, 9.7, 8.1, 8.2, 7.9, 4.9, 3.2, 2.1],
+        [15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1],
+        [18.7, 21.5, 28.4, 30.2, 30.7, 31.0, 25.2, 23.1, 17.5, 10.7, 8.4, 7.2],
+    ]
+)
 
 # name -> (W20 in ft/s, POE row).  W20 = 15/30/45 kt; rows follow JSBSim's labels.
 SEVERITIES = {
@@ -83,22 +86,23 @@ def _resolve_severity(severity):
     if isinstance(severity, str):
         key = severity.strip().lower()
         if key not in SEVERITIES:
-            raise _invalid("severity", severity,
-                           "one of 'light', 'moderate', 'severe', or a POE row number 1..7")
+            raise _invalid("severity", severity, "one of 'light', 'moderate', 'severe', or a POE row number 1..7")
         return SEVERITIES[key]
-    if isinstance(severity, (int, np.integer)) and not isinstance(severity, bool) \
-            and 1 <= int(severity) <= POE_SIGMA_FPS.shape[0]:
+    if (
+        isinstance(severity, (int, np.integer))
+        and not isinstance(severity, bool)
+        and 1 <= int(severity) <= POE_SIGMA_FPS.shape[0]
+    ):
         return None, int(severity)
-    raise _invalid("severity", severity,
-                   "one of 'light', 'moderate', 'severe', or a POE row number 1..7")
+    raise _invalid("severity", severity, "one of 'light', 'moderate', 'severe', or a POE row number 1..7")
 
 
 def _low_altitude(h, w20):
     # MIL-F-8785C low-altitude law (docs/equations 9.2); h in ft AGL, already clipped >= 10 ft.
     f = 0.177 + 0.000823 * h
-    L_uv = h / f ** 1.2
+    L_uv = h / f**1.2
     sigma_w = 0.1 * w20
-    sigma_uv = sigma_w / f ** 0.4
+    sigma_uv = sigma_w / f**0.4
     return DrydenParameters(L_uv, L_uv, h, sigma_uv, sigma_uv, sigma_w)
 
 
@@ -126,21 +130,27 @@ def dryden_parameters(h_agl_ft, w20_fps=None, severity=None) -> DrydenParameters
     """
     h = _real("h_agl_ft", h_agl_ft, "a finite height above ground in ft")
     w20_default, row = _resolve_severity(severity)
-    w20 = w20_default if w20_fps is None else _nonneg(
-        "w20_fps", w20_fps, "a finite wind speed at 20 ft AGL >= 0 (ft/s)")
+    w20 = (
+        w20_default if w20_fps is None else _nonneg("w20_fps", w20_fps, "a finite wind speed at 20 ft AGL >= 0 (ft/s)")
+    )
     if w20 is None and row is None:
-        raise _invalid("severity", severity,
-                       "give a severity ('light', 'moderate', 'severe' or a POE row 1..7) "
-                       "or w20_fps")
+        raise _invalid(
+            "severity", severity, "give a severity ('light', 'moderate', 'severe' or a POE row 1..7) or w20_fps"
+        )
     h = max(h, _H_CLIP_FT)
     if h < _H_HIGH_FT and w20 is None:
-        raise _invalid("w20_fps", w20_fps,
-                       f"a wind speed at 20 ft (ft/s) is required below {_H_HIGH_FT:g} ft AGL "
-                       f"(h_agl_ft={h:g}) when severity is a POE row number")
+        raise _invalid(
+            "w20_fps",
+            w20_fps,
+            f"a wind speed at 20 ft (ft/s) is required below {_H_HIGH_FT:g} ft AGL "
+            f"(h_agl_ft={h:g}) when severity is a POE row number",
+        )
     if h > _H_LOW_FT and row is None:
-        raise _invalid("severity", severity,
-                       f"a POE row (a named severity or 1..7) is required above {_H_LOW_FT:g} ft "
-                       f"AGL (h_agl_ft={h:g})")
+        raise _invalid(
+            "severity",
+            severity,
+            f"a POE row (a named severity or 1..7) is required above {_H_LOW_FT:g} ft AGL (h_agl_ft={h:g})",
+        )
     if h <= _H_LOW_FT:
         return _low_altitude(h, w20)
     if h >= _H_HIGH_FT:
@@ -148,5 +158,4 @@ def dryden_parameters(h_agl_ft, w20_fps=None, severity=None) -> DrydenParameters
     lo = _low_altitude(_H_LOW_FT, w20)
     hi = _high_altitude(_H_HIGH_FT, row)
     t = (h - _H_LOW_FT) / (_H_HIGH_FT - _H_LOW_FT)
-    return DrydenParameters(*((1.0 - t) * a + t * b for a, b in zip(lo, hi)))
-
+    return DrydenParameters(*((1.0 - t) * a + t * b for a, b in zip(lo, hi, strict=False)))

@@ -17,6 +17,7 @@ the aircraft at v_min, which keeps the intensities at their specified values wit
 (``enabled = False``) or use a hover-specific model (CETI, rotating-frame turbulence) if hover
 turbulence matters.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -86,26 +87,43 @@ class DrydenTurbulence:
     input_names = INPUT_NAMES
     _CHUNK = 1024  # rows of noise drawn per refill; fixed, so the stream never depends on use
 
-    def __init__(self, dt, *, seed=None, severity=None, w20_fps=None, sigmas=None,
-                 scale_lengths=None, h_agl_ft=None, b_ft=None, rotor_radius_ft=None,
-                 v_min_fps=DEFAULT_V_MIN_FPS, enabled=True, stationary_start=True):
+    def __init__(
+        self,
+        dt,
+        *,
+        seed=None,
+        severity=None,
+        w20_fps=None,
+        sigmas=None,
+        scale_lengths=None,
+        h_agl_ft=None,
+        b_ft=None,
+        rotor_radius_ft=None,
+        v_min_fps=DEFAULT_V_MIN_FPS,
+        enabled=True,
+        stationary_start=True,
+    ):
         self.dt = _positive("dt", dt, "a finite time step > 0 (s)")
         self.v_min_fps = _positive("v_min_fps", v_min_fps, "a finite airspeed floor > 0 (ft/s)")
         if b_ft is None:
             if rotor_radius_ft is None:
-                raise _invalid("rotor_radius_ft", rotor_radius_ft,
-                               "give the main-rotor radius in ft (or b_ft), e.g. "
-                               "DrydenTurbulence.for_aircraft(aircraft, dt, ...)")
-            self.b_ft = 2.0 * _positive("rotor_radius_ft", rotor_radius_ft,
-                                        "a finite rotor radius > 0 (ft)")
+                raise _invalid(
+                    "rotor_radius_ft",
+                    rotor_radius_ft,
+                    "give the main-rotor radius in ft (or b_ft), e.g. DrydenTurbulence.for_aircraft(aircraft, dt, ...)",
+                )
+            self.b_ft = 2.0 * _positive("rotor_radius_ft", rotor_radius_ft, "a finite rotor radius > 0 (ft)")
         else:
             self.b_ft = _positive("b_ft", b_ft, "a finite rotor-size length > 0 (ft)")
-        self._sigmas = None if sigmas is None else _triple(
-            "sigmas", sigmas, _nonneg, "a finite intensity >= 0 (ft/s)")
-        self._lengths = None if scale_lengths is None else _triple(
-            "scale_lengths", scale_lengths, _positive, "a finite scale length > 0 (ft)")
-        self._h_default = None if h_agl_ft is None else _real(
-            "h_agl_ft", h_agl_ft, "a finite height above ground in ft")
+        self._sigmas = None if sigmas is None else _triple("sigmas", sigmas, _nonneg, "a finite intensity >= 0 (ft/s)")
+        self._lengths = (
+            None
+            if scale_lengths is None
+            else _triple("scale_lengths", scale_lengths, _positive, "a finite scale length > 0 (ft)")
+        )
+        self._h_default = (
+            None if h_agl_ft is None else _real("h_agl_ft", h_agl_ft, "a finite height above ground in ft")
+        )
         self._severity = severity
         self._w20 = w20_fps
         _resolve_severity(severity)  # fail early on an unknown name
@@ -113,9 +131,11 @@ class DrydenTurbulence:
             _nonneg("w20_fps", w20_fps, "a finite wind speed at 20 ft AGL >= 0 (ft/s)")
         if self._sigmas is None or self._lengths is None:
             if severity is None and w20_fps is None:
-                raise _invalid("severity", severity,
-                               "give sigmas and scale_lengths, or a severity / w20_fps for "
-                               "the altitude-dependent values")
+                raise _invalid(
+                    "severity",
+                    severity,
+                    "give sigmas and scale_lengths, or a severity / w20_fps for the altitude-dependent values",
+                )
             if self._h_default is not None:
                 self._resolve(self._h_default)  # fail early, e.g. a POE row missing aloft
         self.enabled = bool(enabled)
@@ -130,7 +150,7 @@ class DrydenTurbulence:
         self.reset()
 
     @classmethod
-    def for_aircraft(cls, aircraft, dt, **kwargs) -> "DrydenTurbulence":
+    def for_aircraft(cls, aircraft, dt, **kwargs) -> DrydenTurbulence:
         """Generator with b = 2R of a loaded configuration (``aircraft.main_rotor.radius``)."""
         kwargs.setdefault("rotor_radius_ft", aircraft.main_rotor.radius)
         return cls(dt, **kwargs)
@@ -141,8 +161,9 @@ class DrydenTurbulence:
             return DrydenParameters(*self._lengths, *self._sigmas)
         h = self._h_default if h_agl_ft is None else h_agl_ft
         if h is None:
-            raise _invalid("h_agl_ft", h_agl_ft, "a finite height above ground in ft (needed "
-                                                 "for altitude-dependent turbulence)")
+            raise _invalid(
+                "h_agl_ft", h_agl_ft, "a finite height above ground in ft (needed for altitude-dependent turbulence)"
+            )
         p = dryden_parameters(h, self._w20, self._severity)
         L = p[:3] if self._lengths is None else self._lengths
         s = p[3:] if self._sigmas is None else self._sigmas
@@ -169,8 +190,7 @@ class DrydenTurbulence:
     def reset(self, seed=None):
         """Back to the initial state and the start of the noise streams (or a new seed)."""
         if seed is not None:
-            self.seed_sequence = (seed if isinstance(seed, np.random.SeedSequence)
-                                  else np.random.SeedSequence(seed))
+            self.seed_sequence = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
             self._children = self.seed_sequence.spawn(4)
         # generate_state is pure, so rebuilding from the same children restarts each stream
         self._rngs = [np.random.Generator(np.random.PCG64(c)) for c in self._children]
@@ -187,11 +207,11 @@ class DrydenTurbulence:
         while filled < n:
             if self._pos == self._buf.shape[0]:
                 buf = np.empty((self._CHUNK, N_STATES))
-                for rng, cols in zip(self._rngs, CHANNEL_STATES.values()):
-                    buf[:, cols[0]:cols[-1] + 1] = rng.standard_normal((self._CHUNK, len(cols)))
+                for rng, cols in zip(self._rngs, CHANNEL_STATES.values(), strict=False):
+                    buf[:, cols[0] : cols[-1] + 1] = rng.standard_normal((self._CHUNK, len(cols)))
                 self._buf, self._pos = buf, 0
             take = min(n - filled, self._buf.shape[0] - self._pos)
-            out[filled:filled + take] = self._buf[self._pos:self._pos + take]
+            out[filled : filled + take] = self._buf[self._pos : self._pos + take]
             self._pos += take
             filled += take
         return out
@@ -204,8 +224,7 @@ class DrydenTurbulence:
 
     # ---- stepping
     def _check_v(self, V):
-        return _nonneg("V", V, "a finite airspeed magnitude >= 0 (ft/s), relative to the "
-                               "(mean) air mass")
+        return _nonneg("V", V, "a finite airspeed magnitude >= 0 (ft/s), relative to the (mean) air mass")
 
     def step(self, V, h_agl=None) -> np.ndarray:
         """Advance one step dt at airspeed V (ft/s) and height h_agl (ft AGL); return the gusts.

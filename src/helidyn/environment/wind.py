@@ -6,6 +6,7 @@ u_w = W20 ln(h/z0)/ln(20/z0) for 3 ft < h < 1000 ft, z0 = 0.15 ft (Category C fl
 true.  Units: ft, ft/s, degrees for the wind direction.  The airspeed relative to this mean air
 mass drives the Dryden filters (:mod:`helidyn.environment.turbulence`).
 """
+
 from __future__ import annotations
 
 import math
@@ -26,8 +27,7 @@ Z0_CATEGORY_C_FT = 0.15  # terminal flight phases (take-off, approach, landing),
 Z0_OTHER_FT = 2.0  # all other flight phases
 
 
-def wind_speed_log_profile(h_agl_ft, w20_fps, z0_ft=Z0_OTHER_FT, h_min_ft=3.0,
-                           h_max_ft=1000.0) -> float:
+def wind_speed_log_profile(h_agl_ft, w20_fps, z0_ft=Z0_OTHER_FT, h_min_ft=3.0, h_max_ft=1000.0) -> float:
     """Mean wind speed at height h from W20 by the MIL-F-8785C logarithmic profile, ft/s.
 
     u_w = W20 ln(h/z0)/ln(20/z0), stated for 3 ft < h < 1000 ft; outside that band the height is
@@ -40,16 +40,14 @@ def wind_speed_log_profile(h_agl_ft, w20_fps, z0_ft=Z0_OTHER_FT, h_min_ft=3.0,
     h_min = _positive("h_min_ft", h_min_ft, "a finite height > z0_ft")
     h_max = _positive("h_max_ft", h_max_ft, "a finite height >= h_min_ft")
     if not z0 < min(h_min, 20.0):
-        raise _invalid("z0_ft", z0_ft, f"a roughness length > 0 and < min(h_min_ft, 20 ft) "
-                                       f"(h_min_ft={h_min:g})")
+        raise _invalid("z0_ft", z0_ft, f"a roughness length > 0 and < min(h_min_ft, 20 ft) (h_min_ft={h_min:g})")
     if h_max < h_min:
         raise _invalid("h_max_ft", h_max_ft, f"a height >= h_min_ft={h_min:g}")
     h = min(max(h, h_min), h_max)
     return w20 * math.log(h / z0) / math.log(20.0 / z0)
 
 
-def mean_wind_ned(h_agl_ft, speed_fps, from_deg, *, log_profile=False,
-                  z0_ft=Z0_OTHER_FT) -> np.ndarray:
+def mean_wind_ned(h_agl_ft, speed_fps, from_deg, *, log_profile=False, z0_ft=Z0_OTHER_FT) -> np.ndarray:
     """Mean-wind velocity of the air in NED axes (ft/s) at height h.
 
     ``from_deg`` is the direction the wind blows *from*, degrees true (0 = a north wind, which

@@ -3,6 +3,7 @@
 Stops at the first non-finite or runaway state with a message that says when, which state and the
 last good values, and returns the history up to there (never a silently wrong number).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -11,8 +12,20 @@ from scipy.integrate import solve_ivp
 from helidyn.integrate.rk4 import SimResult, _controls, _last_good, check_state
 
 
-def adaptive(derivatives, x0, t_end, u=None, t0=0.0, names=(), limits=None, method="RK45",
-             rtol=1e-8, atol=1e-10, max_step=np.inf, t_eval=None):
+def adaptive(
+    derivatives,
+    x0,
+    t_end,
+    u=None,
+    t0=0.0,
+    names=(),
+    limits=None,
+    method="RK45",
+    rtol=1e-8,
+    atol=1e-10,
+    max_step=np.inf,
+    t_eval=None,
+):
     """Error-controlled integration with :func:`scipy.integrate.solve_ivp`.
 
     Controls ``u`` (constant or ``u(t, x)``) are evaluated at every stage.
@@ -40,14 +53,18 @@ def adaptive(derivatives, x0, t_end, u=None, t0=0.0, names=(), limits=None, meth
 
     runaway.terminal = True
     runaway.direction = -1
-    sol = solve_ivp(f, (t0, t_end), x0, method=method, rtol=rtol, atol=atol, max_step=max_step,
-                    t_eval=t_eval, events=runaway)
+    sol = solve_ivp(
+        f, (t0, t_end), x0, method=method, rtol=rtol, atol=atol, max_step=max_step, t_eval=t_eval, events=runaway
+    )
     xs = sol.y.T
     ts = sol.t
     ok = sol.status == 0 and box["bad"] is None
     if sol.status == 1 or box["bad"] is not None:
-        bad_msg = box["bad"] or check_state(sol.t_events[0][0], sol.y_events[0][0], names, limits) \
+        bad_msg = (
+            box["bad"]
+            or check_state(sol.t_events[0][0], sol.y_events[0][0], names, limits)
             or "state left the valid range"
+        )
         good = np.all(np.isfinite(xs), axis=1)
         if limits is not None:
             good &= np.all(np.abs(xs) <= limits, axis=1)
@@ -59,5 +76,5 @@ def adaptive(derivatives, x0, t_end, u=None, t0=0.0, names=(), limits=None, meth
         message = f"integration failed: {sol.message}"
     else:
         message = "completed"
-    us = np.array([_controls(u, t, x) for t, x in zip(ts, xs)]) if len(ts) else np.zeros((0, 0))
+    us = np.array([_controls(u, t, x) for t, x in zip(ts, xs, strict=False)]) if len(ts) else np.zeros((0, 0))
     return SimResult(ts, xs, us, ok, message, tuple(names), nfev=sol.nfev)

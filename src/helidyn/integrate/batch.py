@@ -13,22 +13,21 @@ Nothing is allocated inside the step loop: the stage derivatives and the
 model's scratch space are created once per vehicle (test_batch.py checks the
 allocation count does not grow with the number of steps).
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-from helidyn._jit import njit
+from helidyn._jit import _numba, njit
 from helidyn.integrate.rk4 import rk4_combine, rk4_stage
-from helidyn._jit import _numba
 from helidyn.model import state
 from helidyn.model.helicopter import derivatives_core, derivatives_state
-from helidyn.model.indices import NDIAG, NDIAG_PUBLIC
-from helidyn.model.indices import NX
+from helidyn.model.indices import NDIAG, NDIAG_PUBLIC, NX
 
 prange = range if _numba is None else _numba.prange
 
 
-@njit(fastmath=False)      # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
+@njit(fastmath=False)  # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
 def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
     """Integrate n steps; returns the number of steps completed (n, or the step that failed).
 
@@ -53,7 +52,7 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
             derivatives_core(t, x, u, prm, k1, diag)
             for i in range(nd):
                 diags[k, i] = diag[i]
-        else:                        # no outputs wanted: the first stage needs only xdot too
+        else:  # no outputs wanted: the first stage needs only xdot too
             derivatives_state(t, x, u, prm, k1, diag)
         rk4_stage(x, k1, 0.5 * dt, xt)
         derivatives_state(t + 0.5 * dt, xt, u, prm, k2, diag)
@@ -61,7 +60,7 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
         derivatives_state(t + 0.5 * dt, xt, u, prm, k3, diag)
         rk4_stage(x, k3, dt, xt)
         derivatives_state(t + dt, xt, u, prm, k4, diag)
-        rk4_combine(x, k1, k2, k3, k4, dt, x)   # the new state is current (x[i] is read before it is written)
+        rk4_combine(x, k1, k2, k3, k4, dt, x)  # the new state is current (x[i] is read before it is written)
         bad = False
         for i in range(nx):
             v = x[i]
@@ -70,7 +69,7 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
             xs[k + 1, i] = v
         if bad:
             return k
-    if nd > 0:                       # outputs at the last state (x holds it already)
+    if nd > 0:  # outputs at the last state (x holds it already)
         for i in range(nu):
             u[i] = us[n, i]
         derivatives_core(n * dt, x, u, prm, k1, diag)
@@ -81,15 +80,24 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
 
 def _work(nx, nu):
     """The per-vehicle work vectors of :func:`_rk4_loop` (k1..k4, the stage state, diag, x, u)."""
-    return (np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG),
-            np.empty(nx), np.empty(nu))
+    return (
+        np.empty(nx),
+        np.empty(nx),
+        np.empty(nx),
+        np.empty(nx),
+        np.empty(nx),
+        np.empty(NDIAG),
+        np.empty(nx),
+        np.empty(nu),
+    )
 
 
 def run_compiled(prm, x0, controls, dt, limits=None):
     """One vehicle: ``controls`` is (n+1, NU) or (n+1, NU_GUST) (held over each step).
 
     Returns ``(xs, diags, n_done)``: states (n+1, NX), model outputs
-    (n+1, NDIAG_PUBLIC, the names of helidyn.model.helicopter.DIAG_NAMES) and the number of completed steps (n unless the run diverged,
+    (n+1, NDIAG_PUBLIC, the names of helidyn.model.indices.OUTPUT_NAMES) and the number of completed
+    steps (n unless the run diverged,
     then rows after ``n_done`` are not valid).
     """
     us = np.ascontiguousarray(controls, dtype=float)
@@ -97,8 +105,17 @@ def run_compiled(prm, x0, controls, dt, limits=None):
     xs = np.zeros((n + 1, NX))
     diags = np.zeros((n + 1, NDIAG_PUBLIC))
     lim = state.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
-    done = _rk4_loop(np.asarray(x0, dtype=float), us, np.asarray(prm, dtype=float), float(dt), n, lim, xs, diags,
-                     *_work(NX, us.shape[1]))
+    done = _rk4_loop(
+        np.asarray(x0, dtype=float),
+        us,
+        np.asarray(prm, dtype=float),
+        float(dt),
+        n,
+        lim,
+        xs,
+        diags,
+        *_work(NX, us.shape[1]),
+    )
     return xs, diags, int(done)
 
 
@@ -108,8 +125,24 @@ def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
     nx = x0s.shape[1]
     for j in prange(nveh):
         nu = us.shape[2]
-        done[j] = _rk4_loop(x0s[j], us[j], prms[j], dt, n, limits, xs[j], diags[j], np.empty(nx), np.empty(nx),
-                            np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx), np.empty(nu))
+        done[j] = _rk4_loop(
+            x0s[j],
+            us[j],
+            prms[j],
+            dt,
+            n,
+            limits,
+            xs[j],
+            diags[j],
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(NDIAG),
+            np.empty(nx),
+            np.empty(nu),
+        )
 
 
 @njit(parallel=True, nrt=True, fastmath=False)
@@ -119,9 +152,24 @@ def _batch_states_only(x0s, us, prms, dt, n, limits, xs, done):
     nx = x0s.shape[1]
     for j in prange(nveh):
         nu = us.shape[2]
-        done[j] = _rk4_loop(x0s[j], us[j], prms[j], dt, n, limits, xs[j], np.empty((n + 1, 0)), np.empty(nx),
-                            np.empty(nx), np.empty(nx), np.empty(nx), np.empty(nx), np.empty(NDIAG), np.empty(nx),
-                            np.empty(nu))
+        done[j] = _rk4_loop(
+            x0s[j],
+            us[j],
+            prms[j],
+            dt,
+            n,
+            limits,
+            xs[j],
+            np.empty((n + 1, 0)),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(nx),
+            np.empty(NDIAG),
+            np.empty(nx),
+            np.empty(nu),
+        )
 
 
 def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None):
@@ -150,11 +198,18 @@ def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None)
         xs = np.zeros((nveh, n1, NX))
     else:
         want = (nveh, n1, NX)
-        if not (isinstance(out, np.ndarray) and out.shape == want and out.dtype == np.float64
-                and out.flags.c_contiguous and out.flags.writeable):
-            got = (f"shape {out.shape}, dtype {out.dtype}" if isinstance(out, np.ndarray) else type(out).__name__)
-            raise ValueError(f"out must be a writeable C-contiguous float64 array of shape {want} "
-                             f"(vehicles, steps + 1, states); got {got}")
+        if not (
+            isinstance(out, np.ndarray)
+            and out.shape == want
+            and out.dtype == np.float64
+            and out.flags.c_contiguous
+            and out.flags.writeable
+        ):
+            got = f"shape {out.shape}, dtype {out.dtype}" if isinstance(out, np.ndarray) else type(out).__name__
+            raise ValueError(
+                f"out must be a writeable C-contiguous float64 array of shape {want} "
+                f"(vehicles, steps + 1, states); got {got}"
+            )
         xs = out
     done = np.zeros(nveh, dtype=np.int64)
     if outputs:

@@ -12,6 +12,7 @@ Both stop at the first non-finite or runaway state with a clear message that
 says when, which state, and the last good values, and return the time history
 up to there (never a silently wrong number).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -24,6 +25,7 @@ from helidyn._jit import njit
 @dataclass
 class SimResult:
     """Time history of a run. ``x[k]`` is the state at ``t[k]``; ``u[k]`` the controls used there."""
+
     t: np.ndarray
     x: np.ndarray
     u: np.ndarray
@@ -48,8 +50,10 @@ def check_state(t, x, names=(), limits=None):
         over = np.abs(x) > limits
         if over.any():
             i = int(np.argmax(over))
-            return (f"runaway: state {_name(names, i)} = {x[i]:.6g} exceeds the divergence limit "
-                    f"{limits[i]:.6g} at t = {t:.4f} s")
+            return (
+                f"runaway: state {_name(names, i)} = {x[i]:.6g} exceeds the divergence limit "
+                f"{limits[i]:.6g} at t = {t:.4f} s"
+            )
     return None
 
 
@@ -98,8 +102,15 @@ def rk4_step(derivatives, t, x, u, dt, k1=None):
     rk4_stage(x, k3, dt, xt)
     k4 = derivatives(t + dt, xt, u)
     out = np.empty_like(x)
-    rk4_combine(x, np.asarray(k1, dtype=float), np.asarray(k2, dtype=float), np.asarray(k3, dtype=float),
-                np.asarray(k4, dtype=float), dt, out)
+    rk4_combine(
+        x,
+        np.asarray(k1, dtype=float),
+        np.asarray(k2, dtype=float),
+        np.asarray(k3, dtype=float),
+        np.asarray(k4, dtype=float),
+        dt,
+        out,
+    )
     return out
 
 

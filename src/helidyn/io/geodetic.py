@@ -70,9 +70,7 @@ class GeodeticOrigin:
             if not math.isfinite(value):
                 raise ValueError(f"GeodeticOrigin: {name} = {value!r} must be finite")
         if not -90.0 < self.lat_deg < 90.0:
-            raise ValueError(
-                f"GeodeticOrigin: lat_deg = {self.lat_deg!r} must lie strictly between -90 and 90 deg"
-            )
+            raise ValueError(f"GeodeticOrigin: lat_deg = {self.lat_deg!r} must lie strictly between -90 and 90 deg")
 
 
 DEFAULT_ORIGIN = GeodeticOrigin(lat_deg=37.6189, lon_deg=-122.3750, alt_ft=13.0)

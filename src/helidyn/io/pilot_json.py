@@ -67,15 +67,15 @@ CONTROL_NAMES = ("lon", "col", "lat", "ped")
 """Cockpit controls in model order: longitudinal cyclic, collective, lateral cyclic, pedals."""
 
 JSON_ERROR_KINDS = (
-    "too_large",      # datagram longer than MAX_JSON_BYTES
-    "bad_encoding",   # not UTF-8
-    "bad_json",       # not parseable JSON (or nested too deeply)
+    "too_large",  # datagram longer than MAX_JSON_BYTES
+    "bad_encoding",  # not UTF-8
+    "bad_json",  # not parseable JSON (or nested too deeply)
     "duplicate_key",  # a key appears twice
-    "not_object",     # top level is not a JSON object
-    "unknown_key",    # a key other than lon, col, lat, ped, throttle
-    "missing_key",    # one of lon, col, lat, ped is absent
-    "non_numeric",    # a value is a string, bool, null, array or object
-    "non_finite",     # NaN, Infinity or a number too large for a double
+    "not_object",  # top level is not a JSON object
+    "unknown_key",  # a key other than lon, col, lat, ped, throttle
+    "missing_key",  # one of lon, col, lat, ped is absent
+    "non_numeric",  # a value is a string, bool, null, array or object
+    "non_finite",  # NaN, Infinity or a number too large for a double
 )
 """Kinds under which :class:`PilotJsonReceiver` counts rejected packets."""
 
@@ -103,9 +103,7 @@ class TravelLimits:
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"TravelLimits: {name} = {pair!r} must be a pair (min_in, max_in)") from exc
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-                raise ValueError(
-                    f"TravelLimits: {name} = {pair!r} must be finite with min < max (inches)"
-                )
+                raise ValueError(f"TravelLimits: {name} = {pair!r} must be finite with min < max (inches)")
             object.__setattr__(self, name, (lo, hi))
 
     @classmethod
@@ -113,9 +111,7 @@ class TravelLimits:
         """Build from ``{'lon': (lo, hi), 'col': ..., 'lat': ..., 'ped': ...}`` (inches)."""
         keys = set(limits)
         if keys != set(CONTROL_NAMES):
-            raise ValueError(
-                f"TravelLimits: keys must be exactly {list(CONTROL_NAMES)}, got {sorted(keys)}"
-            )
+            raise ValueError(f"TravelLimits: keys must be exactly {list(CONTROL_NAMES)}, got {sorted(keys)}")
         return cls(**{k: tuple(limits[k]) for k in CONTROL_NAMES})
 
 
@@ -251,8 +247,7 @@ def decode_pilot_json(data: bytes | bytearray | memoryview | str, limits: Travel
         return JsonDecodeResult(None, exc.kind, str(exc))
 
 
-def encode_pilot_json(lon: float, col: float, lat: float, ped: float,
-                      throttle: float | None = None) -> bytes:
+def encode_pilot_json(lon: float, col: float, lat: float, ped: float, throttle: float | None = None) -> bytes:
     """Build a JSON control packet (inches; optional throttle 0..1) as UTF-8 bytes.
 
     Raises
@@ -265,8 +260,11 @@ def encode_pilot_json(lon: float, col: float, lat: float, ped: float,
     for key, value in (("lon", lon), ("col", col), ("lat", lat), ("ped", ped), ("throttle", throttle)):
         if key == "throttle" and value is None:
             continue
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
-                or not math.isfinite(value):
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float, np.floating, np.integer))
+            or not math.isfinite(value)
+        ):
             raise ValueError(f"encode_pilot_json: {key} = {value!r} must be a finite number")
         obj[key] = float(value)
     return json.dumps(obj, allow_nan=False).encode("utf-8")
@@ -293,9 +291,13 @@ class PilotJsonReceiver(_DrainingReceiver):
     clamped.
     """
 
-    def __init__(self, limits: TravelLimits | Mapping[str, tuple[float, float]],
-                 host: str = "127.0.0.1", port: int = DEFAULT_JSON_PORT,
-                 max_per_poll: int = 1000) -> None:
+    def __init__(
+        self,
+        limits: TravelLimits | Mapping[str, tuple[float, float]],
+        host: str = "127.0.0.1",
+        port: int = DEFAULT_JSON_PORT,
+        max_per_poll: int = 1000,
+    ) -> None:
         self.limits = limits if isinstance(limits, TravelLimits) else TravelLimits.from_mapping(limits)
         super().__init__(host, port, max_per_poll)
         self.n_clamped = 0

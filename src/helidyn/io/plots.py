@@ -4,6 +4,7 @@ Drawn on :class:`matplotlib.figure.Figure` objects with the Agg canvas, never th
 state, so the caller's backend (a notebook's, a GUI's) is left alone and no window opens.  Each
 function writes one PNG and returns its path.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,7 +26,12 @@ def plot_sweep(res, path, xcol="airspeed_kt", xlabel="airspeed (kt)"):
     x = res.column(xcol)
     fig = _figure((10, 7.5))
     ax = fig.subplots(2, 2, sharex=True)
-    for k, lab in (("lon_pct", "long. cyclic"), ("col_pct", "collective"), ("lat_pct", "lat. cyclic"), ("ped_pct", "pedals")):
+    for k, lab in (
+        ("lon_pct", "long. cyclic"),
+        ("col_pct", "collective"),
+        ("lat_pct", "lat. cyclic"),
+        ("ped_pct", "pedals"),
+    ):
         ax[0, 0].plot(x[ok], res.column(k)[ok], ".-", label=lab)
     ax[0, 0].set_ylabel("control position (% of travel)")
     ax[0, 0].legend(fontsize=8)
@@ -33,7 +39,12 @@ def plot_sweep(res, path, xcol="airspeed_kt", xlabel="airspeed (kt)"):
         ax[0, 1].plot(x[ok], res.column(k)[ok], ".-", label=lab)
     ax[0, 1].set_ylabel("attitude (deg)")
     ax[0, 1].legend(fontsize=8)
-    for k, lab in (("a1_deg", "a1 (hub-wind, aft)"), ("b1_deg", "b1 (hub-wind)"), ("a1s_deg", "a1s (hub-body)"), ("b1s_deg", "b1s (hub-body)")):
+    for k, lab in (
+        ("a1_deg", "a1 (hub-wind, aft)"),
+        ("b1_deg", "b1 (hub-wind)"),
+        ("a1s_deg", "a1s (hub-body)"),
+        ("b1s_deg", "b1s (hub-body)"),
+    ):
         ax[1, 0].plot(x[ok], res.column(k)[ok], ".-", label=lab)
     ax[1, 0].set_ylabel("flapping (deg)")
     ax[1, 0].legend(fontsize=8)
@@ -78,19 +89,21 @@ def plot_comparison(history, linear: dict | None, path, title=""):
     t = history.t
     fig = _figure((10, 7))
     ax = fig.subplots(2, 2, sharex=True)
-    panels = ((ax[0, 0], ("q", "p", "r"), "rate (deg/s)", DEG_PER_RAD, False),
-              (ax[1, 0], ("u", "v", "w"), "velocity change from t = 0 (ft/s)", 1.0, True))
+    panels = (
+        (ax[0, 0], ("q", "p", "r"), "rate (deg/s)", DEG_PER_RAD, False),
+        (ax[1, 0], ("u", "v", "w"), "velocity change from t = 0 (ft/s)", 1.0, True),
+    )
     for a, items, lab, f, rel in panels:
         for name in items:
             ref = history[name][0] if rel else 0.0
-            line, = a.plot(t, (history[name] - ref) * f, label=f"{name} nonlinear")
+            (line,) = a.plot(t, (history[name] - ref) * f, label=f"{name} nonlinear")
             if linear is not None and name in linear:
                 a.plot(t, (linear[name] - ref) * f, "--", color=line.get_color(), label=f"{name} linear")
         a.set_ylabel(lab)
         a.legend(fontsize=7, ncol=2)
     a = ax[0, 1]
     for col, name in (("theta_deg", "theta"), ("phi_deg", "phi")):
-        line, = a.plot(t, history[col], label=f"{name} nonlinear")
+        (line,) = a.plot(t, history[col], label=f"{name} nonlinear")
         if linear is not None and name in linear:
             a.plot(t, linear[name] * DEG_PER_RAD, "--", color=line.get_color(), label=f"{name} linear")
     a.set_ylabel("attitude (deg)")
@@ -121,7 +134,7 @@ def plot_root_locus(sw_speeds, eig_lists, path):
     ax = fig.subplots()
     cmap = colormaps["viridis"]
     vmax = max(sw_speeds) if sw_speeds else 1.0
-    for v, ev in zip(sw_speeds, eig_lists):
+    for v, ev in zip(sw_speeds, eig_lists, strict=False):
         ax.scatter(np.real(ev), np.imag(ev), s=12, color=cmap(v / vmax if vmax else 0.0))
     sm = ScalarMappable(cmap=cmap, norm=Normalize(0, vmax))
     fig.colorbar(sm, ax=ax, label="airspeed (kt)")

@@ -4,6 +4,7 @@ Long runs write as they go: :class:`CsvStream` appends rows and flushes on reque
 run leaves a valid partial file.  :func:`write_json` replaces a file atomically (a reader never sees
 half a document).
 """
+
 from __future__ import annotations
 
 import csv
@@ -104,8 +105,9 @@ class SweepWriter:
     name : file stem.
     """
 
-    def __init__(self, output_dir, columns: Sequence[str], variable: str, values: Sequence[float],
-                 name: str = "sweep") -> None:
+    def __init__(
+        self, output_dir, columns: Sequence[str], variable: str, values: Sequence[float], name: str = "sweep"
+    ) -> None:
         from pathlib import Path
 
         out = Path(output_dir)
@@ -120,9 +122,18 @@ class SweepWriter:
 
         self.rows.append(row)
         self._csv.write(row)
-        write_json(self.json_path, {"helidyn_version": __version__, "aircraft": heli.aircraft.name,
-                                    "aircraft_source": heli.aircraft.source_file, "options": heli.options,
-                                    "variable": self.variable, "values": self.values, "points": self.rows})
+        write_json(
+            self.json_path,
+            {
+                "helidyn_version": __version__,
+                "aircraft": heli.aircraft.name,
+                "aircraft_source": heli.aircraft.source_file,
+                "options": heli.options,
+                "variable": self.variable,
+                "values": self.values,
+                "points": self.rows,
+            },
+        )
 
     def close(self) -> None:
         self._csv.close()

@@ -23,6 +23,7 @@ Gearing and rigging (App. H)::
     theta0    = C5 + C6 d_col
     theta0_TR = C7 - C8 d_ped          (sign: docs deviation D6)
 """
+
 from __future__ import annotations
 
 import math
@@ -51,10 +52,22 @@ def cyclic_phasing(ac, rho=RHO_SL):
     else:
         mr = ac.main_rotor
         eps = 0.0 if mr.type == "teetering" else mr.hinge_offset
-        rp = rotor_parameters(mr.radius, mr.lift_slope, mr.solidity, mr.blades, mr.chord, eps,
-                              mr.flap_inertia, mr.weight_moment, 0.0 if mr.type == "teetering" else mr.flap_spring,
-                              mr.pitch_flap_coupling, mr.twist, mr.precone, mr.type == "teetering")
-        gamma = mr.lock_number            # the table's Lock number belongs to the reference density
+        rp = rotor_parameters(
+            mr.radius,
+            mr.lift_slope,
+            mr.solidity,
+            mr.blades,
+            mr.chord,
+            eps,
+            mr.flap_inertia,
+            mr.weight_moment,
+            0.0 if mr.type == "teetering" else mr.flap_spring,
+            mr.pitch_flap_coupling,
+            mr.twist,
+            mr.precone,
+            mr.type == "teetering",
+        )
+        gamma = mr.lock_number  # the table's Lock number belongs to the reference density
         p2 = flap_frequency_sq(rp, gamma, mr.omega)
         kappa = (1.0 - 8.0 / 3.0 * eps + 2.0 * eps * eps) / (1.0 - 4.0 / 3.0 * eps)
         nu = 8.0 * (p2 - 1.0) / (gamma * (1.0 - 4.0 / 3.0 * eps))
@@ -78,21 +91,25 @@ def blade_angles(d_lon, d_col, d_lat, d_ped, c1, c2, c3, c4, c5, c6, c7, c8, ca1
 def travel_ranges(ac):
     """(low, high) travel of each control in the internal convention, inches."""
     c = ac.controls
-    return ((-c.lon_travel, c.lon_travel), (0.0, c.col_travel), (-c.lat_travel, c.lat_travel),
-            (-c.ped_travel, c.ped_travel))
+    return (
+        (-c.lon_travel, c.lon_travel),
+        (0.0, c.col_travel),
+        (-c.lat_travel, c.lat_travel),
+        (-c.ped_travel, c.ped_travel),
+    )
 
 
 def to_percent(ac, controls):
     """Controls (in, internal convention) -> percent of travel (0 = full fwd/left/down/left pedal)."""
     out = []
-    for (lo, hi), v in zip(travel_ranges(ac), controls[:4]):
+    for (lo, hi), v in zip(travel_ranges(ac), controls[:4], strict=False):
         out.append(100.0 * (v - lo) / (hi - lo))
     return tuple(out)
 
 
 def from_percent(ac, percents):
     """Percent of travel -> inches in the internal convention."""
-    return tuple(lo + (hi - lo) * pc / 100.0 for (lo, hi), pc in zip(travel_ranges(ac), percents))
+    return tuple(lo + (hi - lo) * pc / 100.0 for (lo, hi), pc in zip(travel_ranges(ac), percents, strict=False))
 
 
 def from_alternate_zero(ac, lon=None, lat=None, ped=None):
@@ -116,7 +133,7 @@ def from_alternate_zero(ac, lon=None, lat=None, ped=None):
 def check_travel(ac, controls, tol=1e-9):
     """List of (name, value, low, high) for controls outside their travel."""
     bad = []
-    for name, (lo, hi), v in zip(NAMES, travel_ranges(ac), controls[:4]):
+    for name, (lo, hi), v in zip(NAMES, travel_ranges(ac), controls[:4], strict=False):
         if v < lo - tol or v > hi + tol:
             bad.append((name, float(v), lo, hi))
     return bad

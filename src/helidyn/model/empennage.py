@@ -63,6 +63,7 @@ Deviations from the printed paper
    the whole sphere of flow directions.  :func:`surface_coefficients`
    itself is the unfaded two-dimensional law of notes 4.1-4.3.
 """
+
 from __future__ import annotations
 
 import math
@@ -74,10 +75,10 @@ TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
 QUARTER_PI = 0.25 * math.pi
 
-V_MIN = 1.0e-6                 # ft/s; below this all loads are exactly zero
-CDP_ZERO = 0.009               # profile drag at a_i = 0 (notes 4.3)
-CDP_K2 = 0.11                  # small-angle profile-drag curvature, 1/rad^2
-ALPHA_DRAG_JUNCTION = 0.35     # rad, junction of the two profile-drag fits
+V_MIN = 1.0e-6  # ft/s; below this all loads are exactly zero
+CDP_ZERO = 0.009  # profile drag at a_i = 0 (notes 4.3)
+CDP_K2 = 0.11  # small-angle profile-drag curvature, 1/rad^2
+ALPHA_DRAG_JUNCTION = 0.35  # rad, junction of the two profile-drag fits
 # Large-angle fit, with the printed 0.9415 corrected to 0.09415 (deviation 1).
 CDP_HI_C0 = -0.1254
 CDP_HI_C1 = 0.09415
@@ -86,19 +87,19 @@ CDP_HI_C2 = 0.977525
 CDP_SMOOTH_C0 = 0.02390
 CDP_SMOOTH_C2 = -0.14384
 CDP_SMOOTH_C4 = 1.11993
-INDUCED_EFFICIENCY = 0.8       # the printed 0.8 pi AR (notes 4.3)
-STALL_ANGLE_GROWTH = 1.2       # alpha_1 = 1.2 alpha_s (notes 4.1)
-POST_STALL_LIFT = 0.8          # CL(alpha_1) = 0.8 CLmax (notes 4.2)
-REARWARD_LIFT = 0.8            # rearward lift is 80 % of forward (notes 4.2)
+INDUCED_EFFICIENCY = 0.8  # the printed 0.8 pi AR (notes 4.3)
+STALL_ANGLE_GROWTH = 1.2  # alpha_1 = 1.2 alpha_s (notes 4.1)
+POST_STALL_LIFT = 0.8  # CL(alpha_1) = 0.8 CLmax (notes 4.2)
+REARWARD_LIFT = 0.8  # rearward lift is 80 % of forward (notes 4.2)
 
 
 @njit
 def wrap_angle(alpha):
     """Wrap an angle to (-pi, pi] (notes 4.1 uses alpha in (-pi, pi])."""
     if -PI < alpha <= PI:
-        return alpha          # leave in-range angles bit-exact
+        return alpha  # leave in-range angles bit-exact
     r = alpha - TWO_PI * math.floor((alpha + PI) / TWO_PI)
-    if r > PI:                # round-off guards at the ends of the range
+    if r > PI:  # round-off guards at the ends of the range
         r -= TWO_PI
     elif r <= -PI:
         r += TWO_PI
@@ -136,7 +137,7 @@ def lift_curve_slope(aspect_ratio, sweep_eff):
 def _slope_from_cos(aspect_ratio, c):
     """:func:`lift_curve_slope` from ``c = cos(sweep_eff)`` (the HS has it from its flow angles)."""
     if c < 0.0:
-        c = 0.0   # beyond 90 deg effective sweep the surface makes no lift
+        c = 0.0  # beyond 90 deg effective sweep the surface makes no lift
     den = aspect_ratio + 2.0 * c
     if den <= 0.0:
         return 0.0
@@ -154,7 +155,7 @@ def stall_angle(a_s, cl_max):
     """
     a = a_s if a_s > 0.0 else 0.0
     c = cl_max if cl_max > 0.0 else 0.0
-    if c < a * QUARTER_PI:        # then a > 0 and c / a < pi/4
+    if c < a * QUARTER_PI:  # then a > 0 and c / a < pi/4
         return c / a, c
     return QUARTER_PI, a * QUARTER_PI
 
@@ -206,7 +207,7 @@ def induced_drag(cl, aspect_ratio):
     return cl * cl / (INDUCED_EFFICIENCY * PI * aspect_ratio)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def lift_and_profile_drag(alpha, a_s, cl_max, smooth_drag):
     """(C_L, C_Dp) for any real angle of attack (App. E; notes 4.1-4.3).
 
@@ -244,7 +245,7 @@ def surface_coefficients(alpha, a_s, cl_max, aspect_ratio, smooth_drag):
     return cl, cdp + induced_drag(cl, aspect_ratio)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def _faded_coefficients(alpha, cos_beta, a_s, cl_max, aspect_ratio, smooth_drag):
     """(C_L, C_D) with the spanwise-flow fade g = cos(beta) (deviation 7)."""
     cl, cdp = lift_and_profile_drag(alpha, a_s, cl_max, smooth_drag)
@@ -254,7 +255,7 @@ def _faded_coefficients(alpha, cos_beta, a_s, cl_max, aspect_ratio, smooth_drag)
     return cl, cdp + induced_drag(cl, aspect_ratio)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def _flow_angles(u, v_normal, w_span):
     """Local-wind angles of a surface: ``(V^2, alpha_w, sin alpha_w, cos alpha_w, sin beta, cos beta)``.
 
@@ -277,15 +278,14 @@ def _flow_angles(u, v_normal, w_span):
     if h > 0.0:
         sa = v_normal / h
         ca = u / h
-    else:                      # flow along the span: atan2 of signed zeros decides, as before
+    else:  # flow along the span: atan2 of signed zeros decides, as before
         sa = math.sin(alpha_w)
         ca = math.cos(alpha_w)
     return vsq, alpha_w, sa, ca, sb, h / speed
 
 
-@njit(inline='always')
-def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta,
-                          incidence, smooth_drag):
+@njit(inline="always")
+def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta, incidence, smooth_drag):
     """Body-axis force (X, Y, Z), lb, on the horizontal stabilizer.
 
     App. E "Horizontal tail", T5/T6; notes 4.5.  Inputs: (u, v, w) the
@@ -310,9 +310,8 @@ def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta,
     vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, w, v)
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
-    a_s = _slope_from_cos(aspect_ratio, cb)          # lift_curve_slope(AR, beta_HS)
-    cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max,
-                                 aspect_ratio, smooth_drag)
+    a_s = _slope_from_cos(aspect_ratio, cb)  # lift_curve_slope(AR, beta_HS)
+    cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max, aspect_ratio, smooth_drag)
     qs = 0.5 * rho * vsq * area * eta
     x = qs * (cl * sa - cd * ca * cb)
     y = -qs * cd * sb
@@ -320,9 +319,8 @@ def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta,
     return x, y, z
 
 
-@njit(inline='always')
-def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta,
-                 incidence, smooth_drag):
+@njit(inline="always")
+def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta, incidence, smooth_drag):
     """Body-axis force (X, Y, Z), lb, on the vertical fin.
 
     App. E "Vertical fin", T7/T8; notes 4.6.  Inputs: (u, v, w) the velocity
@@ -350,8 +348,7 @@ def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta,
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
     a_s = lift_curve_slope(aspect_ratio, sweep + math.asin(sb))
-    cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max,
-                                 aspect_ratio, smooth_drag)
+    cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max, aspect_ratio, smooth_drag)
     qs = 0.5 * rho * vsq * area * eta
     x = qs * (cl * sa - cd * ca * cb)
     y = -qs * (cl * ca + cd * sa * cb)

@@ -10,11 +10,11 @@ The governor integrator is frozen while the throttle switch is off
 (anti-windup) (docs/equations 6.1; the realization of the throttle is ours,
 docs deviation D8).
 """
+
 from __future__ import annotations
 
 from helidyn._jit import njit
 from helidyn.constants import FTLBS_PER_HP
-
 
 
 @njit
@@ -29,8 +29,24 @@ def engine_power(p_gas, x_throttle, p_max):
 
 
 @njit
-def engine_derivatives(omega, omega0, p_gas, x_throttle, gov_int, q_required, throttle_switch,
-                       polar_inertia, gain, tau_e, tau_t, g1, g2, g3, p_e0, p_max):
+def engine_derivatives(
+    omega,
+    omega0,
+    p_gas,
+    x_throttle,
+    gov_int,
+    q_required,
+    throttle_switch,
+    polar_inertia,
+    gain,
+    tau_e,
+    tau_t,
+    g1,
+    g2,
+    g3,
+    p_e0,
+    p_max,
+):
     """(dOmega/dt, dP_g/dt, dx_T/dt, d(gov_int)/dt) for the governed rotor-speed DOF."""
     pe = engine_power(p_gas, x_throttle, p_max)
     q_e = FTLBS_PER_HP * pe / omega

@@ -60,15 +60,16 @@ Deviations from the printed paper
    D_beta with D4 beta^2 is legible; L, M, Y, R, N follow the Table J-1
    parameter definitions (value at zero plus a linear variation).
 """
+
 from __future__ import annotations
 
 import math
 
 from helidyn._jit import njit
 
-V_MIN = 1.0e-6                          # ft/s; below this all loads are zero
-BLEND_START = 15.0 * math.pi / 180.0    # psi_f where the high-angle share starts
-BLEND_WIDTH = 15.0 * math.pi / 180.0    # full high-angle model from 30 deg
+V_MIN = 1.0e-6  # ft/s; below this all loads are zero
+BLEND_START = 15.0 * math.pi / 180.0  # psi_f where the high-angle share starts
+BLEND_WIDTH = 15.0 * math.pi / 180.0  # full high-angle model from 30 deg
 COS_BLEND_START = math.cos(BLEND_START)
 
 
@@ -83,7 +84,7 @@ def fuselage_angles(u, v, w):
     if speed < V_MIN:
         return 0.0, 0.0, 0.0
     s = v / speed
-    if s > 1.0:          # round-off guard for asin
+    if s > 1.0:  # round-off guard for asin
         s = 1.0
     elif s < -1.0:
         s = -1.0
@@ -98,7 +99,7 @@ def fuselage_blend_weight(cos_psi):
     """
     c = cos_psi
     if c >= COS_BLEND_START:
-        return 0.0           # psi_f <= 15 deg (acos is decreasing): no high-angle share, no acos
+        return 0.0  # psi_f <= 15 deg (acos is decreasing): no high-angle share, no acos
     if c < -1.0:
         c = -1.0
     x = (math.acos(c) - BLEND_START) / BLEND_WIDTH
@@ -110,8 +111,7 @@ def fuselage_blend_weight(cos_psi):
 
 
 @njit
-def fuselage_low_angle(alpha, beta, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1,
-                       XM1, XM2, XN1, lateral_sign):
+def fuselage_low_angle(alpha, beta, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign):
     """Low-angle loads in BODY axes (X, Y, Z, L, M, N) about the reference point.
 
     Wind-axis model (App. F "Low-angle approximation"; notes 5.2):
@@ -130,8 +130,27 @@ def fuselage_low_angle(alpha, beta, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1,
 
     Valid for |alpha|, |beta| up to the 30 deg blend limit.
     """
-    return _low_angle_loads(alpha, beta, math.sin(alpha), math.cos(alpha), math.sin(beta), math.cos(beta), q,
-                            D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign)
+    return _low_angle_loads(
+        alpha,
+        beta,
+        math.sin(alpha),
+        math.cos(alpha),
+        math.sin(beta),
+        math.cos(beta),
+        q,
+        D1,
+        D2,
+        D3,
+        D4,
+        XL0,
+        XL1,
+        Y1,
+        YL1,
+        XM1,
+        XM2,
+        XN1,
+        lateral_sign,
+    )
 
 
 @njit
@@ -168,14 +187,18 @@ def fuselage_high_angle(cx, cy, cz, q, D1, D5, D6, YL2, XM3, XN2, lateral_sign):
     ax = cx * abs(cx)
     ay = cy * abs(cy)
     az = cz * abs(cz)
-    return (-q * D1 * ax, -q * D6 * ay, -q * D5 * az,
-            q * lateral_sign * YL2 * ay, q * XM3 * az,
-            q * lateral_sign * XN2 * ay)
+    return (
+        -q * D1 * ax,
+        -q * D6 * ay,
+        -q * D5 * az,
+        q * lateral_sign * YL2 * ay,
+        q * XM3 * az,
+        q * lateral_sign * XN2 * ay,
+    )
 
 
-@njit(inline='always')
-def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1,
-                   YL2, XM1, XM2, XM3, XN1, XN2, lateral_sign):
+@njit(inline="always")
+def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2, XM1, XM2, XM3, XN1, XN2, lateral_sign):
     """Fuselage forces and moments (X, Y, Z, L, M, N), body axes, lb and lb ft.
 
     App. F; notes 5.1-5.6.  (u, v, w): velocity of the fuselage reference
@@ -216,8 +239,8 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1,
         # u > 0 here, so h > 0: the angles' sines and cosines from the velocity components
         h = math.sqrt(u * u + w * w)
         xl, yl, zl, ll, ml, nl = _low_angle_loads(
-            alpha, beta, w / h, u / h, sb, h / speed, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1,
-            lateral_sign)
+            alpha, beta, w / h, u / h, sb, h / speed, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign
+        )
         k = 1.0 - wt
         x += k * xl
         y += k * yl
@@ -226,8 +249,7 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1,
         m_f += k * ml
         n_f += k * nl
     if wt > 0.0:
-        xh, yh, zh, lh, mh, nh = fuselage_high_angle(
-            cx, cy, cz, q, D1, D5, D6, YL2, XM3, XN2, lateral_sign)
+        xh, yh, zh, lh, mh, nh = fuselage_high_angle(cx, cy, cz, q, D1, D5, D6, YL2, XM3, XN2, lateral_sign)
         x += wt * xh
         y += wt * yh
         z += wt * zh

@@ -5,16 +5,39 @@ deviations in docs/model.md.  Skid contact: four contact points with a vertical 
 elasto-plastic (stick-slip) friction.  Ground effect: the main rotor's inflow is reduced by the
 image-rotor factor ``(R / 4 z)^2`` of Cheeseman and Bennett, clamped where the fit ends.
 """
+
 from __future__ import annotations
 
 import math
 
 from helidyn._jit import njit
-from helidyn.model.indices import D_GND
-from helidyn.model.indices import P_CP0_X, P_CP0_Y, P_CP0_Z, P_GEAR_C, P_GEAR_K, P_GEAR_MU, P_GROUND_ELEV, P_MR, P_RH_X, P_RH_Y, P_RH_Z, X_GND0, X_P, X_Q, X_R, X_U, X_V, X_W, X_XN, X_YE, X_ZD
+from helidyn.model.indices import (
+    D_GND,
+    P_CP0_X,
+    P_CP0_Y,
+    P_CP0_Z,
+    P_GEAR_C,
+    P_GEAR_K,
+    P_GEAR_MU,
+    P_GROUND_ELEV,
+    P_MR,
+    P_RH_X,
+    P_RH_Y,
+    P_RH_Z,
+    X_GND0,
+    X_P,
+    X_Q,
+    X_R,
+    X_U,
+    X_V,
+    X_W,
+    X_XN,
+    X_YE,
+    X_ZD,
+)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def ground_effect_factor(x, prm, c20, c21, c22):
     """The inflow reduction ``(R / 4 z)^2`` at the hub height ``z`` above flat ground (clamped at 0.5).
 
@@ -25,7 +48,7 @@ def ground_effect_factor(x, prm, c20, c21, c22):
     radius = prm[P_MR + 0]
     if hgt > 0.0:
         ge = (radius / (4.0 * hgt)) ** 2
-        if ge > 0.5:               # clamp: the fit is meant for z > 0.35 R
+        if ge > 0.5:  # clamp: the fit is meant for z > 0.35 R
             ge = 0.5
     else:
         ge = 0.5
@@ -48,7 +71,7 @@ def skid_contact_loads(x, prm, c00, c01, c02, c10, c11, c12, c20, c21, c22, diag
     pr, qr, rr = x[X_P], x[X_Q], x[X_R]
     zg = -prm[P_GROUND_ELEV]
     kk, cc, mu = prm[P_GEAR_K], prm[P_GEAR_C], prm[P_GEAR_MU]
-    tau = 0.02                       # s, anchor relaxation (out of contact, and while sliding)
+    tau = 0.02  # s, anchor relaxation (out of contact, and while sliding)
     fxs = fys = fzs = mxs = mys = mzs = 0.0
     for k in range(4):
         rx = prm[P_CP0_X + 3 * k]

@@ -26,39 +26,268 @@ independent and are solved side by side (``rotor.solve_inflow_pair``).
 ``derivatives_state`` is the same function without the output block, for the
 intermediate Runge-Kutta stages (bit-identical ``xdot``).
 """
+
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-
-from typing import TYPE_CHECKING, Any
 
 from helidyn._jit import njit
 
 if TYPE_CHECKING:
     from helidyn.config.loader import Aircraft
     from helidyn.config.scas import ScasConfig
-from helidyn.model import params
+from helidyn.constants import FTLBS_PER_HP
 from helidyn.environment.atmosphere import atmosphere
+from helidyn.model import params
 from helidyn.model.controls import blade_angles
 from helidyn.model.empennage import horizontal_stabilizer, vertical_fin
-from helidyn.constants import FTLBS_PER_HP
 from helidyn.model.engine import engine_derivatives, engine_power
 from helidyn.model.fuselage import fuselage_loads
-from helidyn.model.layout import COCKPIT_CONTROLS
 from helidyn.model.ground import ground_effect_factor, skid_contact_loads
+from helidyn.model.indices import (
+    COMPONENTS,
+    D_A1S,
+    D_A1W,
+    D_ALPHA,
+    D_B1S,
+    D_B1W,
+    D_BETA,
+    D_BETAW,
+    D_CHI,
+    D_CT,
+    D_D_COL,
+    D_D_LAT,
+    D_D_LON,
+    D_D_PED,
+    D_DELTA,
+    D_FLAG,
+    D_FUS,
+    D_GND,
+    D_GRAV,
+    D_H,
+    D_HS,
+    D_LAM,
+    D_MR,
+    D_MRO,
+    D_MU,
+    D_NZ,
+    D_OMEGA_DOT,
+    D_P_E,
+    D_P_MR,
+    D_P_REQ,
+    D_P_TR,
+    D_PHI,
+    D_PSI,
+    D_Q,
+    D_Q_E,
+    D_RHO,
+    D_SCAS_WORK,
+    D_T,
+    D_THETA,
+    D_THETA0,
+    D_THETA0_TR,
+    D_TOTAL,
+    D_TR,
+    D_TR_CT,
+    D_TR_FLAG,
+    D_TR_LAM,
+    D_TR_MU,
+    D_TR_Q,
+    D_TR_T,
+    D_TR_VI,
+    D_TRO,
+    D_VAIR,
+    D_VF,
+    D_VI,
+    D_WIND_U,
+    D_WIND_V,
+    D_WIND_W,
+    D_YW,
+    K_FUS,
+    K_HS0,
+    K_HS90,
+    K_HS180,
+    K_TR0,
+    K_TR90,
+    K_TR180,
+    K_VF0,
+    K_VF90,
+    K_VF180,
+    MR_A0DD,
+    MR_A1SDD,
+    MR_A1W,
+    MR_B1SDD,
+    MR_B1W,
+    MR_CHI,
+    MR_COS_BW,
+    MR_CT,
+    MR_DELTA,
+    MR_FLAG,
+    MR_H,
+    MR_L,
+    MR_LAM,
+    MR_M,
+    MR_MU,
+    MR_N,
+    MR_Q,
+    MR_SIN_BW,
+    MR_T,
+    MR_VI,
+    MR_X,
+    MR_Y,
+    MR_YW,
+    MR_Z,
+    NDIAG,
+    NDIAG_PUBLIC,
+    NU_GUST,
+    NX,
+    OUTPUT_NAMES,
+    P_C1,
+    P_C2,
+    P_C3,
+    P_C4,
+    P_C5,
+    P_C6,
+    P_C7,
+    P_C8,
+    P_CA1S,
+    P_CB1S,
+    P_CP0_X,
+    P_D1,
+    P_D2,
+    P_D3,
+    P_D4,
+    P_D5,
+    P_D6,
+    P_DT_ISA,
+    P_G,
+    P_G1,
+    P_G2,
+    P_G3,
+    P_GE_ON,
+    P_GROUND_ON,
+    P_HS_AR,
+    P_HS_AREA,
+    P_HS_CLMAX,
+    P_HS_ETA,
+    P_HS_INC,
+    P_HS_KMR,
+    P_J,
+    P_KE,
+    P_LAT_SIGN,
+    P_MASS,
+    P_MR,
+    P_MR_CW,
+    P_OMEGA0,
+    P_PE0,
+    P_PMAX,
+    P_PRINTED_WEIGHTS,
+    P_RF_X,
+    P_RF_Y,
+    P_RF_Z,
+    P_RH_X,
+    P_RH_Y,
+    P_RH_Z,
+    P_RHS_X,
+    P_RHS_Y,
+    P_RHS_Z,
+    P_RPM_MODE,
+    P_RTR_X,
+    P_RTR_Y,
+    P_RTR_Z,
+    P_RVF_X,
+    P_RVF_Y,
+    P_RVF_Z,
+    P_SCAS_AXIS,
+    P_SCAS_ON,
+    P_SHAFT_COS,
+    P_SHAFT_SIN,
+    P_SMOOTH_DRAG,
+    P_TAU_E,
+    P_TAU_T,
+    P_TR,
+    P_TR_DOWNWASH,
+    P_TR_GEAR,
+    P_TR_TOP_FWD,
+    P_VF_AR,
+    P_VF_AREA,
+    P_VF_CLMAX,
+    P_VF_ETA,
+    P_VF_INC,
+    P_VF_KTR,
+    P_VF_SWEEP,
+    P_WIND_D,
+    P_WIND_E,
+    P_WIND_N,
+    P_XL0,
+    P_XL1,
+    P_XM1,
+    P_XM2,
+    P_XM3,
+    P_XN1,
+    P_XN2,
+    P_Y1,
+    P_YL1,
+    P_YL2,
+    RP_TEETER,
+    TR_CT,
+    TR_FLAG,
+    TR_L,
+    TR_LAM,
+    TR_M,
+    TR_MU,
+    TR_N,
+    TR_Q,
+    TR_T,
+    TR_VI,
+    TR_X,
+    TR_Y,
+    TR_Z,
+    U_GUST,
+    U_THROTTLE,
+    X_A0,
+    X_A0DOT,
+    X_A1S,
+    X_A1SDOT,
+    X_B1S,
+    X_B1SDOT,
+    X_GND0,
+    X_GOVINT,
+    X_OMEGA,
+    X_P,
+    X_PGAS,
+    X_Q,
+    X_Q0,
+    X_Q1,
+    X_Q2,
+    X_Q3,
+    X_R,
+    X_THROTTLE,
+    X_U,
+    X_V,
+    X_W,
+    X_XN,
+    X_YE,
+    X_ZD,
+)
 from helidyn.model.interference import downwash_ratio
-from helidyn.model.rigid_body import angular_accelerations, dcm_elements, euler_from_quat, gravity_body, rigid_body_derivatives
-from helidyn.model.scas import scas_controls
+from helidyn.model.layout import COCKPIT_CONTROLS
+from helidyn.model.rigid_body import (
+    angular_accelerations,
+    dcm_elements,
+    euler_from_quat,
+    gravity_body,
+    rigid_body_derivatives,
+)
 from helidyn.model.rotor.flapping import flap_acceleration_increment
 from helidyn.model.rotor.inflow import solve_inflow, solve_inflow_pair
 from helidyn.model.rotor.main_rotor import main_rotor_inflow_problem, main_rotor_loads
 from helidyn.model.rotor.tail_rotor import tail_rotor, tail_rotor_inflow_problem, tail_rotor_loads
-from helidyn.model.indices import RP_TEETER, MR_A0DD, MR_A1SDD, MR_B1SDD, MR_COS_BW, MR_SIN_BW, MR_CHI, MR_CT, MR_FLAG, MR_H, MR_L, MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_T, MR_VI, MR_X, MR_Y, MR_YW, MR_Z, MR_A1W, MR_B1W, MR_DELTA, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU, TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z
-from helidyn.model.indices import K_FUS, K_HS0, K_HS180, K_HS90, K_TR0, K_TR180, K_TR90, K_VF0, K_VF180, K_VF90, NU_GUST, NX, P_C1, P_C2, P_C3, P_C4, P_C5, P_C6, P_C7, P_C8, P_CA1S, P_CB1S, P_CP0_X, P_D1, P_D2, P_D3, P_D4, P_D5, P_D6, P_DT_ISA, P_G, P_G1, P_G2, P_G3, P_GE_ON, P_GROUND_ON, P_HS_AR, P_HS_AREA, P_HS_CLMAX, P_HS_ETA, P_HS_INC, P_HS_KMR, P_J, P_KE, P_LAT_SIGN, P_MASS, P_MR, P_MR_CW, P_OMEGA0, P_PE0, P_PMAX, P_PRINTED_WEIGHTS, P_RF_X, P_RF_Y, P_RF_Z, P_RHS_X, P_RHS_Y, P_RHS_Z, P_RH_X, P_RH_Y, P_RH_Z, P_RPM_MODE, P_RTR_X, P_RTR_Y, P_RTR_Z, P_RVF_X, P_RVF_Y, P_RVF_Z, P_SCAS_AXIS, P_SCAS_ON, P_SHAFT_COS, P_SHAFT_SIN, P_SMOOTH_DRAG, P_TAU_E, P_TAU_T, P_TR, P_TR_DOWNWASH, P_TR_GEAR, P_TR_TOP_FWD, P_VF_AR, P_VF_AREA, P_VF_CLMAX, P_VF_ETA, P_VF_INC, P_VF_KTR, P_VF_SWEEP, P_WIND_D, P_WIND_E, P_WIND_N, P_XL0, P_XL1, P_XM1, P_XM2, P_XM3, P_XN1, P_XN2, P_Y1, P_YL1, P_YL2, U_GUST, U_THROTTLE, X_A0, X_A0DOT, X_A1S, X_A1SDOT, X_B1S, X_B1SDOT, X_GND0, X_GOVINT, X_OMEGA, X_P, X_PGAS, X_Q, X_Q0, X_Q1, X_Q2, X_Q3, X_R, X_THROTTLE, X_U, X_V, X_W, X_XN, X_YE, X_ZD
-from helidyn.model.indices import COMPONENTS, D_A1S, D_A1W, D_ALPHA, D_B1S, D_B1W, D_BETA, D_BETAW, D_CHI, D_CT, D_DELTA, D_D_COL, D_D_LAT, D_D_LON, D_D_PED, D_FLAG, D_FUS, D_GND, D_GRAV, D_H, D_HS, D_LAM, D_MR, D_MRO, D_MU, D_NZ, D_OMEGA_DOT, D_PHI, D_PSI, D_P_E, D_P_MR, D_P_REQ, D_P_TR, D_Q, D_Q_E, D_RHO, D_SCAS_WORK, D_T, D_THETA, D_THETA0, D_THETA0_TR, D_TOTAL, D_TR, D_TRO, D_TR_CT, D_TR_FLAG, D_TR_LAM, D_TR_MU, D_TR_Q, D_TR_T, D_TR_VI, D_VAIR, D_VF, D_VI, D_WIND_U, D_WIND_V, D_WIND_W, D_YW, NDIAG, NDIAG_PUBLIC
-from helidyn.model.indices import OUTPUT_NAMES
+from helidyn.model.scas import scas_controls
+
 
 @njit
 def _add_load(diag, off, fx, fy, fz, mx, my, mz, rx, ry, rz):
@@ -74,15 +303,25 @@ def _add_load(diag, off, fx, fy, fz, mx, my, mz, rx, ry, rz):
 @njit
 def _add_main_rotor_load(diag, prm):
     """The main-rotor result (about the hub) as a load about the c.g."""
-    _add_load(diag, D_MR, diag[D_MRO + MR_X], diag[D_MRO + MR_Y], diag[D_MRO + MR_Z], diag[D_MRO + MR_L],
-              diag[D_MRO + MR_M], diag[D_MRO + MR_N], prm[P_RH_X], prm[P_RH_Y], prm[P_RH_Z])
+    _add_load(
+        diag,
+        D_MR,
+        diag[D_MRO + MR_X],
+        diag[D_MRO + MR_Y],
+        diag[D_MRO + MR_Z],
+        diag[D_MRO + MR_L],
+        diag[D_MRO + MR_M],
+        diag[D_MRO + MR_N],
+        prm[P_RH_X],
+        prm[P_RH_Y],
+        prm[P_RH_Z],
+    )
 
 
 @njit
 def _load_sum(diag, k):
     """Sum over the components (gravity excluded) of load k (X Y Z L M N)."""
-    return (diag[D_MR + k] + diag[D_TR + k] + diag[D_HS + k] + diag[D_VF + k] + diag[D_FUS + k]
-            + diag[D_GND + k])
+    return diag[D_MR + k] + diag[D_TR + k] + diag[D_HS + k] + diag[D_VF + k] + diag[D_FUS + k] + diag[D_GND + k]
 
 
 @njit
@@ -96,9 +335,34 @@ def _main_rotor_problem(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, 
     """The main rotor's inflow problem at its hub (rotor.main_rotor_inflow_problem)."""
     pr, qr, rr = x[X_P], x[X_Q], x[X_R]
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RH_X], prm[P_RH_Y], prm[P_RH_Z])
-    return main_rotor_inflow_problem(prm, rho, omega, prm[P_SHAFT_COS], prm[P_SHAFT_SIN], uh, vh, wh, pr, qr, rr,
-                                     pd, qd, rd, n_h, theta0, a1s, b1s, x[X_A0], x[X_A1S], x[X_B1S],
-                                     x[X_A0DOT], x[X_A1SDOT], x[X_B1SDOT], prm[P_MR_CW] > 0.5, P_MR)
+    return main_rotor_inflow_problem(
+        prm,
+        rho,
+        omega,
+        prm[P_SHAFT_COS],
+        prm[P_SHAFT_SIN],
+        uh,
+        vh,
+        wh,
+        pr,
+        qr,
+        rr,
+        pd,
+        qd,
+        rd,
+        n_h,
+        theta0,
+        a1s,
+        b1s,
+        x[X_A0],
+        x[X_A1S],
+        x[X_B1S],
+        x[X_A0DOT],
+        x[X_A1SDOT],
+        x[X_B1SDOT],
+        prm[P_MR_CW] > 0.5,
+        P_MR,
+    )
 
 
 @njit
@@ -106,8 +370,9 @@ def _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h
     """One evaluation of the main rotor (rotor.main_rotor) into diag[D_MRO:]."""
     st = _main_rotor_problem(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s)
     lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
-    main_rotor_loads(prm, rho, omega, prm[P_SHAFT_COS], prm[P_SHAFT_SIN], theta0, n_h, st, lam, nu, ct, flag, diag,
-                     P_MR, D_MRO)
+    main_rotor_loads(
+        prm, rho, omega, prm[P_SHAFT_COS], prm[P_SHAFT_SIN], theta0, n_h, st, lam, nu, ct, flag, diag, P_MR, D_MRO
+    )
 
 
 @njit
@@ -173,14 +438,27 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         qa -= u[U_GUST + 4]
         ra -= u[U_GUST + 5]
     phi_e = theta_e = psi_e = 0.0
-    if outputs or prm[P_SCAS_ON] > 0.5:         # the SCAS feeds back roll and pitch attitude
+    if outputs or prm[P_SCAS_ON] > 0.5:  # the SCAS feeds back roll and pitch attitude
         phi_e, theta_e, psi_e = euler_from_quat(q0, q1, q2, q3)
     vair = math.sqrt(ua * ua + va * va + wa * wa)
     # --- Fig. 4 SCAS -> App. H controls -> blade angles
     d_lon, d_col, d_lat, d_ped = scas_controls(x, u, prm, vair, theta_e, phi_e, xdot, diag, D_SCAS_WORK)
-    theta0, a1s, b1s, theta0_tr = blade_angles(d_lon, d_col, d_lat, d_ped,
-                                               prm[P_C1], prm[P_C2], prm[P_C3], prm[P_C4], prm[P_C5],
-                                               prm[P_C6], prm[P_C7], prm[P_C8], prm[P_CA1S], prm[P_CB1S])
+    theta0, a1s, b1s, theta0_tr = blade_angles(
+        d_lon,
+        d_col,
+        d_lat,
+        d_ped,
+        prm[P_C1],
+        prm[P_C2],
+        prm[P_C3],
+        prm[P_C4],
+        prm[P_C5],
+        prm[P_C6],
+        prm[P_C7],
+        prm[P_C8],
+        prm[P_CA1S],
+        prm[P_CB1S],
+    )
     # --- main rotor, first pass (zero angular acceleration, gravity-only load factor)
     gx, gy, gz = gravity_body(e0, e1, e2, e3, prm[P_G])
     ge = 0.0
@@ -194,21 +472,21 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         # no main-rotor wake at the tail rotor (and no ground effect on the main rotor's inflow law):
         # the two inflows are independent and are solved side by side, so that the processor
         # overlaps their iterations (the same steps as one after the other)
-        st_mr = _main_rotor_problem(x, prm, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s,
-                                    b1s)
+        st_mr = _main_rotor_problem(x, prm, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s)
         ut, vt, wt = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RTR_X], prm[P_RTR_Y], prm[P_RTR_Z])
-        st_tr = tail_rotor_inflow_problem(prm, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, prm[P_TR_TOP_FWD] > 0.5,
-                                          P_TR)
-        l1, n1, c1, f1, l2, n2, c2, f2 = solve_inflow_pair(st_mr[0], st_mr[1], st_mr[2], st_mr[3],
-                                                           st_tr[0], st_tr[1], st_tr[2], st_tr[3])
+        st_tr = tail_rotor_inflow_problem(
+            prm, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, prm[P_TR_TOP_FWD] > 0.5, P_TR
+        )
+        l1, n1, c1, f1, l2, n2, c2, f2 = solve_inflow_pair(
+            st_mr[0], st_mr[1], st_mr[2], st_mr[3], st_tr[0], st_tr[1], st_tr[2], st_tr[3]
+        )
         main_rotor_loads(prm, rho, omega, ci, si, theta0, n_h0, st_mr, l1, n1, c1, f1, diag, P_MR, D_MRO)
         tail_rotor_loads(prm, theta0_tr, st_tr, l2, n2, c2, f2, diag, P_TR, D_TRO)
     else:
-        _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, diag,
-                         ge)
+        _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, diag, ge)
     vi = diag[D_MRO + MR_VI]
     chi = diag[D_MRO + MR_CHI]
-    cbw = diag[D_MRO + MR_COS_BW]          # hub sideslip beta_w (mirrored for a clockwise rotor)
+    cbw = diag[D_MRO + MR_COS_BW]  # hub sideslip beta_w (mirrored for a clockwise rotor)
     sbw = diag[D_MRO + MR_SIN_BW]
     pw = prm[P_PRINTED_WEIGHTS] > 0.5
     # downwash moves the air down along the shaft: velocity relative to the air gains -v along z_H
@@ -219,27 +497,78 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         ut += kd * si
         wt -= kd * ci
         tail_rotor(prm, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, prm[P_TR_TOP_FWD] > 0.5, diag, P_TR, D_TRO)
-    _add_load(diag, D_TR, diag[D_TRO + TR_X], diag[D_TRO + TR_Y], diag[D_TRO + TR_Z], diag[D_TRO + TR_L],
-              diag[D_TRO + TR_M], diag[D_TRO + TR_N], prm[P_RTR_X], prm[P_RTR_Y], prm[P_RTR_Z])
+    _add_load(
+        diag,
+        D_TR,
+        diag[D_TRO + TR_X],
+        diag[D_TRO + TR_Y],
+        diag[D_TRO + TR_Z],
+        diag[D_TRO + TR_L],
+        diag[D_TRO + TR_M],
+        diag[D_TRO + TR_N],
+        prm[P_RTR_X],
+        prm[P_RTR_Y],
+        prm[P_RTR_Z],
+    )
     # --- horizontal stabilizer (T5/T6)
     kd = prm[P_HS_KMR] * downwash_ratio(chi, cbw, sbw, prm, K_HS0, K_HS90, K_HS180, pw) * vi
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RHS_X], prm[P_RHS_Y], prm[P_RHS_Z])
-    fx, fy, fz = horizontal_stabilizer(uh + kd * si, vh, wh - kd * ci, rho, prm[P_HS_AREA], prm[P_HS_AR],
-                                       prm[P_HS_CLMAX], prm[P_HS_ETA], prm[P_HS_INC], prm[P_SMOOTH_DRAG] > 0.5)
+    fx, fy, fz = horizontal_stabilizer(
+        uh + kd * si,
+        vh,
+        wh - kd * ci,
+        rho,
+        prm[P_HS_AREA],
+        prm[P_HS_AR],
+        prm[P_HS_CLMAX],
+        prm[P_HS_ETA],
+        prm[P_HS_INC],
+        prm[P_SMOOTH_DRAG] > 0.5,
+    )
     _add_load(diag, D_HS, fx, fy, fz, 0.0, 0.0, 0.0, prm[P_RHS_X], prm[P_RHS_Y], prm[P_RHS_Z])
     # --- vertical fin (T7/T8): main-rotor downwash and tail-rotor sidewash
     kd = downwash_ratio(chi, cbw, sbw, prm, K_VF0, K_VF90, K_VF180, pw) * vi
     uf, vf, wf = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
-    fx, fy, fz = vertical_fin(uf + kd * si, vf + prm[P_VF_KTR] * diag[D_TRO + TR_VI], wf - kd * ci, rho,
-                              prm[P_VF_AREA], prm[P_VF_AR], prm[P_VF_SWEEP], prm[P_VF_CLMAX], prm[P_VF_ETA],
-                              prm[P_VF_INC], prm[P_SMOOTH_DRAG] > 0.5)
+    fx, fy, fz = vertical_fin(
+        uf + kd * si,
+        vf + prm[P_VF_KTR] * diag[D_TRO + TR_VI],
+        wf - kd * ci,
+        rho,
+        prm[P_VF_AREA],
+        prm[P_VF_AR],
+        prm[P_VF_SWEEP],
+        prm[P_VF_CLMAX],
+        prm[P_VF_ETA],
+        prm[P_VF_INC],
+        prm[P_SMOOTH_DRAG] > 0.5,
+    )
     _add_load(diag, D_VF, fx, fy, fz, 0.0, 0.0, 0.0, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
     # --- fuselage (T9/T10)
     kd = downwash_ratio(chi, cbw, sbw, prm, K_FUS, K_FUS, K_FUS, pw) * vi
     ufu, vfu, wfu = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RF_X], prm[P_RF_Y], prm[P_RF_Z])
-    fl = fuselage_loads(ufu + kd * si, vfu, wfu - kd * ci, rho, prm[P_D1], prm[P_D2], prm[P_D3], prm[P_D4],
-                        prm[P_D5], prm[P_D6], prm[P_XL0], prm[P_XL1], prm[P_Y1], prm[P_YL1], prm[P_YL2],
-                        prm[P_XM1], prm[P_XM2], prm[P_XM3], prm[P_XN1], prm[P_XN2], prm[P_LAT_SIGN])
+    fl = fuselage_loads(
+        ufu + kd * si,
+        vfu,
+        wfu - kd * ci,
+        rho,
+        prm[P_D1],
+        prm[P_D2],
+        prm[P_D3],
+        prm[P_D4],
+        prm[P_D5],
+        prm[P_D6],
+        prm[P_XL0],
+        prm[P_XL1],
+        prm[P_Y1],
+        prm[P_YL1],
+        prm[P_YL2],
+        prm[P_XM1],
+        prm[P_XM2],
+        prm[P_XM3],
+        prm[P_XN1],
+        prm[P_XN2],
+        prm[P_LAT_SIGN],
+    )
     _add_load(diag, D_FUS, fl[0], fl[1], fl[2], fl[3], fl[4], fl[5], prm[P_RF_X], prm[P_RF_Y], prm[P_RF_Z])
     # --- ground contact (extension): spring-damper skid points with regularized Coulomb friction
     for k in range(6):
@@ -250,8 +579,16 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         skid_contact_loads(x, prm, c00, c01, c02, c10, c11, c12, c20, c21, c22, diag, xdot)
     # --- main rotor pass 2 with the accelerations the pass-1 loads produce
     _add_main_rotor_load(diag, prm)
-    pd, qd, rd, n_h = _rigid_accelerations(prm, x, _load_sum(diag, 0), _load_sum(diag, 1), _load_sum(diag, 2),
-                                           _load_sum(diag, 3), _load_sum(diag, 4), _load_sum(diag, 5))
+    pd, qd, rd, n_h = _rigid_accelerations(
+        prm,
+        x,
+        _load_sum(diag, 0),
+        _load_sum(diag, 1),
+        _load_sum(diag, 2),
+        _load_sum(diag, 3),
+        _load_sum(diag, 4),
+        _load_sum(diag, 5),
+    )
     if prm[P_MR + RP_TEETER] > 0.5:
         # teetering rotor: its loads and inflow do not depend on these accelerations, and the
         # flapping accelerations depend on them linearly: add the change (the second pass in closed form)
@@ -287,10 +624,24 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         xdot[X_GOVINT] = 0.0
         omega_dot = 0.0
     else:
-        od, pgd, xtd, gid = engine_derivatives(omega, prm[P_OMEGA0], x[X_PGAS], x[X_THROTTLE], x[X_GOVINT],
-                                               q_req, u[U_THROTTLE], prm[P_J], prm[P_KE], prm[P_TAU_E],
-                                               prm[P_TAU_T], prm[P_G1], prm[P_G2], prm[P_G3], prm[P_PE0],
-                                               prm[P_PMAX])
+        od, pgd, xtd, gid = engine_derivatives(
+            omega,
+            prm[P_OMEGA0],
+            x[X_PGAS],
+            x[X_THROTTLE],
+            x[X_GOVINT],
+            q_req,
+            u[U_THROTTLE],
+            prm[P_J],
+            prm[P_KE],
+            prm[P_TAU_E],
+            prm[P_TAU_T],
+            prm[P_G1],
+            prm[P_G2],
+            prm[P_G3],
+            prm[P_PE0],
+            prm[P_PMAX],
+        )
         xdot[X_OMEGA] = od
         xdot[X_PGAS] = pgd
         xdot[X_THROTTLE] = xtd
@@ -371,24 +722,44 @@ class Helicopter:
     The other flags select documented extensions and options (docs/model.md).
     """
 
-    def __init__(self, aircraft: Aircraft, *, rpm_mode: str = "governed",
-                 wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0), temperature_deviation: float = 0.0,
-                 coriolis_hub_moments: bool = False, smooth_drag: bool = False,
-                 printed_downwash_weights: bool = False, ground_contact: bool = False, ground_effect: bool = False,
-                 ground_elevation: float = 0.0, scas: ScasConfig | None = None,
-                 prm: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        aircraft: Aircraft,
+        *,
+        rpm_mode: str = "governed",
+        wind_ned: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        temperature_deviation: float = 0.0,
+        coriolis_hub_moments: bool = False,
+        smooth_drag: bool = False,
+        printed_downwash_weights: bool = False,
+        ground_contact: bool = False,
+        ground_effect: bool = False,
+        ground_elevation: float = 0.0,
+        scas: ScasConfig | None = None,
+        prm: np.ndarray | None = None,
+    ) -> None:
         if not hasattr(aircraft, "main_rotor"):
-            raise TypeError(f"Helicopter takes a loaded aircraft configuration, not {aircraft!r}; "
-                            "use helidyn.load_helicopter(...) to read a file or a built-in name")
+            raise TypeError(
+                f"Helicopter takes a loaded aircraft configuration, not {aircraft!r}; "
+                "use helidyn.load_helicopter(...) to read a file or a built-in name"
+            )
         if scas is not None and not hasattr(scas, "breakpoints"):
-            raise TypeError(f"scas: a loaded SCAS configuration, not {scas!r}; "
-                            "use helidyn.load_helicopter(scas=...) to read a file or a built-in name")
+            raise TypeError(
+                f"scas: a loaded SCAS configuration, not {scas!r}; "
+                "use helidyn.load_helicopter(scas=...) to read a file or a built-in name"
+            )
         self.aircraft = aircraft
-        self.options: dict[str, Any] = dict(rpm_mode=rpm_mode, wind_ned=tuple(wind_ned),
-                            temperature_deviation=temperature_deviation,
-                            coriolis_hub_moments=coriolis_hub_moments, smooth_drag=smooth_drag,
-                            printed_downwash_weights=printed_downwash_weights, ground_contact=ground_contact,
-                            ground_effect=ground_effect, ground_elevation=ground_elevation)
+        self.options: dict[str, Any] = dict(
+            rpm_mode=rpm_mode,
+            wind_ned=tuple(wind_ned),
+            temperature_deviation=temperature_deviation,
+            coriolis_hub_moments=coriolis_hub_moments,
+            smooth_drag=smooth_drag,
+            printed_downwash_weights=printed_downwash_weights,
+            ground_contact=ground_contact,
+            ground_effect=ground_effect,
+            ground_elevation=ground_elevation,
+        )
         self.scas = scas
         if prm is None:
             prm = params.build_parameters(aircraft, **self.options)
@@ -420,14 +791,32 @@ class Helicopter:
             self.prm[P_SCAS_AXIS + COCKPIT_CONTROLS.index(name)] = 1.0 if flag else 0.0
         return self
 
-    def state(self, *, u=0.0, v=0.0, w=0.0, p=0.0, q=0.0, r=0.0, phi=0.0, theta=0.0, psi=0.0,
-              x_n=0.0, y_e=0.0, altitude=0.0, a1s=0.0, b1s=0.0, omega=None, p_gas=None):
+    def state(
+        self,
+        *,
+        u=0.0,
+        v=0.0,
+        w=0.0,
+        p=0.0,
+        q=0.0,
+        r=0.0,
+        phi=0.0,
+        theta=0.0,
+        psi=0.0,
+        x_n=0.0,
+        y_e=0.0,
+        altitude=0.0,
+        a1s=0.0,
+        b1s=0.0,
+        omega=None,
+        p_gas=None,
+    ):
         """A full state vector from named values (Euler angles in rad, altitude ft)."""
         from helidyn.model.rigid_body import quat_from_euler
 
         x = np.zeros(NX)
         x[X_U], x[X_V], x[X_W], x[X_P], x[X_Q], x[X_R] = u, v, w, p, q, r
-        x[X_Q0:X_Q3 + 1] = quat_from_euler(phi, theta, psi)
+        x[X_Q0 : X_Q3 + 1] = quat_from_euler(phi, theta, psi)
         x[X_XN], x[X_YE], x[X_ZD] = x_n, y_e, -altitude
         x[X_A0] = self.aircraft.main_rotor.precone
         x[X_A1S], x[X_B1S] = a1s, b1s
@@ -441,9 +830,9 @@ class Helicopter:
         """Put the skid friction anchors under the contact points (no initial friction spring), in place."""
         from helidyn.model.rigid_body import dcm_body_to_ned
 
-        c = dcm_body_to_ned(*(x[X_Q0:X_Q3 + 1] / np.linalg.norm(x[X_Q0:X_Q3 + 1])))
+        c = dcm_body_to_ned(*(x[X_Q0 : X_Q3 + 1] / np.linalg.norm(x[X_Q0 : X_Q3 + 1])))
         for k in range(4):
-            r = self.prm[P_CP0_X + 3 * k:P_CP0_X + 3 * k + 3]
+            r = self.prm[P_CP0_X + 3 * k : P_CP0_X + 3 * k + 3]
             pos = c @ r
             x[X_GND0 + 2 * k] = x[X_XN] + pos[0]
             x[X_GND0 + 2 * k + 1] = x[X_YE] + pos[1]
@@ -471,12 +860,12 @@ class Helicopter:
     def outputs(self, x: np.ndarray, u: np.ndarray, t: float = 0.0) -> dict[str, float]:
         """Diagnostics as a ``{name: value}`` dict (see OUTPUT_NAMES)."""
         _, dg = self.evaluate(x, u, t)
-        return dict(zip(OUTPUT_NAMES, (float(v) for v in dg)))
+        return dict(zip(OUTPUT_NAMES, (float(v) for v in dg), strict=False))
 
     def breakdown(self, x: np.ndarray, u: np.ndarray, t: float = 0.0) -> dict[str, tuple[float, ...]]:
         """Per-component body-axis forces (lb) and moments about the c.g. (lb ft)."""
         _, dg = self.evaluate(x, u, t)
         out = {}
         for k, name in enumerate(COMPONENTS + ("total",)):
-            out[name] = tuple(float(v) for v in dg[6 * k:6 * k + 6])
+            out[name] = tuple(float(v) for v in dg[6 * k : 6 * k + 6])
         return out

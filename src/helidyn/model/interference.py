@@ -9,6 +9,7 @@ sideslip 0, +-90 and 180 deg and interpolated by |cos beta_w| / |sin beta_w|
 ``1.299 + 0.671 chi - 1.172 chi^2 + 0.351 chi^3`` and leaves the others to
 the user (configuration ``[interference]``).
 """
+
 from __future__ import annotations
 
 import math

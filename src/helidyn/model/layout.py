@@ -18,13 +18,14 @@ Rows are ``(name, size, unit, symbol, reference, meaning)``.  ``name`` is the co
 ``n > 1`` is a block: its constant is the block's first index.  References are to NASA TM-84281
 (appendix, figure, table) and to the project's equation notes, ``docs/equations`` section N.M.
 """
+
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
-NRP = 16                      # fields of one rotor block (ROTOR_BLOCK below)
-SCAS_MAX_BREAKPOINTS = 8      # gain-schedule breakpoints the parameter vector holds
+NRP = 16  # fields of one rotor block (ROTOR_BLOCK below)
+SCAS_MAX_BREAKPOINTS = 8  # gain-schedule breakpoints the parameter vector holds
 
 # ---------------------------------------------------------------------------------------------- states
 STATES = (
@@ -55,7 +56,7 @@ STATES = (
     ("X_WO0", 8, "(state)", "wo_u..wo_r", "Fig. 4", "SCAS washout states, one per fed-back state"),
     ("X_GND0", 8, "ft", "gnd_n_fl..gnd_e_rr", "extension", "skid friction anchors (north, east) fl fr rl rr"),
 )
-FEEDBACK_STATES = ("u", "w", "q", "theta", "v", "p", "phi", "r")       # App. I order, used by the SCAS
+FEEDBACK_STATES = ("u", "w", "q", "theta", "v", "p", "phi", "r")  # App. I order, used by the SCAS
 FEEDBACK_UNITS = ("ft/s", "ft/s", "rad/s", "rad", "ft/s", "rad/s", "rad", "rad/s")
 CONTACTS = ("fl", "fr", "rl", "rr")
 
@@ -219,10 +220,22 @@ PARAMETERS = (
     ("P_SCAS_AXIS", 4, "flag", "-", "Fig. 4", "per-axis engage flags (lon, col, lat, ped)"),
     ("P_SCAS_NSCHED", 1, "-", "n", "Fig. 4", "number of schedule breakpoints (>= 1)"),
     ("P_SCAS_SX", SCAS_MAX_BREAKPOINTS, "ft/s", "V_i", "Fig. 4", "breakpoints of the schedule (airspeed)"),
-    ("P_SCAS_KFF", 16 * SCAS_MAX_BREAKPOINTS, "in/in", "K_FF", "Fig. 4",
-     "per breakpoint a 4x4 cross-feed/feed-forward matrix (row = control)"),
-    ("P_SCAS_KFB", 32 * SCAS_MAX_BREAKPOINTS, "in/(state)", "K_FB", "Fig. 4",
-     "per breakpoint a 4x8 feedback matrix (row = control, column = FEEDBACK_STATES)"),
+    (
+        "P_SCAS_KFF",
+        16 * SCAS_MAX_BREAKPOINTS,
+        "in/in",
+        "K_FF",
+        "Fig. 4",
+        "per breakpoint a 4x4 cross-feed/feed-forward matrix (row = control)",
+    ),
+    (
+        "P_SCAS_KFB",
+        32 * SCAS_MAX_BREAKPOINTS,
+        "in/(state)",
+        "K_FB",
+        "Fig. 4",
+        "per breakpoint a 4x8 feedback matrix (row = control, column = FEEDBACK_STATES)",
+    ),
     ("P_SCAS_AUTH", 4, "in", "-", "Fig. 4", "authority limits per axis (each side)"),
     ("P_SCAS_TAU_ACT", 4, "s", "tau_a", "Fig. 4", "actuator time constants (0: none)"),
     ("P_SCAS_TAU_WO", 8, "s", "tau_w", "Fig. 4", "washout time constants per fed-back state (0: none)"),
@@ -278,9 +291,16 @@ COMPONENTS = ("main_rotor", "tail_rotor", "horizontal_stabilizer", "vertical_fin
 _LOADS = (("X", "lb"), ("Y", "lb"), ("Z", "lb"), ("L", "lb ft"), ("M", "lb ft"), ("N", "lb ft"))
 _COMPONENT_CONSTANTS = ("D_MR", "D_TR", "D_HS", "D_VF", "D_FUS", "D_GND", "D_GRAV")
 OUTPUTS = tuple(
-    (const, 6, "lb, lb ft", "X Y Z L M N", "Fig. 1",
-     f"{comp.replace('_', ' ')}: body-axis force and moment about the c.g.")
-    for const, comp in zip(_COMPONENT_CONSTANTS, COMPONENTS, strict=True)) + (
+    (
+        const,
+        6,
+        "lb, lb ft",
+        "X Y Z L M N",
+        "Fig. 1",
+        f"{comp.replace('_', ' ')}: body-axis force and moment about the c.g.",
+    )
+    for const, comp in zip(_COMPONENT_CONSTANTS, COMPONENTS, strict=True)
+) + (
     ("D_TOTAL", 6, "lb, lb ft", "X Y Z L M N", "Fig. 1", "sum of the components, gravity excluded"),
     ("D_D_LON", 1, "in", "d_lon", "Fig. 4", "longitudinal control after the SCAS"),
     ("D_D_COL", 1, "in", "d_col", "Fig. 4", "collective control after the SCAS"),
@@ -339,7 +359,7 @@ SCRATCH = (
 # named elements inside a block (besides the block's own constant, which names element 0)
 SUBFIELDS = {
     "P_WIND_N": ("P_WIND_E", "P_WIND_D"),
-    "P_CP0_X": ("P_CP0_Y", "P_CP0_Z"),      # the first contact point; point k is at + 3 k
+    "P_CP0_X": ("P_CP0_Y", "P_CP0_Z"),  # the first contact point; point k is at + 3 k
     "D_WIND_U": ("D_WIND_V", "D_WIND_W"),
 }
 
@@ -366,7 +386,7 @@ def _size(rows):
 def output_names() -> tuple[str, ...]:
     """Column names of the model outputs (``diag``), one per value."""
     names = [f"{c}_{a}" for c in COMPONENTS for a, _ in _LOADS] + [f"total_{a}" for a, _ in _LOADS]
-    for row in OUTPUTS[len(COMPONENTS) + 1:]:
+    for row in OUTPUTS[len(COMPONENTS) + 1 :]:
         base = row[0][2:].lower()
         names += [base] if row[1] == 1 else [f"{base}_{c}" for c in "uvw"]
     names[-3:] = ["wind_u", "wind_v", "wind_w"]
@@ -438,18 +458,32 @@ def _emit(lines, title, rows, extra=()):
 def render_indices() -> str:
     lines = [_HEADER.rstrip("\n")]
     _emit(lines, "states (STATES)", STATES, (("NX", _size(STATES)),))
-    _emit(lines, "controls (CONTROLS), then the optional gust inputs (GUSTS)", CONTROLS + GUSTS,
-          (("NU", _size(CONTROLS)), ("NU_GUST", _size(CONTROLS) + _size(GUSTS))))
+    _emit(
+        lines,
+        "controls (CONTROLS), then the optional gust inputs (GUSTS)",
+        CONTROLS + GUSTS,
+        (("NU", _size(CONTROLS)), ("NU_GUST", _size(CONTROLS) + _size(GUSTS))),
+    )
     _emit(lines, "fields of a rotor block (ROTOR_BLOCK)", ROTOR_BLOCK)
     lines.append(f"NRP = {NRP}")
-    _emit(lines, "parameter vector (PARAMETERS)", PARAMETERS,
-          (("NP", _size(PARAMETERS)), ("SCAS_MAX_BREAKPOINTS", SCAS_MAX_BREAKPOINTS)))
-    _emit(lines, "main-rotor results (MAIN_ROTOR_OUTPUTS)", MAIN_ROTOR_OUTPUTS,
-          (("NMR_OUT", _size(MAIN_ROTOR_OUTPUTS)),))
-    _emit(lines, "tail-rotor results (TAIL_ROTOR_OUTPUTS)", TAIL_ROTOR_OUTPUTS,
-          (("NTR_OUT", _size(TAIL_ROTOR_OUTPUTS)),))
-    _emit(lines, "model outputs (OUTPUTS), then the scratch space (SCRATCH)", OUTPUTS + SCRATCH,
-          (("NDIAG_PUBLIC", _size(OUTPUTS)), ("NDIAG", _size(OUTPUTS) + _size(SCRATCH))))
+    _emit(
+        lines,
+        "parameter vector (PARAMETERS)",
+        PARAMETERS,
+        (("NP", _size(PARAMETERS)), ("SCAS_MAX_BREAKPOINTS", SCAS_MAX_BREAKPOINTS)),
+    )
+    _emit(
+        lines, "main-rotor results (MAIN_ROTOR_OUTPUTS)", MAIN_ROTOR_OUTPUTS, (("NMR_OUT", _size(MAIN_ROTOR_OUTPUTS)),)
+    )
+    _emit(
+        lines, "tail-rotor results (TAIL_ROTOR_OUTPUTS)", TAIL_ROTOR_OUTPUTS, (("NTR_OUT", _size(TAIL_ROTOR_OUTPUTS)),)
+    )
+    _emit(
+        lines,
+        "model outputs (OUTPUTS), then the scratch space (SCRATCH)",
+        OUTPUTS + SCRATCH,
+        (("NDIAG_PUBLIC", _size(OUTPUTS)), ("NDIAG", _size(OUTPUTS) + _size(SCRATCH))),
+    )
     lines.append("\n# names, one per value")
     lines.append(f"STATE_NAMES = {state_names()!r}")
     lines.append(f"STATE_UNITS = {state_units()!r}")
@@ -473,22 +507,33 @@ def _md_rows(rows, offsets=True):
 
 def render_docs() -> str:
     """The docs page ``docs/layout.md``: every state, control, parameter and output."""
-    parts = ["# Vector layouts: states, controls, parameters, outputs", "",
-             "Generated from `helidyn/model/layout.py` by `python -m helidyn.model.layout`; do not edit.",
-             "Internal units are the paper's (ft, slug, lb, s, rad); locations are from the c.g. in body axes.",
-             "'paper' names NASA TM-84281 (appendix, figure, table) or a section of [the equations](equations/index.md).",
-             "Flags are stored as 0.0/1.0.", ""]
-    for title, rows in (("States", STATES), ("Controls and gust inputs", CONTROLS + GUSTS),
-                        ("Parameter vector", PARAMETERS), ("Fields of a rotor block (`P_MR`, `P_TR`)", ROTOR_BLOCK),
-                        ("Main-rotor results", MAIN_ROTOR_OUTPUTS), ("Tail-rotor results", TAIL_ROTOR_OUTPUTS),
-                        ("Model outputs (`diag`)", OUTPUTS)):
+    parts = [
+        "# Vector layouts: states, controls, parameters, outputs",
+        "",
+        "Generated from `helidyn/model/layout.py` by `python -m helidyn.model.layout`; do not edit.",
+        "Internal units are the paper's (ft, slug, lb, s, rad); locations are from the c.g. in body axes.",
+        "'paper' names NASA TM-84281 (appendix, figure, table) or a section of [the equations](equations/index.md).",
+        "Flags are stored as 0.0/1.0.",
+        "",
+    ]
+    for title, rows in (
+        ("States", STATES),
+        ("Controls and gust inputs", CONTROLS + GUSTS),
+        ("Parameter vector", PARAMETERS),
+        ("Fields of a rotor block (`P_MR`, `P_TR`)", ROTOR_BLOCK),
+        ("Main-rotor results", MAIN_ROTOR_OUTPUTS),
+        ("Tail-rotor results", TAIL_ROTOR_OUTPUTS),
+        ("Model outputs (`diag`)", OUTPUTS),
+    ):
         parts += [f"## {title}", ""] + _md_rows(rows) + [""]
     return "\n".join(parts)
 
 
 def _targets(root: Path):
-    return ((root / "src" / "helidyn" / "model" / "indices.py", render_indices()),
-            (root / "docs" / "layout.md", render_docs()))
+    return (
+        (root / "src" / "helidyn" / "model" / "indices.py", render_indices()),
+        (root / "docs" / "layout.md", render_docs()),
+    )
 
 
 def main(argv=None) -> int:

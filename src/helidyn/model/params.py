@@ -11,6 +11,7 @@ and the operating point (governed rotor speed, trim engine power).
 Keeping the core's inputs in one array lets the same compiled function run
 any aircraft and lets a batch of helicopters be a 2-D array.
 """
+
 from __future__ import annotations
 
 import math
@@ -20,16 +21,115 @@ import numpy as np
 from helidyn.constants import G0
 from helidyn.model.controls import cyclic_phasing
 from helidyn.model.indices import (
-    K_FUS, K_HS0, K_HS90, K_HS180, K_TR0, K_TR90, K_TR180, K_VF0, K_VF90, K_VF180, NP, NRP, P_C1, P_C2, P_C3, P_C4,
-    P_C5, P_C6, P_C7, P_C8, P_CA1S, P_CB1S, P_CP0_X, P_CP0_Z, P_D1, P_D2, P_D3, P_D4, P_D5, P_D6, P_DT_ISA,
-    P_G1, P_G2, P_G3, P_GE_ON, P_GEAR_C, P_GEAR_K, P_GEAR_MU, P_GEAR_V0, P_GROUND_ELEV, P_GROUND_ON, P_HS_AR,
-    P_HS_AREA, P_HS_CLMAX, P_HS_ETA, P_HS_INC, P_HS_KMR, P_INV_YZ, P_J, P_KE, P_LAT_SIGN, P_MASS, P_MR, P_MR_CW,
-    P_OMEGA0, P_PE0, P_PMAX, P_PRINTED_WEIGHTS, P_RF_X, P_RF_Z, P_RH_X, P_RH_Z, P_RHS_X, P_RHS_Z, P_RPM_MODE,
-    P_RTR_X, P_RTR_Z, P_RVF_X, P_RVF_Z, P_SCAS_AUTH, P_SCAS_NSCHED, P_SHAFT_COS, P_SHAFT_SIN, P_SHAFT_TILT,
-    P_SMOOTH_DRAG, P_TAU_E, P_TAU_T, P_TR, P_TR_DOWNWASH, P_TR_GEAR, P_TR_TOP_FWD, P_VF_AR, P_VF_AREA, P_VF_CLMAX,
-    P_VF_ETA, P_VF_INC, P_VF_KTR, P_VF_SWEEP, P_WIND_D, P_WIND_N, P_XL0, P_XL1, P_XM1, P_XM2, P_XM3, P_XN1, P_XN2,
-    P_Y1, P_YL1, P_YL2, P_SCAS_ON, P_SCAS_AXIS, P_SCAS_SX, SCAS_MAX_BREAKPOINTS, P_SCAS_KFF, P_SCAS_KFB,
-    P_SCAS_TAU_ACT, P_SCAS_TAU_WO, P_SCAS_XREF,
+    K_FUS,
+    K_HS0,
+    K_HS90,
+    K_HS180,
+    K_TR0,
+    K_TR90,
+    K_TR180,
+    K_VF0,
+    K_VF90,
+    K_VF180,
+    NP,
+    NRP,
+    P_C1,
+    P_C2,
+    P_C3,
+    P_C4,
+    P_C5,
+    P_C6,
+    P_C7,
+    P_C8,
+    P_CA1S,
+    P_CB1S,
+    P_CP0_X,
+    P_CP0_Z,
+    P_D1,
+    P_D2,
+    P_D3,
+    P_D4,
+    P_D5,
+    P_D6,
+    P_DT_ISA,
+    P_G1,
+    P_G2,
+    P_G3,
+    P_GE_ON,
+    P_GEAR_C,
+    P_GEAR_K,
+    P_GEAR_MU,
+    P_GEAR_V0,
+    P_GROUND_ELEV,
+    P_GROUND_ON,
+    P_HS_AR,
+    P_HS_AREA,
+    P_HS_CLMAX,
+    P_HS_ETA,
+    P_HS_INC,
+    P_HS_KMR,
+    P_INV_YZ,
+    P_J,
+    P_KE,
+    P_LAT_SIGN,
+    P_MASS,
+    P_MR,
+    P_MR_CW,
+    P_OMEGA0,
+    P_PE0,
+    P_PMAX,
+    P_PRINTED_WEIGHTS,
+    P_RF_X,
+    P_RF_Z,
+    P_RH_X,
+    P_RH_Z,
+    P_RHS_X,
+    P_RHS_Z,
+    P_RPM_MODE,
+    P_RTR_X,
+    P_RTR_Z,
+    P_RVF_X,
+    P_RVF_Z,
+    P_SCAS_AUTH,
+    P_SCAS_AXIS,
+    P_SCAS_KFB,
+    P_SCAS_KFF,
+    P_SCAS_NSCHED,
+    P_SCAS_ON,
+    P_SCAS_SX,
+    P_SCAS_TAU_ACT,
+    P_SCAS_TAU_WO,
+    P_SCAS_XREF,
+    P_SHAFT_COS,
+    P_SHAFT_SIN,
+    P_SHAFT_TILT,
+    P_SMOOTH_DRAG,
+    P_TAU_E,
+    P_TAU_T,
+    P_TR,
+    P_TR_DOWNWASH,
+    P_TR_GEAR,
+    P_TR_TOP_FWD,
+    P_VF_AR,
+    P_VF_AREA,
+    P_VF_CLMAX,
+    P_VF_ETA,
+    P_VF_INC,
+    P_VF_KTR,
+    P_VF_SWEEP,
+    P_WIND_D,
+    P_WIND_N,
+    P_XL0,
+    P_XL1,
+    P_XM1,
+    P_XM2,
+    P_XM3,
+    P_XN1,
+    P_XN2,
+    P_Y1,
+    P_YL1,
+    P_YL2,
+    SCAS_MAX_BREAKPOINTS,
 )
 from helidyn.model.rigid_body import inertia_tensor, mass_properties
 from helidyn.model.rotor.blade_constants import rotor_parameters
@@ -37,9 +137,19 @@ from helidyn.model.rotor.blade_constants import rotor_parameters
 RPM_GOVERNED, RPM_CONSTANT = 0.0, 1.0
 
 
-def build_parameters(ac, *, rpm_mode="governed", temperature_deviation=0.0, wind_ned=(0.0, 0.0, 0.0),
-                     coriolis_hub_moments=False, smooth_drag=False, printed_downwash_weights=False,
-                     ground_contact=False, ground_effect=False, ground_elevation=0.0):
+def build_parameters(
+    ac,
+    *,
+    rpm_mode="governed",
+    temperature_deviation=0.0,
+    wind_ned=(0.0, 0.0, 0.0),
+    coriolis_hub_moments=False,
+    smooth_drag=False,
+    printed_downwash_weights=False,
+    ground_contact=False,
+    ground_effect=False,
+    ground_elevation=0.0,
+):
     """The model parameter vector of an aircraft, with run options.
 
     ``rpm_mode``: ``"governed"`` (10-DOF, App. G) or ``"constant"`` (rotor
@@ -53,25 +163,60 @@ def build_parameters(ac, *, rpm_mode="governed", temperature_deviation=0.0, wind
     d = ac.derived
     m = ac.mass
     mr, tr = ac.main_rotor, ac.tail_rotor
-    hs, vf, fu, c, e, itf = (ac.horizontal_stabilizer, ac.vertical_fin, ac.fuselage, ac.controls,
-                             ac.engine, ac.interference)
+    hs, vf, fu, c, e, itf = (
+        ac.horizontal_stabilizer,
+        ac.vertical_fin,
+        ac.fuselage,
+        ac.controls,
+        ac.engine,
+        ac.interference,
+    )
     # mass properties (the block the rigid body reads, helidyn.model.rigid_body.mass_properties)
-    prm[P_MASS:P_INV_YZ + 1] = mass_properties(d.mass, inertia_tensor(m.ixx, m.iyy, m.izz, ixz=m.ixz), G0)
-    prm[P_RH_X:P_RH_Z + 1] = d.r_hub
-    prm[P_RTR_X:P_RTR_Z + 1] = d.r_tr
-    prm[P_RHS_X:P_RHS_Z + 1] = d.r_hs
-    prm[P_RVF_X:P_RVF_Z + 1] = d.r_vf
-    prm[P_RF_X:P_RF_Z + 1] = d.r_fus
+    prm[P_MASS : P_INV_YZ + 1] = mass_properties(d.mass, inertia_tensor(m.ixx, m.iyy, m.izz, ixz=m.ixz), G0)
+    prm[P_RH_X : P_RH_Z + 1] = d.r_hub
+    prm[P_RTR_X : P_RTR_Z + 1] = d.r_tr
+    prm[P_RHS_X : P_RHS_Z + 1] = d.r_hs
+    prm[P_RVF_X : P_RVF_Z + 1] = d.r_vf
+    prm[P_RF_X : P_RF_Z + 1] = d.r_fus
     teeter = mr.type == "teetering"
-    prm[P_MR:P_MR + NRP] = rotor_parameters(
-        mr.radius, mr.lift_slope, mr.solidity, mr.blades, mr.chord, 0.0 if teeter else mr.hinge_offset,
-        mr.flap_inertia, mr.weight_moment, 0.0 if teeter else mr.flap_spring, mr.pitch_flap_coupling,
-        mr.twist, mr.precone, teeter, mr.blade_mass, coriolis_hub_moments, G0)
-    prm[P_TR:P_TR + NRP] = rotor_parameters(
-        tr.radius, tr.lift_slope, tr.solidity, tr.blades, tr.chord, 0.0, d.tr_flap_inertia, 0.0, 0.0,
-        tr.pitch_flap_coupling, tr.twist, tr.precone, True, 0.0, False, G0)
+    prm[P_MR : P_MR + NRP] = rotor_parameters(
+        mr.radius,
+        mr.lift_slope,
+        mr.solidity,
+        mr.blades,
+        mr.chord,
+        0.0 if teeter else mr.hinge_offset,
+        mr.flap_inertia,
+        mr.weight_moment,
+        0.0 if teeter else mr.flap_spring,
+        mr.pitch_flap_coupling,
+        mr.twist,
+        mr.precone,
+        teeter,
+        mr.blade_mass,
+        coriolis_hub_moments,
+        G0,
+    )
+    prm[P_TR : P_TR + NRP] = rotor_parameters(
+        tr.radius,
+        tr.lift_slope,
+        tr.solidity,
+        tr.blades,
+        tr.chord,
+        0.0,
+        d.tr_flap_inertia,
+        0.0,
+        0.0,
+        tr.pitch_flap_coupling,
+        tr.twist,
+        tr.precone,
+        True,
+        0.0,
+        False,
+        G0,
+    )
     prm[P_SHAFT_TILT] = mr.shaft_tilt
-    prm[P_SHAFT_COS] = math.cos(mr.shaft_tilt)     # used by the core (no trigonometry per call)
+    prm[P_SHAFT_COS] = math.cos(mr.shaft_tilt)  # used by the core (no trigonometry per call)
     prm[P_SHAFT_SIN] = math.sin(mr.shaft_tilt)
     prm[P_OMEGA0] = mr.omega
     prm[P_MR_CW] = 1.0 if mr.rotation == "cw" else 0.0
@@ -137,25 +282,24 @@ def build_parameters(ac, *, rpm_mode="governed", temperature_deviation=0.0, wind
     prm[P_GEAR_MU] = lg.friction
     prm[P_GEAR_V0] = lg.friction_speed
     for k, r in enumerate(d.r_contacts):
-        prm[P_CP0_X + 3 * k:P_CP0_Z + 3 * k + 1] = r
+        prm[P_CP0_X + 3 * k : P_CP0_Z + 3 * k + 1] = r
     prm[P_DT_ISA] = temperature_deviation
-    prm[P_WIND_N:P_WIND_D + 1] = wind_ned
-    prm[K_FUS:K_FUS + 4] = itf.fuselage_downwash
-    prm[K_HS0:K_HS0 + 4] = itf.hs_downwash_0
-    prm[K_HS90:K_HS90 + 4] = itf.hs_downwash_90
-    prm[K_HS180:K_HS180 + 4] = itf.hs_downwash_180
-    prm[K_TR0:K_TR0 + 4] = itf.tr_downwash_0
-    prm[K_TR90:K_TR90 + 4] = itf.tr_downwash_90
-    prm[K_TR180:K_TR180 + 4] = itf.tr_downwash_180
-    prm[K_VF0:K_VF0 + 4] = itf.vf_downwash_0
-    prm[K_VF90:K_VF90 + 4] = itf.vf_downwash_90
-    prm[K_VF180:K_VF180 + 4] = itf.vf_downwash_180
+    prm[P_WIND_N : P_WIND_D + 1] = wind_ned
+    prm[K_FUS : K_FUS + 4] = itf.fuselage_downwash
+    prm[K_HS0 : K_HS0 + 4] = itf.hs_downwash_0
+    prm[K_HS90 : K_HS90 + 4] = itf.hs_downwash_90
+    prm[K_HS180 : K_HS180 + 4] = itf.hs_downwash_180
+    prm[K_TR0 : K_TR0 + 4] = itf.tr_downwash_0
+    prm[K_TR90 : K_TR90 + 4] = itf.tr_downwash_90
+    prm[K_TR180 : K_TR180 + 4] = itf.tr_downwash_180
+    prm[K_VF0 : K_VF0 + 4] = itf.vf_downwash_0
+    prm[K_VF90 : K_VF90 + 4] = itf.vf_downwash_90
+    prm[K_VF180 : K_VF180 + 4] = itf.vf_downwash_180
     # main-rotor downwash at the tail rotor at all? (without it the two rotors' inflows are independent)
-    prm[P_TR_DOWNWASH] = 1.0 if np.any(prm[K_TR0:K_TR180 + 4] != 0.0) else 0.0
-    prm[P_SCAS_NSCHED] = 1.0                  # no SCAS: one breakpoint with zero gains
-    prm[P_SCAS_AUTH:P_SCAS_AUTH + 4] = np.inf
+    prm[P_TR_DOWNWASH] = 1.0 if np.any(prm[K_TR0 : K_TR180 + 4] != 0.0) else 0.0
+    prm[P_SCAS_NSCHED] = 1.0  # no SCAS: one breakpoint with zero gains
+    prm[P_SCAS_AUTH : P_SCAS_AUTH + 4] = np.inf
     return prm
-
 
 
 def apply_scas(prm, scas, engaged=True, x_ref=None):
@@ -164,15 +308,15 @@ def apply_scas(prm, scas, engaged=True, x_ref=None):
     prm = np.array(prm, dtype=float)
     n = len(scas.breakpoints)
     prm[P_SCAS_ON] = 1.0 if engaged else 0.0
-    prm[P_SCAS_AXIS:P_SCAS_AXIS + 4] = [1.0 if a else 0.0 for a in scas.axes]
+    prm[P_SCAS_AXIS : P_SCAS_AXIS + 4] = [1.0 if a else 0.0 for a in scas.axes]
     prm[P_SCAS_NSCHED] = n
-    prm[P_SCAS_SX:P_SCAS_SX + SCAS_MAX_BREAKPOINTS] = 0.0
-    prm[P_SCAS_SX:P_SCAS_SX + n] = scas.breakpoints
-    prm[P_SCAS_KFF:P_SCAS_KFF + 16 * n] = scas.kff.reshape(-1)
-    prm[P_SCAS_KFB:P_SCAS_KFB + 32 * n] = scas.kfb.reshape(-1)
-    prm[P_SCAS_AUTH:P_SCAS_AUTH + 4] = scas.authority
-    prm[P_SCAS_TAU_ACT:P_SCAS_TAU_ACT + 4] = scas.actuator_tau
-    prm[P_SCAS_TAU_WO:P_SCAS_TAU_WO + 8] = scas.washout_tau
+    prm[P_SCAS_SX : P_SCAS_SX + SCAS_MAX_BREAKPOINTS] = 0.0
+    prm[P_SCAS_SX : P_SCAS_SX + n] = scas.breakpoints
+    prm[P_SCAS_KFF : P_SCAS_KFF + 16 * n] = scas.kff.reshape(-1)
+    prm[P_SCAS_KFB : P_SCAS_KFB + 32 * n] = scas.kfb.reshape(-1)
+    prm[P_SCAS_AUTH : P_SCAS_AUTH + 4] = scas.authority
+    prm[P_SCAS_TAU_ACT : P_SCAS_TAU_ACT + 4] = scas.actuator_tau
+    prm[P_SCAS_TAU_WO : P_SCAS_TAU_WO + 8] = scas.washout_tau
     if x_ref is not None:
-        prm[P_SCAS_XREF:P_SCAS_XREF + 8] = x_ref
+        prm[P_SCAS_XREF : P_SCAS_XREF + 8] = x_ref
     return prm

@@ -11,6 +11,7 @@ Rigid-body state (13): ``u v w`` body velocity (ft/s, relative to the Earth),
 NED position (ft).  The helicopter state vector starts with these 13, in this
 order (:mod:`helidyn.model.state`).
 """
+
 from __future__ import annotations
 
 import math
@@ -62,9 +63,17 @@ def euler_from_quat(q0, q1, q2, q3):
 @njit
 def dcm_elements(q0, q1, q2, q3):
     """The nine elements (row by row) of the body-to-NED DCM, as scalars (no array)."""
-    return (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2.0 * (q1 * q2 - q0 * q3), 2.0 * (q1 * q3 + q0 * q2),
-            2.0 * (q1 * q2 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2.0 * (q2 * q3 - q0 * q1),
-            2.0 * (q1 * q3 - q0 * q2), 2.0 * (q2 * q3 + q0 * q1), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3)
+    return (
+        q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
+        2.0 * (q1 * q2 - q0 * q3),
+        2.0 * (q1 * q3 + q0 * q2),
+        2.0 * (q1 * q2 + q0 * q3),
+        q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
+        2.0 * (q2 * q3 - q0 * q1),
+        2.0 * (q1 * q3 - q0 * q2),
+        2.0 * (q2 * q3 + q0 * q1),
+        q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
+    )
 
 
 @njit(nrt=True)
@@ -107,11 +116,27 @@ def mass_properties(mass, inertia, g):
     """
     inertia = np.asarray(inertia, dtype=float)
     inv = np.linalg.inv(inertia)
-    return np.array([mass, g, inertia[0, 0], inertia[1, 1], inertia[2, 2], -inertia[0, 1], -inertia[0, 2],
-                     -inertia[1, 2], inv[0, 0], inv[1, 1], inv[2, 2], inv[0, 1], inv[0, 2], inv[1, 2]])
+    return np.array(
+        [
+            mass,
+            g,
+            inertia[0, 0],
+            inertia[1, 1],
+            inertia[2, 2],
+            -inertia[0, 1],
+            -inertia[0, 2],
+            -inertia[1, 2],
+            inv[0, 0],
+            inv[1, 1],
+            inv[2, 2],
+            inv[0, 1],
+            inv[0, 2],
+            inv[1, 2],
+        ]
+    )
 
 
-@njit(inline='always')
+@njit(inline="always")
 def angular_accelerations(p, q, r, mx, my, mz, mb, o):
     """Euler's equations: body angular accelerations (rad/s^2) from the moments about the c.g. (lb ft).
 
@@ -132,7 +157,7 @@ def angular_accelerations(p, q, r, mx, my, mz, mb, o):
     return (jxx * tx + jxy * ty + jxz * tz, jxy * tx + jyy * ty + jyz * tz, jxz * tx + jyz * ty + jzz * tz)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def rigid_body_derivatives(x, fx, fy, fz, mx, my, mz, mb, o, out):
     """Write the 13 rigid-body state derivatives into ``out[0:13]``.
 
@@ -199,13 +224,22 @@ class RigidBody:
     def derivatives(self, t, x, u=None):
         f = (0.0,) * 6 if self.loads is None else self.loads(t, x)
         out = np.empty(NRB)
-        rigid_body_derivatives(np.asarray(x, dtype=float), float(f[0]), float(f[1]), float(f[2]), float(f[3]),
-                               float(f[4]), float(f[5]), self.mass_block, 0, out)
+        rigid_body_derivatives(
+            np.asarray(x, dtype=float),
+            float(f[0]),
+            float(f[1]),
+            float(f[2]),
+            float(f[3]),
+            float(f[4]),
+            float(f[5]),
+            self.mass_block,
+            0,
+            out,
+        )
         return out
 
     @staticmethod
-    def state(u=0.0, v=0.0, w=0.0, p=0.0, q=0.0, r=0.0, phi=0.0, theta=0.0, psi=0.0,
-              x_n=0.0, y_e=0.0, z_d=0.0):
+    def state(u=0.0, v=0.0, w=0.0, p=0.0, q=0.0, r=0.0, phi=0.0, theta=0.0, psi=0.0, x_n=0.0, y_e=0.0, z_d=0.0):
         x = np.zeros(NRB)
         x[0:6] = (u, v, w, p, q, r)
         x[6:10] = quat_from_euler(phi, theta, psi)

@@ -38,13 +38,30 @@ deviation (ft/s, rad/s, rad)::
 The configuration file is read and validated by :mod:`helidyn.config.scas` (:class:`~helidyn.config.scas.ScasConfig`);
 :func:`helidyn.model.params.apply_scas` writes it into the parameter vector.
 """
+
 from __future__ import annotations
 
-
-
 from helidyn._jit import njit
-from helidyn.model.indices import P_SCAS_AUTH, P_SCAS_AXIS, P_SCAS_KFB, P_SCAS_KFF, P_SCAS_NSCHED, P_SCAS_ON, P_SCAS_SX, P_SCAS_TAU_ACT, P_SCAS_TAU_WO, P_SCAS_XREF, X_ACT0, X_P, X_Q, X_R, X_U, X_V, X_W, X_WO0
-
+from helidyn.model.indices import (
+    P_SCAS_AUTH,
+    P_SCAS_AXIS,
+    P_SCAS_KFB,
+    P_SCAS_KFF,
+    P_SCAS_NSCHED,
+    P_SCAS_ON,
+    P_SCAS_SX,
+    P_SCAS_TAU_ACT,
+    P_SCAS_TAU_WO,
+    P_SCAS_XREF,
+    X_ACT0,
+    X_P,
+    X_Q,
+    X_R,
+    X_U,
+    X_V,
+    X_W,
+    X_WO0,
+)
 
 
 @njit
@@ -61,7 +78,7 @@ def _interp_index(prm, s):
     return n - 1, n - 1, 0.0
 
 
-@njit(inline='always')
+@njit(inline="always")
 def scas_controls(x, u, prm, airspeed, theta, phi, xdot, work, w0=0):
     """Effective cockpit controls (lon, col, lat, ped) and the SCAS state derivatives.
 
@@ -93,7 +110,7 @@ def scas_controls(x, u, prm, airspeed, theta, phi, xdot, work, w0=0):
             work[e + i] = y
     k0, k1, w = _interp_index(prm, airspeed)
     dp = (d0, d1, d2, d3)
-    out = w0 + 8                       # the four SCAS outputs: work[out + 0..3]
+    out = w0 + 8  # the four SCAS outputs: work[out + 0..3]
     for j in range(4):
         c = 0.0
         if prm[P_SCAS_AXIS + j] > 0.5:
@@ -117,5 +134,3 @@ def scas_controls(x, u, prm, airspeed, theta, phi, xdot, work, w0=0):
         else:
             work[out + j] = c
     return d0 + work[out], d1 + work[out + 1], d2 + work[out + 2], d3 + work[out + 3]
-
-

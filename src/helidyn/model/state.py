@@ -11,6 +11,7 @@ derivative when the SCAS is not engaged.  The controls vector ``u`` holds the fo
 body axes, ft/s, and air-mass rotation rates, rad/s; :mod:`helidyn.environment.turbulence`), which
 the derivative function reads when ``u`` has ``NU_GUST`` entries.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,19 +19,37 @@ import numpy as np
 from helidyn.model.indices import NX, STATE_NAMES, STATE_UNITS
 from helidyn.model.layout import CONTACTS, FEEDBACK_STATES, FEEDBACK_UNITS
 
-__all__ = ["CONTACTS", "FEEDBACK_STATES", "FEEDBACK_UNITS", "INDEX", "RUNAWAY", "RUNAWAY_LIMITS", "describe",
-           "index", "to_dict"]
+__all__ = [
+    "CONTACTS",
+    "FEEDBACK_STATES",
+    "FEEDBACK_UNITS",
+    "INDEX",
+    "RUNAWAY",
+    "RUNAWAY_LIMITS",
+    "describe",
+    "index",
+    "to_dict",
+]
 
 INDEX = {n: i for i, n in enumerate(STATE_NAMES)}
 
 # Limits beyond which a simulation is declared divergent ("runaway"): far outside
 # anything a helicopter can fly, so they only catch numerical blow-up.
 RUNAWAY = {
-    "u": 1000.0, "v": 1000.0, "w": 1000.0,       # ft/s (about 590 kt)
-    "p": 20.0, "q": 20.0, "r": 20.0,             # rad/s (over 1100 deg/s)
-    "a0": 1.0, "a1s": 1.0, "b1s": 1.0,           # rad: flapping of 57 deg means the model is broken
-    "a0_dot": 200.0, "a1s_dot": 200.0, "b1s_dot": 200.0,
-    "omega": 1.0e3, "p_gas": 1.0e5,
+    "u": 1000.0,
+    "v": 1000.0,
+    "w": 1000.0,  # ft/s (about 590 kt)
+    "p": 20.0,
+    "q": 20.0,
+    "r": 20.0,  # rad/s (over 1100 deg/s)
+    "a0": 1.0,
+    "a1s": 1.0,
+    "b1s": 1.0,  # rad: flapping of 57 deg means the model is broken
+    "a0_dot": 200.0,
+    "a1s_dot": 200.0,
+    "b1s_dot": 200.0,
+    "omega": 1.0e3,
+    "p_gas": 1.0e5,
 }
 RUNAWAY_LIMITS = np.full(NX, np.inf)
 for _n, _v in RUNAWAY.items():

@@ -75,6 +75,7 @@ Example::
     loop.run(60.0)            # one minute, paced to time.perf_counter
     print(loop.stats.summary())
 """
+
 from __future__ import annotations
 
 import collections
@@ -87,9 +88,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from helidyn.integrate.rk4 import check_state, rk4_step
 from helidyn.model import state
-from helidyn.integrate.rk4 import rk4_step
-from helidyn.integrate.rk4 import check_state
 from helidyn.model.indices import NX, STATE_NAMES
 
 __all__ = [
@@ -209,24 +209,24 @@ class Frame:
 class LoopStats:
     """Counters and timing of a :class:`RealtimeLoop` (times in s, from the loop's clock)."""
 
-    frames: int = 0                 #: frames processed (stepped + paused)
-    steps: int = 0                  #: integration steps taken
-    paused_frames: int = 0          #: frames processed while paused
-    deadline_misses: int = 0        #: frames that finished after their deadline (paced runs only)
-    catchup_frames: int = 0         #: extra frames run back to back because the loop was behind
-    dropped_frames: int = 0         #: due frames skipped by the catch-up policy
-    dropped_time: float = 0.0       #: simulated time given up, s (= dropped_frames * dt)
-    max_lateness: float = 0.0       #: worst start of a frame after its slot time, s
-    step_time_total: float = 0.0    #: sum of integration times, s
-    step_time_max: float = 0.0      #: slowest integration step, s
-    frame_time_total: float = 0.0   #: sum of whole-frame work times (input + step + outputs), s
-    frame_time_max: float = 0.0     #: slowest frame, s
-    input_errors: int = 0           #: input-source exceptions or invalid control vectors
-    recorder_errors: int = 0        #: recorder exceptions
-    faults: int = 0                 #: divergences or model exceptions (each pauses the loop)
-    resets: int = 0                 #: resets applied
+    frames: int = 0  #: frames processed (stepped + paused)
+    steps: int = 0  #: integration steps taken
+    paused_frames: int = 0  #: frames processed while paused
+    deadline_misses: int = 0  #: frames that finished after their deadline (paced runs only)
+    catchup_frames: int = 0  #: extra frames run back to back because the loop was behind
+    dropped_frames: int = 0  #: due frames skipped by the catch-up policy
+    dropped_time: float = 0.0  #: simulated time given up, s (= dropped_frames * dt)
+    max_lateness: float = 0.0  #: worst start of a frame after its slot time, s
+    step_time_total: float = 0.0  #: sum of integration times, s
+    step_time_max: float = 0.0  #: slowest integration step, s
+    frame_time_total: float = 0.0  #: sum of whole-frame work times (input + step + outputs), s
+    frame_time_max: float = 0.0  #: slowest frame, s
+    input_errors: int = 0  #: input-source exceptions or invalid control vectors
+    recorder_errors: int = 0  #: recorder exceptions
+    faults: int = 0  #: divergences or model exceptions (each pauses the loop)
+    resets: int = 0  #: resets applied
     sink_errors: collections.Counter = field(default_factory=collections.Counter)  #: by sink name
-    last_error: str | None = None   #: text of the latest counted error of any kind
+    last_error: str | None = None  #: text of the latest counted error of any kind
 
     @property
     def step_time_mean(self) -> float:
@@ -251,13 +251,15 @@ class LoopStats:
         return d
 
     def summary(self) -> str:
-        return (f"{self.steps} steps in {self.frames} frames ({self.paused_frames} paused); "
-                f"step {1e6 * self.step_time_mean:.1f} us mean / {1e6 * self.step_time_max:.1f} us max; "
-                f"frame {1e6 * self.frame_time_mean:.1f} us mean / {1e6 * self.frame_time_max:.1f} us max; "
-                f"{self.deadline_misses} deadline misses, {self.catchup_frames} catch-up frames, "
-                f"{self.dropped_frames} dropped ({self.dropped_time:.3f} s); "
-                f"errors: input {self.input_errors}, sinks {self.total_sink_errors}, "
-                f"recorder {self.recorder_errors}, faults {self.faults}")
+        return (
+            f"{self.steps} steps in {self.frames} frames ({self.paused_frames} paused); "
+            f"step {1e6 * self.step_time_mean:.1f} us mean / {1e6 * self.step_time_max:.1f} us max; "
+            f"frame {1e6 * self.frame_time_mean:.1f} us mean / {1e6 * self.frame_time_max:.1f} us max; "
+            f"{self.deadline_misses} deadline misses, {self.catchup_frames} catch-up frames, "
+            f"{self.dropped_frames} dropped ({self.dropped_time:.3f} s); "
+            f"errors: input {self.input_errors}, sinks {self.total_sink_errors}, "
+            f"recorder {self.recorder_errors}, faults {self.faults}"
+        )
 
 
 class _Sink:
@@ -329,11 +331,22 @@ class RealtimeLoop:
         helicopter's size, otherwise generic names and a finiteness check only).
     """
 
-    def __init__(self, derivatives: Callable, x0, u0, *, rate_hz: float = DEFAULT_RATE_HZ,
-                 input_source: Callable | None = None, sinks: Iterable[Callable] = (),
-                 clock: Clock | None = None, max_catchup: int = 2, recorder: Any = None,
-                 t0: float = 0.0, names: tuple[str, ...] | None = None,
-                 limits: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        derivatives: Callable,
+        x0,
+        u0,
+        *,
+        rate_hz: float = DEFAULT_RATE_HZ,
+        input_source: Callable | None = None,
+        sinks: Iterable[Callable] = (),
+        clock: Clock | None = None,
+        max_catchup: int = 2,
+        recorder: Any = None,
+        t0: float = 0.0,
+        names: tuple[str, ...] | None = None,
+        limits: np.ndarray | None = None,
+    ) -> None:
         if not callable(derivatives):
             raise TypeError("derivatives must be callable as derivatives(t, x, u)")
         rate = float(rate_hz)
@@ -450,8 +463,9 @@ class RealtimeLoop:
             return
         if u.shape != self.u0.shape or not np.all(np.isfinite(u)):
             self.stats.input_errors += 1
-            self.stats.last_error = (f"input source returned {u!r}; need {self.u0.size} finite values "
-                                     "(held the previous controls)")
+            self.stats.last_error = (
+                f"input source returned {u!r}; need {self.u0.size} finite values (held the previous controls)"
+            )
             return
         self.u = u
 
@@ -498,8 +512,7 @@ class RealtimeLoop:
                 self.stats.sink_errors[s.name] += 1
                 self.stats.last_error = f"sink {s.name!r} raised {type(exc).__name__}: {exc}"
                 if self.stats.sink_errors[s.name] == 1:
-                    log.warning("sink %r raised (counted; later errors are not logged)", s.name,
-                                exc_info=True)
+                    log.warning("sink %r raised (counted; later errors are not logged)", s.name, exc_info=True)
 
     def step_frame(self) -> Frame:
         """Run one frame now, without pacing; return its :class:`Frame`.
@@ -520,8 +533,7 @@ class RealtimeLoop:
                 self.stats.steps += 1
                 self.stats.step_time_total += dts
                 self.stats.step_time_max = max(self.stats.step_time_max, dts)
-        frame = Frame(self.k, self.t, _frozen(self.x), _frozen(self.u), self.segment, not stepped,
-                      clock.now())
+        frame = Frame(self.k, self.t, _frozen(self.x), _frozen(self.u), self.segment, not stepped, clock.now())
         self._emit(frame, stepped)
         end = clock.now()
         self._frame_end = end

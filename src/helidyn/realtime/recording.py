@@ -40,6 +40,7 @@ Example::
     result = replay("flight.csv")
     assert result.identical, result.first_mismatch
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -56,9 +57,8 @@ import numpy as np
 
 from helidyn import __version__
 from helidyn.integrate.rk4 import rk4_step
+from helidyn.model.indices import CONTROL_NAMES, CONTROL_UNITS, GUST_NAMES, GUST_UNITS, STATE_NAMES, STATE_UNITS
 from helidyn.realtime.loop import Frame, RealtimeLoop
-from helidyn.model.indices import CONTROL_NAMES, CONTROL_UNITS, STATE_NAMES, STATE_UNITS
-from helidyn.model.indices import GUST_NAMES, GUST_UNITS
 
 __all__ = [
     "FORMAT",
@@ -106,25 +106,34 @@ def _jsonable(value: Any) -> Any:
         return repr(value)  # JSON has no NaN/inf; keep the information as text
     if value is None or isinstance(value, (bool, int, float, str)):
         return value
-    return repr(value)      # anything else: informative text rather than a failed header
+    return repr(value)  # anything else: informative text rather than a failed header
 
 
 def _helicopter_info(heli) -> dict[str, Any]:
     ac = heli.aircraft
-    return {"name": ac.name, "description": ac.description, "source_file": ac.source_file,
-            "options": _jsonable(heli.options),
-            # informative only: the SCAS gains and engagement are in the parameter vector
-            "scas": _jsonable(getattr(heli, "scas", None)),
-            # may hold inf (an "unlimited" parameter): stored as the string "inf"
-            "parameters": _jsonable(_floats(heli.prm))}
+    return {
+        "name": ac.name,
+        "description": ac.description,
+        "source_file": ac.source_file,
+        "options": _jsonable(heli.options),
+        # informative only: the SCAS gains and engagement are in the parameter vector
+        "scas": _jsonable(getattr(heli, "scas", None)),
+        # may hold inf (an "unlimited" parameter): stored as the string "inf"
+        "parameters": _jsonable(_floats(heli.prm)),
+    }
 
 
 def _trim_info(tr) -> dict[str, Any]:
     out = {"success": bool(tr.success), "message": tr.message, "condition": _jsonable(tr.condition)}
     if tr.success:
-        out.update(x=_floats(tr.x), u=_floats(tr.u), summary=tr.summary(),
-                   controls_in=_jsonable(tr.controls_in), attitude_deg=_jsonable(tr.attitude_deg),
-                   power_hp=_jsonable(tr.power_hp))
+        out.update(
+            x=_floats(tr.x),
+            u=_floats(tr.u),
+            summary=tr.summary(),
+            controls_in=_jsonable(tr.controls_in),
+            attitude_deg=_jsonable(tr.attitude_deg),
+            power_hp=_jsonable(tr.power_hp),
+        )
     return out
 
 
@@ -174,17 +183,31 @@ class FlightRecorder:
     :meth:`close` (or a ``with`` block), which completes the header.
     """
 
-    def __init__(self, path: str | os.PathLike, *, x0, dt: float, t0: float = 0.0, u0=None,
-                 state_names=STATE_NAMES, state_units=STATE_UNITS, control_names=None,
-                 control_units=None, helicopter: Any = None, trim: Any = None,
-                 seed: int | None = None, metadata: Mapping[str, Any] | None = None,
-                 flush_every: int = 100) -> None:
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        *,
+        x0,
+        dt: float,
+        t0: float = 0.0,
+        u0=None,
+        state_names=STATE_NAMES,
+        state_units=STATE_UNITS,
+        control_names=None,
+        control_units=None,
+        helicopter: Any = None,
+        trim: Any = None,
+        seed: int | None = None,
+        metadata: Mapping[str, Any] | None = None,
+        flush_every: int = 100,
+    ) -> None:
         self.path = Path(path)
         self.header_file = header_path(self.path)
         x0 = np.array(x0, dtype=float)
         if x0.ndim != 1 or len(state_names) != x0.size or len(state_units) != x0.size:
-            raise ValueError(f"x0 has {x0.size} values but {len(state_names)} state names "
-                             f"and {len(state_units)} units were given")
+            raise ValueError(
+                f"x0 has {x0.size} values but {len(state_names)} state names and {len(state_units)} units were given"
+            )
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt = {dt!r} must be a finite number > 0 (s)")
         if control_names is None:
@@ -201,18 +224,17 @@ class FlightRecorder:
             raise ValueError(f"seed = {seed!r} must be an integer or None")
         self.nx, self.nu = x0.size, len(control_names)
         self.dt, self.t0 = float(dt), float(t0)
-        self.columns = (list(_INDEX_COLUMNS) + [CONTROL_PREFIX + n for n in control_names]
-                        + list(state_names))
+        self.columns = list(_INDEX_COLUMNS) + [CONTROL_PREFIX + n for n in control_names] + list(state_names)
         if len(set(self.columns)) != len(self.columns):
             raise ValueError(f"column names are not unique: {self.columns}")
         self.header: dict[str, Any] = {
             "format": FORMAT,
             "format_version": FORMAT_VERSION,
             "helidyn_version": __version__,
-            "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "created_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
             "csv": self.path.name,
             "integrator": "classical RK4, fixed step, controls held over each step "
-                          "(helidyn.integrate.rk4.rk4_step); t = t0 + k * dt",
+            "(helidyn.integrate.rk4.rk4_step); t = t0 + k * dt",
             "rate_hz": 1.0 / self.dt,
             "dt": self.dt,
             "t0": self.t0,
@@ -257,8 +279,9 @@ class FlightRecorder:
         x = _floats(x)
         if len(u) != self.nu or len(x) != self.nx:
             raise ValueError(f"row needs {self.nu} controls and {self.nx} states, got {len(u)} and {len(x)}")
-        self._fh.write(f"{int(segment)},{int(k)},{float(t)!r},"
-                       + ",".join(map(repr, u)) + "," + ",".join(map(repr, x)) + "\n")
+        self._fh.write(
+            f"{int(segment)},{int(k)},{float(t)!r}," + ",".join(map(repr, u)) + "," + ",".join(map(repr, x)) + "\n"
+        )
         self.rows += 1
         if self.rows % self.flush_every == 0:
             self._fh.flush()
@@ -337,8 +360,9 @@ def read_recording(path: str | os.PathLike) -> Recording:
     if header.get("format") != FORMAT:
         raise ValueError(f"{header_path(p)}: not a {FORMAT} header")
     if header.get("format_version") != FORMAT_VERSION:
-        raise ValueError(f"{header_path(p)}: format version {header.get('format_version')!r}, "
-                         f"this helidyn reads {FORMAT_VERSION}")
+        raise ValueError(
+            f"{header_path(p)}: format version {header.get('format_version')!r}, this helidyn reads {FORMAT_VERSION}"
+        )
     columns = header["columns"]
     nu, nx = len(header["control_names"]), len(header["state_names"])
     rows: list[list[str]] = []
@@ -358,8 +382,8 @@ def read_recording(path: str | os.PathLike) -> Recording:
     k = np.array([int(r[1]) for r in rows], dtype=np.int64)
     # float() of repr() is exact; np.array of Python floats keeps the bits.
     t = np.array([float(r[2]) for r in rows], dtype=float)
-    u = np.array([[float(v) for v in r[3:3 + nu]] for r in rows], dtype=float).reshape(m, nu)
-    x = np.array([[float(v) for v in r[3 + nu:]] for r in rows], dtype=float).reshape(m, nx)
+    u = np.array([[float(v) for v in r[3 : 3 + nu]] for r in rows], dtype=float).reshape(m, nu)
+    x = np.array([[float(v) for v in r[3 + nu :]] for r in rows], dtype=float).reshape(m, nx)
     return Recording(header, seg, k, t, u, x)
 
 
@@ -404,8 +428,7 @@ class ReplayResult:
     x: np.ndarray
 
 
-def replay(recording: Recording | str | os.PathLike,
-           derivatives: Callable | None = None) -> ReplayResult:
+def replay(recording: Recording | str | os.PathLike, derivatives: Callable | None = None) -> ReplayResult:
     """Re-integrate a recording's controls from its initial state and compare bit for bit.
 
     ``derivatives(t, x, u)`` defaults to the helicopter rebuilt from the header
@@ -444,6 +467,8 @@ def replay(recording: Recording | str | os.PathLike,
                     first = f"row {i}: recorded t = {rec.t[i]!r} s, expected t0 + k dt = {t0 + k * dt!r} s"
                 else:
                     j = int(np.argmin(same))
-                    first = (f"row {i} (segment {s}, k = {k}, t = {rec.t[i]!r} s): state {names[j]} "
-                             f"recorded {rec.x[i, j]!r}, replayed {x[j]!r}")
+                    first = (
+                        f"row {i} (segment {s}, k = {k}, t = {rec.t[i]!r} s): state {names[j]} "
+                        f"recorded {rec.x[i, j]!r}, replayed {x[j]!r}"
+                    )
     return ReplayResult(n_bad == 0, len(rec), n_bad, first, max_diff, out)

@@ -4,6 +4,7 @@ A row holds the time, every model state, the controls (and gusts), derived outpu
 (airspeed kt, angles deg, altitude ft, power hp, torque ft lb, rotor rpm) and the per-component
 forces and moments.  :func:`block` turns the compiled loop's state and output arrays into rows.
 """
+
 from __future__ import annotations
 
 import math
@@ -12,21 +13,57 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from helidyn.model.indices import (
-    CONTROL_NAMES, D_TOTAL, GUST_NAMES, NU, NU_GUST, OUTPUT_NAMES, STATE_NAMES, X_A1S, X_B1S, X_OMEGA, X_Q0, X_Q3, X_ZD,
+    CONTROL_NAMES,
+    D_TOTAL,
+    GUST_NAMES,
+    NU,
+    NU_GUST,
+    OUTPUT_NAMES,
+    STATE_NAMES,
+    X_A1S,
+    X_B1S,
+    X_OMEGA,
+    X_Q0,
+    X_Q3,
+    X_ZD,
 )
 from helidyn.model.rigid_body import euler_from_quat
 from helidyn.units import DEG_PER_RAD, KT_PER_FPS
 
-OUTPUTS = ("airspeed_kt", "alpha_deg", "beta_deg", "nz", "phi_deg", "theta_deg", "psi_deg", "altitude_ft",
-           "power_hp", "power_mr_hp", "torque_mr_ftlb", "thrust_lb", "tr_thrust_lb", "rotor_rpm", "a1_deg", "b1_deg",
-           "a1s_deg", "b1s_deg", "theta0_deg", "A1s_deg", "B1s_deg", "theta0_tr_deg", "inflow_lambda", "mu",
-           "vrs_flag")
-COMPONENT_COLUMNS = tuple(OUTPUT_NAMES[:D_TOTAL + 6])
+OUTPUTS = (
+    "airspeed_kt",
+    "alpha_deg",
+    "beta_deg",
+    "nz",
+    "phi_deg",
+    "theta_deg",
+    "psi_deg",
+    "altitude_ft",
+    "power_hp",
+    "power_mr_hp",
+    "torque_mr_ftlb",
+    "thrust_lb",
+    "tr_thrust_lb",
+    "rotor_rpm",
+    "a1_deg",
+    "b1_deg",
+    "a1s_deg",
+    "b1s_deg",
+    "theta0_deg",
+    "A1s_deg",
+    "B1s_deg",
+    "theta0_tr_deg",
+    "inflow_lambda",
+    "mu",
+    "vrs_flag",
+)
+COMPONENT_COLUMNS = tuple(OUTPUT_NAMES[: D_TOTAL + 6])
 
 
 @dataclass
 class TimeHistory:
     """A simulated time history.  ``data`` is a NumPy structured array with one field per column."""
+
     data: np.ndarray
     success: bool
     message: str
@@ -63,20 +100,55 @@ class TimeHistory:
 
 
 def columns():
-    return (("t",) + STATE_NAMES + tuple(f"u_{n}" for n in CONTROL_NAMES) + GUST_NAMES + OUTPUTS
-            + ("d_lon", "d_col", "d_lat", "d_ped") + COMPONENT_COLUMNS)
+    return (
+        ("t",)
+        + STATE_NAMES
+        + tuple(f"u_{n}" for n in CONTROL_NAMES)
+        + GUST_NAMES
+        + OUTPUTS
+        + ("d_lon", "d_col", "d_lat", "d_ped")
+        + COMPONENT_COLUMNS
+    )
 
 
 def row(t, x, u, dg):
-    phi, theta, psi = euler_from_quat(*x[X_Q0:X_Q3 + 1])
-    d = dict(zip(OUTPUT_NAMES, dg))
-    out = [t, *x, *u[:NU], *(u[NU:NU_GUST] if u.size >= NU_GUST else (0.0,) * 6),
-           d["vair"] * KT_PER_FPS, d["alpha"] * DEG_PER_RAD, d["beta"] * DEG_PER_RAD, d["nz"],
-           phi * DEG_PER_RAD, theta * DEG_PER_RAD, psi * DEG_PER_RAD, -x[X_ZD],
-           d["p_req"], d["p_mr"], d["q"], d["t"], d["tr_t"], x[X_OMEGA] * 60 / (2 * math.pi),
-           d["a1w"] * DEG_PER_RAD, d["b1w"] * DEG_PER_RAD, x[X_A1S] * DEG_PER_RAD, x[X_B1S] * DEG_PER_RAD,
-           d["theta0"] * DEG_PER_RAD, d["a1s"] * DEG_PER_RAD, d["b1s"] * DEG_PER_RAD, d["theta0_tr"] * DEG_PER_RAD,
-           d["lam"], d["mu"], d["flag"], d["d_lon"], d["d_col"], d["d_lat"], d["d_ped"]]
+    phi, theta, psi = euler_from_quat(*x[X_Q0 : X_Q3 + 1])
+    d = dict(zip(OUTPUT_NAMES, dg, strict=False))
+    out = [
+        t,
+        *x,
+        *u[:NU],
+        *(u[NU:NU_GUST] if u.size >= NU_GUST else (0.0,) * 6),
+        d["vair"] * KT_PER_FPS,
+        d["alpha"] * DEG_PER_RAD,
+        d["beta"] * DEG_PER_RAD,
+        d["nz"],
+        phi * DEG_PER_RAD,
+        theta * DEG_PER_RAD,
+        psi * DEG_PER_RAD,
+        -x[X_ZD],
+        d["p_req"],
+        d["p_mr"],
+        d["q"],
+        d["t"],
+        d["tr_t"],
+        x[X_OMEGA] * 60 / (2 * math.pi),
+        d["a1w"] * DEG_PER_RAD,
+        d["b1w"] * DEG_PER_RAD,
+        x[X_A1S] * DEG_PER_RAD,
+        x[X_B1S] * DEG_PER_RAD,
+        d["theta0"] * DEG_PER_RAD,
+        d["a1s"] * DEG_PER_RAD,
+        d["b1s"] * DEG_PER_RAD,
+        d["theta0_tr"] * DEG_PER_RAD,
+        d["lam"],
+        d["mu"],
+        d["flag"],
+        d["d_lon"],
+        d["d_col"],
+        d["d_lat"],
+        d["d_ped"],
+    ]
     out += [d[n] for n in COMPONENT_COLUMNS]
     return out
 
@@ -95,16 +167,46 @@ def block(ts, xs, us, dgs):
 
     def d(name):
         return dgs[:, _DIAG_INDEX[name]]
+
     gust = us[:, NU:NU_GUST] if us.shape[1] >= NU_GUST else np.zeros((len(ts), 6))
-    cols = [ts[:, None], xs, us[:, :NU], gust,
-            np.column_stack([d("vair") * KT_PER_FPS, d("alpha") * DEG_PER_RAD, d("beta") * DEG_PER_RAD, d("nz"),
-                             phi * DEG_PER_RAD, theta * DEG_PER_RAD, psi * DEG_PER_RAD, -xs[:, X_ZD],
-                             d("p_req"), d("p_mr"), d("q"), d("t"), d("tr_t"), xs[:, X_OMEGA] * 60 / (2 * math.pi),
-                             d("a1w") * DEG_PER_RAD, d("b1w") * DEG_PER_RAD, xs[:, X_A1S] * DEG_PER_RAD,
-                             xs[:, X_B1S] * DEG_PER_RAD, d("theta0") * DEG_PER_RAD, d("a1s") * DEG_PER_RAD,
-                             d("b1s") * DEG_PER_RAD, d("theta0_tr") * DEG_PER_RAD, d("lam"), d("mu"), d("flag"),
-                             d("d_lon"), d("d_col"), d("d_lat"), d("d_ped")]),
-            np.column_stack([d(n) for n in COMPONENT_COLUMNS])]
+    cols = [
+        ts[:, None],
+        xs,
+        us[:, :NU],
+        gust,
+        np.column_stack(
+            [
+                d("vair") * KT_PER_FPS,
+                d("alpha") * DEG_PER_RAD,
+                d("beta") * DEG_PER_RAD,
+                d("nz"),
+                phi * DEG_PER_RAD,
+                theta * DEG_PER_RAD,
+                psi * DEG_PER_RAD,
+                -xs[:, X_ZD],
+                d("p_req"),
+                d("p_mr"),
+                d("q"),
+                d("t"),
+                d("tr_t"),
+                xs[:, X_OMEGA] * 60 / (2 * math.pi),
+                d("a1w") * DEG_PER_RAD,
+                d("b1w") * DEG_PER_RAD,
+                xs[:, X_A1S] * DEG_PER_RAD,
+                xs[:, X_B1S] * DEG_PER_RAD,
+                d("theta0") * DEG_PER_RAD,
+                d("a1s") * DEG_PER_RAD,
+                d("b1s") * DEG_PER_RAD,
+                d("theta0_tr") * DEG_PER_RAD,
+                d("lam"),
+                d("mu"),
+                d("flag"),
+                d("d_lon"),
+                d("d_col"),
+                d("d_lat"),
+                d("d_ped"),
+            ]
+        ),
+        np.column_stack([d(n) for n in COMPONENT_COLUMNS]),
+    ]
     return np.column_stack(cols)
-
-

@@ -1,4 +1,5 @@
 """Graceful interruption of a long run: SIGINT/SIGTERM set a flag the integration loop polls."""
+
 from __future__ import annotations
 
 import signal
@@ -26,5 +27,3 @@ class StopFlag:
         for sig, h in self._old.items():
             signal.signal(sig, h)
         return False
-
-

@@ -8,6 +8,7 @@ the history is streamed to CSV (:mod:`helidyn.io.tables`, flushed every ``flush_
 a JSON metadata file beside it, so an interrupted run (Ctrl-C, SIGTERM) leaves a valid partial CSV;
 the result then says ``interrupted``.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,7 +23,18 @@ from helidyn.io.tables import CsvStream, write_json
 from helidyn.model.controls import travel_ranges
 from helidyn.model.helicopter import Helicopter, derivatives_core, derivatives_state
 from helidyn.model.indices import (
-    D_WIND_U, NDIAG, NU, NU_GUST, NX, P_SCAS_ON, P_WIND_D, P_WIND_N, STATE_NAMES, U_GUST, X_U, X_ZD,
+    D_WIND_U,
+    NDIAG,
+    NU,
+    NU_GUST,
+    NX,
+    P_SCAS_ON,
+    P_WIND_D,
+    P_WIND_N,
+    STATE_NAMES,
+    U_GUST,
+    X_U,
+    X_ZD,
 )
 from helidyn.model.state import RUNAWAY_LIMITS
 from helidyn.sim.events import RunContext, scas_switch, turbulence_switch
@@ -32,11 +44,26 @@ from helidyn.sim.interrupt import StopFlag
 __all__ = ["TimeHistory", "linear_response", "scas_switch", "simulate", "turbulence_switch"]
 
 
-def simulate(start: Any, duration: float, *, inputs: Any = None, helicopter: Helicopter | None = None,
-             dt: float = 0.01, controls: Any = None, clamp_to_travel: bool = True, output_dir: Any = None,
-             name: str = "run", flush_every: int = 50, progress: Any = None, meta: dict | None = None,
-             turbulence: Any = None, wind: Any = None, ground_elevation: float = 0.0, events: Any = (),
-             _force_python: bool = False) -> TimeHistory:
+def simulate(
+    start: Any,
+    duration: float,
+    *,
+    inputs: Any = None,
+    helicopter: Helicopter | None = None,
+    dt: float = 0.01,
+    controls: Any = None,
+    clamp_to_travel: bool = True,
+    output_dir: Any = None,
+    name: str = "run",
+    flush_every: int = 50,
+    progress: Any = None,
+    meta: dict | None = None,
+    turbulence: Any = None,
+    wind: Any = None,
+    ground_elevation: float = 0.0,
+    events: Any = (),
+    _force_python: bool = False,
+) -> TimeHistory:
     """Simulate the nonlinear model.
 
     ``start``: a successful :class:`~helidyn.analysis.trim.TrimResult` (state,
@@ -109,15 +136,29 @@ def simulate(start: Any, duration: float, *, inputs: Any = None, helicopter: Hel
             u[:4] = c
         return u
 
-    info = {"aircraft": heli.aircraft.name, "aircraft_source": heli.aircraft.source_file, "options": heli.options,
-            "dt_s": dt, "duration_s": duration, "integrator": "rk4 (fixed step)", "trim": trim_info,
-            "scas": None if heli.scas is None else {"name": heli.scas.name, "source": heli.scas.source,
-                                                    "engaged": bool(prm[P_SCAS_ON] > 0.5)},
-            "turbulence": None if turbulence is None else {
-                "seed_entropy": str(getattr(turbulence.seed_sequence, "entropy", None)),
-                "severity": getattr(turbulence, "_severity", None), "w20_fps": getattr(turbulence, "_w20", None),
-                "b_ft": turbulence.b_ft, "enabled": turbulence.enabled},
-            "events": [e[0] for e in events], **(meta or {})}
+    info = {
+        "aircraft": heli.aircraft.name,
+        "aircraft_source": heli.aircraft.source_file,
+        "options": heli.options,
+        "dt_s": dt,
+        "duration_s": duration,
+        "integrator": "rk4 (fixed step)",
+        "trim": trim_info,
+        "scas": None
+        if heli.scas is None
+        else {"name": heli.scas.name, "source": heli.scas.source, "engaged": bool(prm[P_SCAS_ON] > 0.5)},
+        "turbulence": None
+        if turbulence is None
+        else {
+            "seed_entropy": str(getattr(turbulence.seed_sequence, "entropy", None)),
+            "severity": getattr(turbulence, "_severity", None),
+            "w20_fps": getattr(turbulence, "_w20", None),
+            "b_ft": turbulence.b_ft,
+            "enabled": turbulence.enabled,
+        },
+        "events": [e[0] for e in events],
+        **(meta or {}),
+    }
     csv_path = json_path = None
     stream = None
     if output_dir is not None:
@@ -131,7 +172,7 @@ def simulate(start: Any, duration: float, *, inputs: Any = None, helicopter: Hel
         write_json(json_path, info)
         stream = CsvStream(csv_path, cols)
 
-    def state_derivative(t, xs, u):            # the RK4 stages 2-4 of the Python path
+    def state_derivative(t, xs, u):  # the RK4 stages 2-4 of the Python path
         out = np.empty(NX)
         derivatives_state(t, xs, u, prm, out, dg)
         return out
@@ -152,9 +193,9 @@ def simulate(start: Any, duration: float, *, inputs: Any = None, helicopter: Hel
                 chunk = max(int(flush_every), 1) * 20
                 while k0 < n:
                     k1_ = min(k0 + chunk, n)
-                    xs, dgs, done = run_compiled(prm, x, ctl[k0:k1_ + 1], dt)
+                    xs, dgs, done = run_compiled(prm, x, ctl[k0 : k1_ + 1], dt)
                     m = done + 1
-                    rows = block(tgrid[k0:k0 + m], xs[:m], ctl[k0:k0 + m], dgs[:m])
+                    rows = block(tgrid[k0 : k0 + m], xs[:m], ctl[k0 : k0 + m], dgs[:m])
                     # the chunk's first row repeats the previous chunk's last one
                     start_row = 0 if k0 == 0 else 1
                     for r in rows[start_row:]:
@@ -190,7 +231,7 @@ def simulate(start: Any, duration: float, *, inputs: Any = None, helicopter: Hel
                     if wind is not None or turbulence is not None:
                         h_agl = max(-x[X_ZD] - ground_elevation, 0.0)
                         if wind is not None:
-                            prm[P_WIND_N:P_WIND_D + 1] = wind(h_agl)
+                            prm[P_WIND_N : P_WIND_D + 1] = wind(h_agl)
                         if turbulence is not None:
                             # speed relative to the mean air mass (no gust: no algebraic loop)
                             derivatives_core(t, x, u0[:NU], prm, xd, dg)
@@ -222,9 +263,10 @@ def simulate(start: Any, duration: float, *, inputs: Any = None, helicopter: Hel
     finally:
         if stream is not None:
             stream.close()
-    data = data[:last + 1]
-    info.update({"success": success, "message": message, "clipped_control_samples": clipped,
-                 "t_end_s": float(data["t"][-1])})
+    data = data[: last + 1]
+    info.update(
+        {"success": success, "message": message, "clipped_control_samples": clipped, "t_end_s": float(data["t"][-1])}
+    )
     if json_path is not None:
         write_json(json_path, info)
     return TimeHistory(data, success, message, info, csv_path, json_path)
@@ -236,9 +278,10 @@ def linear_response(lm, history: TimeHistory, inputs):
     Returns ``{state: trim value + perturbation}`` for the linear model's states.
     """
     t = history.t
-    du = np.array([np.asarray(inputs(ti), dtype=float).reshape(4) for ti in t]) if inputs is not None \
+    du = (
+        np.array([np.asarray(inputs(ti), dtype=float).reshape(4) for ti in t])
+        if inputs is not None
         else np.zeros((len(t), 4))
+    )
     y = lm.simulate(t, du)
     return {s: lm.x0[i] + y[:, i] for i, s in enumerate(lm.states)}
-
-

@@ -125,6 +125,7 @@ normalising a study file), ``compute`` (the worker), ``store`` (the output direc
 statistics), ``plots`` (figures), ``summary`` (the ``summary/`` directory), ``run`` (the
 driver: run and resume) and ``cli`` (the command line).
 """
+
 from helidyn.study.catalogue import BOOKKEEPING_COLUMNS, FORMAT
 from helidyn.study.cli import main
 from helidyn.study.compute import compute_case
@@ -137,6 +138,24 @@ from helidyn.study.stats import mean_confidence_interval
 from helidyn.study.store import load_history, load_results
 from helidyn.study.summary import Summary, summarize
 
-__all__ = ["BOOKKEEPING_COLUMNS", "BUILTIN_STUDIES", "FORMAT", "Case", "ProgressInfo", "ProgressPrinter", "Study",
-           "StudyError", "StudyRun", "Summary", "compute_case", "load_history", "load_results", "load_study", "main",
-           "mean_confidence_interval", "resume_study", "run_study", "summarize"]
+__all__ = [
+    "BOOKKEEPING_COLUMNS",
+    "BUILTIN_STUDIES",
+    "FORMAT",
+    "Case",
+    "ProgressInfo",
+    "ProgressPrinter",
+    "Study",
+    "StudyError",
+    "StudyRun",
+    "Summary",
+    "compute_case",
+    "load_history",
+    "load_results",
+    "load_study",
+    "main",
+    "mean_confidence_interval",
+    "resume_study",
+    "run_study",
+    "summarize",
+]

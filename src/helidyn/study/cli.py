@@ -1,4 +1,5 @@
 """``helidyn study run FILE | resume DIR | summary DIR``: the command line of studies."""
+
 from __future__ import annotations
 
 import argparse
@@ -12,23 +13,39 @@ from helidyn.study.summary import summarize
 
 
 def _parser():
-    ap = argparse.ArgumentParser(prog="helidyn study", description="Large studies: grids and Monte Carlo of trims, "
-                                 "linear models and simulations, run with Dask, results in Parquet.",
-                                 epilog="examples:\n  helidyn study run example --output out/study/example\n"
-                                 "  helidyn study run my_study.toml --workers 2\n"
-                                 "  helidyn study run my_study.toml --scheduler tcp://127.0.0.1:8786\n"
-                                 "  helidyn study resume out/study/example\n  helidyn study summary out/study/example",
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        prog="helidyn study",
+        description="Large studies: grids and Monte Carlo of trims, "
+        "linear models and simulations, run with Dask, results in Parquet.",
+        epilog="examples:\n  helidyn study run example --output out/study/example\n"
+        "  helidyn study run my_study.toml --workers 2\n"
+        "  helidyn study run my_study.toml --scheduler tcp://127.0.0.1:8786\n"
+        "  helidyn study resume out/study/example\n  helidyn study summary out/study/example",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = ap.add_subparsers(dest="action", required=True, metavar="ACTION")
 
     def where(p):
-        p.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (tcp://host:port), 'local' for a "
-                       "LocalCluster or 'inprocess' (default: chosen from the amount of work)")
-        p.add_argument("--workers", type=int, metavar="N", help="LocalCluster worker processes (default: one per "
-                       "core; 0: in-process)")
+        p.add_argument(
+            "--scheduler",
+            metavar="ADDR",
+            help="Dask scheduler address (tcp://host:port), 'local' for a "
+            "LocalCluster or 'inprocess' (default: chosen from the amount of work)",
+        )
+        p.add_argument(
+            "--workers",
+            type=int,
+            metavar="N",
+            help="LocalCluster worker processes (default: one per core; 0: in-process)",
+        )
         p.add_argument("--batch-size", dest="batch_size", type=int, metavar="N", help="cases per Dask task")
-        p.add_argument("--max-cases", dest="max_cases", type=int, metavar="N",
-                       help="compute at most N missing cases, then stop (resume later)")
+        p.add_argument(
+            "--max-cases",
+            dest="max_cases",
+            type=int,
+            metavar="N",
+            help="compute at most N missing cases, then stop (resume later)",
+        )
         p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
     p = sub.add_parser("run", help="run a study file (or the built-in 'example')")
@@ -75,14 +92,21 @@ def main(argv=None) -> int:
                 print(s.text)
                 print("summary files: " + ", ".join(s.files))
             return 0
-        kw = dict(scheduler=args.scheduler, workers=args.workers, batch_size=args.batch_size,
-                  max_cases=args.max_cases, progress=not args.quiet)
+        kw = dict(
+            scheduler=args.scheduler,
+            workers=args.workers,
+            batch_size=args.batch_size,
+            max_cases=args.max_cases,
+            progress=not args.quiet,
+        )
         if args.action == "run":
             st = load_study(args.file)
             out_dir = args.output or str(Path("out") / "study" / st.name)
             if not args.quiet:
-                print(f"study {st.name!r}: {st.n_cases} cases in {len(st.spec['groups'])} group"
-                      f"{'s' if len(st.spec['groups']) != 1 else ''}; output {out_dir}")
+                print(
+                    f"study {st.name!r}: {st.n_cases} cases in {len(st.spec['groups'])} group"
+                    f"{'s' if len(st.spec['groups']) != 1 else ''}; output {out_dir}"
+                )
             run = run_study(st, out_dir, overwrite=args.overwrite, **kw)
         else:
             out_dir = args.dir
@@ -91,8 +115,11 @@ def main(argv=None) -> int:
             _print_run(run)
         return 0
     except KeyboardInterrupt:
-        print("helidyn: interrupted; finished cases are saved"
-              + (f"; resume with: helidyn study resume {out_dir}" if out_dir else ""), file=sys.stderr)
+        print(
+            "helidyn: interrupted; finished cases are saved"
+            + (f"; resume with: helidyn study resume {out_dir}" if out_dir else ""),
+            file=sys.stderr,
+        )
         return 130
     except (StudyError, ValueError, ImportError, OSError) as exc:
         print(f"helidyn: error: {exc}", file=sys.stderr)

@@ -3,6 +3,7 @@
 Runs in the driver (in-process) or in a Dask worker; the model modules are imported on first
 use, so importing the study package stays light.
 """
+
 from __future__ import annotations
 
 import functools
@@ -101,8 +102,9 @@ def compute_case(spec: dict, case: dict) -> tuple[dict, dict | None]:
         overrides = tuple((g["aircraft_vars"][v], vals[v]) for v in g["aircraft_vars"])
         ac = _aircraft(g["aircraft"]["source"], g["aircraft"]["sha256"], overrides)
         scas = _scas(g["scas"]["source"], g["scas"]["sha256"]) if g["scas"] else None
-        heli = Helicopter(ac, rpm_mode=g["rpm_mode"], scas=scas,
-                          temperature_deviation=float(vals["temperature_deviation"]))
+        heli = Helicopter(
+            ac, rpm_mode=g["rpm_mode"], scas=scas, temperature_deviation=float(vals["temperature_deviation"])
+        )
         stage = "trim"
         t0 = time.perf_counter()
         tr = _trim_case(heli, vals, out)
@@ -148,10 +150,17 @@ def _trim_case(heli, vals, out):
             continue
         v = vals[name]
         internal[name] = None if v is None else float(v) * c.factor
-    cond = TrimCondition(airspeed=internal["airspeed"], altitude=internal["altitude"],
-                         climb_rate=internal["climb_rate"], flight_path_angle=internal["flight_path_angle"],
-                         sideslip=internal["sideslip"], heading=internal["heading"],
-                         turn_rate=internal["turn_rate"], bank=internal["bank"], lateral=vals["lateral"])
+    cond = TrimCondition(
+        airspeed=internal["airspeed"],
+        altitude=internal["altitude"],
+        climb_rate=internal["climb_rate"],
+        flight_path_angle=internal["flight_path_angle"],
+        sideslip=internal["sideslip"],
+        heading=internal["heading"],
+        turn_rate=internal["turn_rate"],
+        bank=internal["bank"],
+        lateral=vals["lateral"],
+    )
     tr = trim(heli, cond)
     out["trim_success"] = bool(tr.success)
     # an equilibrium that exists but is not flyable still has meaningful controls and power;
@@ -216,7 +225,7 @@ def _simulate_case(tr, ac, spec, g, vals, out):
     sim = g["simulate"]
     inputs = None
     if vals["input"] not in (None, "none"):
-        travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(ac))}
+        travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(ac), strict=False)}
         ctl = {}
         for name, terms in spec["inputs"][vals["input"]].items():
             parts = [_make_input(t, travel[name]) for t in terms]
@@ -226,8 +235,9 @@ def _simulate_case(tr, ac, spec, g, vals, out):
     if vals["turbulence"] not in (None, "off"):
         from helidyn.environment.turbulence import DrydenTurbulence
 
-        turb = DrydenTurbulence.for_aircraft(ac, sim["dt"], seed=int(vals["turbulence_seed"]),
-                                             severity=vals["turbulence"])
+        turb = DrydenTurbulence.for_aircraft(
+            ac, sim["dt"], seed=int(vals["turbulence_seed"]), severity=vals["turbulence"]
+        )
     hist = simulate(tr, sim["duration"], inputs=inputs, dt=sim["dt"], turbulence=turb)
     if not hist.success and hist.message.startswith("interrupted"):
         # simulate() turned SIGINT/SIGTERM into an early end; that is a stop of the study,

@@ -1,4 +1,5 @@
 """StudyError, the one exception for a study-file problem, and the helpers that raise it."""
+
 from __future__ import annotations
 
 
@@ -19,5 +20,6 @@ def _missing(file, key, allowed):
 def _check_keys(file, prefix, table, allowed):
     for k in table:
         if k not in allowed:
-            raise StudyError(file, f"{prefix}.{k}" if prefix else k, table[k],
-                             "unknown key; allowed: " + ", ".join(allowed))
+            raise StudyError(
+                file, f"{prefix}.{k}" if prefix else k, table[k], "unknown key; allowed: " + ", ".join(allowed)
+            )

@@ -1,4 +1,5 @@
 """Where cases run: in this process or on a Dask cluster, how many cases make a task."""
+
 from __future__ import annotations
 
 import logging
@@ -19,18 +20,19 @@ from helidyn.study.variables import CONDITIONS, SIM_VARIABLES
 # plain multiprocessing too), so a cluster pays off only from ~15 s of work; on machines with
 # more real cores the break-even comes sooner, and --workers / scheduler= force a cluster.
 _INPROCESS_BELOW_S = 15.0
-_TASK_TARGET_S = 0.25          # aim for tasks at least this long: Dask's per-task overhead is ~ms
+_TASK_TARGET_S = 0.25  # aim for tasks at least this long: Dask's per-task overhead is ~ms
 
 
 def _cpu_count():
     try:
         return len(os.sched_getaffinity(0))
-    except AttributeError:      # pragma: no cover - not Linux
+    except AttributeError:  # pragma: no cover - not Linux
         return os.cpu_count() or 1
 
 
 class _Executor:
     """Runs batches of cases and yields ``(batch, results)`` as they finish."""
+
     description = ""
 
     def run(self, spec, batches):
@@ -50,6 +52,7 @@ class _InProcess(_Executor):
     The case running at that moment is abandoned (a daemon thread does not hold up the exit) and
     computed again on resume.
     """
+
     description = "in-process"
 
     def run(self, spec, batches):
@@ -63,7 +66,7 @@ class _InProcess(_Executor):
                     return
                 try:
                     item = (c, compute_case(spec, c), None)
-                except BaseException as exc:      # _Interrupted or a bug outside a case's own try
+                except BaseException as exc:  # _Interrupted or a bug outside a case's own try
                     item = (c, None, exc)
                 while not stop.is_set():
                     try:
@@ -87,7 +90,7 @@ class _InProcess(_Executor):
                             raise RuntimeError("the in-process worker thread ended early") from None
                 if exc is not None:
                     raise exc
-                yield [c], [res]                      # one case at a time: finer progress and flushing
+                yield [c], [res]  # one case at a time: finer progress and flushing
         finally:
             stop.set()
 
@@ -97,8 +100,10 @@ class _Dask(_Executor):
         try:
             from distributed import Client, LocalCluster
         except ImportError:
-            raise ImportError("running a study on a Dask cluster needs dask.distributed: "
-                              "pip install 'helidyn[study]' (or scheduler='inprocess')") from None
+            raise ImportError(
+                "running a study on a Dask cluster needs dask.distributed: "
+                "pip install 'helidyn[study]' (or scheduler='inprocess')"
+            ) from None
 
         self.cluster = None
         self.own_client = True
@@ -118,8 +123,14 @@ class _Dask(_Executor):
         else:
             n = workers or _cpu_count()
             # processes, one thread each: the model core holds the GIL, so threads would not run in parallel
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                        dashboard_address=None, silence_logs=logging.ERROR)
+            self.cluster = LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
             self.client = Client(self.cluster)
             self.n = n
             self.description = f"LocalCluster ({n} worker{'s' if n != 1 else ''})"
@@ -131,9 +142,9 @@ class _Dask(_Executor):
             return self.n
         try:
             return max(1, len(self.client.scheduler_info(n_workers=-1)["workers"]))
-        except TypeError:       # pragma: no cover - older distributed without n_workers
+        except TypeError:  # pragma: no cover - older distributed without n_workers
             return max(1, len(self.client.scheduler_info()["workers"]))
-        except Exception:       # pragma: no cover
+        except Exception:  # pragma: no cover
             return 1
 
     def run(self, spec, batches):
@@ -153,7 +164,7 @@ class _Dask(_Executor):
             b = fut_batch[f.key]
             try:
                 res = f.result()
-            except Exception as exc:       # the task (not a case) failed: worker lost, cancelled, ...
+            except Exception as exc:  # the task (not a case) failed: worker lost, cancelled, ...
                 msg = f"{type(exc).__name__}: {str(exc).strip().splitlines()[0] if str(exc).strip() else ''}"
                 res = [(_failure_row(spec, c, "worker", msg), None) for c in b]
             f.release()
@@ -163,7 +174,7 @@ class _Dask(_Executor):
         try:
             if self.futures:
                 self.client.cancel(self.futures)
-        except Exception:       # pragma: no cover - the cluster may already be gone
+        except Exception:  # pragma: no cover - the cluster may already be gone
             pass
         if self.own_client:
             self.client.close()
@@ -187,10 +198,14 @@ def _check_where(scheduler, workers):
         raise StudyError("", "workers", workers, "an integer >= 0 (0: in-process)")
     if isinstance(scheduler, str) and not scheduler:
         raise StudyError("", "scheduler", scheduler, "a Dask scheduler address, 'local' or 'inprocess'")
-    if (scheduler is not None and workers is not None
-            and not (isinstance(scheduler, str) and scheduler in ("local", "inprocess", "serial"))):
-        raise StudyError("", "workers", workers, "sets the size of a local cluster; a given scheduler has its own "
-                         "workers")
+    if (
+        scheduler is not None
+        and workers is not None
+        and not (isinstance(scheduler, str) and scheduler in ("local", "inprocess", "serial"))
+    ):
+        raise StudyError(
+            "", "workers", workers, "sets the size of a local cluster; a given scheduler has its own workers"
+        )
 
 
 def _choose_executor(st: Study, todo, scheduler, workers):

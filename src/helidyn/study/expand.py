@@ -1,5 +1,6 @@
 """Case expansion: grids crossed with seeded random samples, in study order (see "Seeds and
 determinism" in :mod:`helidyn.study`)."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -15,6 +16,7 @@ from helidyn.study.variables import CONDITION_DEFAULTS
 @dataclass
 class Case:
     """One case: its place in the study and every input value (display units, see helidyn.study)."""
+
     case: int
     case_id: str
     group: str
@@ -35,7 +37,7 @@ def _stream(seed, *words):
 
 def _derived_seed(seed, group, sample):
     ss = np.random.SeedSequence([int(seed), zlib.crc32(group.encode()), zlib.crc32(b"turbulence"), int(sample)])
-    return int(ss.generate_state(1, np.uint64)[0] & np.uint64(2 ** 63 - 1))
+    return int(ss.generate_state(1, np.uint64)[0] & np.uint64(2**63 - 1))
 
 
 def _draw(rng, d, n):
@@ -67,10 +69,13 @@ def _expand(spec):
                 vals = dict(CONDITION_DEFAULTS)
                 for v in spec["aircraft_columns"]:
                     vals[v] = g["aircraft_defaults"].get(v)
-                vals.update({"input": "none", "turbulence": "off", "turbulence_seed": None} if sim else
-                            {"input": None, "turbulence": None, "turbulence_seed": None})
+                vals.update(
+                    {"input": "none", "turbulence": "off", "turbulence_seed": None}
+                    if sim
+                    else {"input": None, "turbulence": None, "turbulence_seed": None}
+                )
                 vals.update(g["fixed"])
-                vals.update(zip(grid_vars, point))
+                vals.update(zip(grid_vars, point, strict=False))
                 vals.update({v: samples[v][s] for v in samples})
                 if sim and vals["turbulence"] != "off" and vals["turbulence_seed"] is None:
                     vals["turbulence_seed"] = _derived_seed(spec["seed"], g["name"], s)

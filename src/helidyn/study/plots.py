@@ -3,6 +3,7 @@
 Figures are drawn on :class:`matplotlib.figure.Figure` (Agg canvas when saved), never through
 pyplot, so the caller's matplotlib backend is left alone.
 """
+
 from __future__ import annotations
 
 import math
@@ -31,13 +32,14 @@ def _envelope_plot(sub, g, sdir, catalogue):
         return []
     data = _columns_np(sub, [x] + series + present + ["success", "trim_success"])
     ok = [bool(a) for a in data["trim_success"]]
-    keys = sorted({tuple(data[s][i] for s in series) for i in range(sub.num_rows)},
-                  key=lambda k: tuple((v is None, v) for v in k))
+    keys = sorted(
+        {tuple(data[s][i] for s in series) for i in range(sub.num_rows)}, key=lambda k: tuple((v is None, v) for v in k)
+    )
     nrow = 2 if len(present) > 2 else 1
     ncol = 2 if len(present) > 1 else 1
     fig = Figure(figsize=(5.2 * ncol, 3.8 * nrow))
     axes = fig.subplots(nrow, ncol, squeeze=False)
-    for ax, y in zip(axes.flat, present):
+    for ax, y in zip(axes.flat, present, strict=False):
         for key in keys:
             pts = {}
             for i in range(sub.num_rows):
@@ -47,7 +49,9 @@ def _envelope_plot(sub, g, sdir, catalogue):
             if not pts:
                 continue
             xs = sorted(pts)
-            label = ", ".join(f"{s} = {v:g}" if isinstance(v, float) else f"{s} = {v}" for s, v in zip(series, key))
+            label = ", ".join(
+                f"{s} = {v:g}" if isinstance(v, float) else f"{s} = {v}" for s, v in zip(series, key, strict=False)
+            )
             ax.plot(xs, [float(np.mean(pts[v])) for v in xs], ".-", label=label or None)
         fails = [data[x][i] for i in range(sub.num_rows) if not ok[i]]
         if y == "power_hp":
@@ -62,7 +66,7 @@ def _envelope_plot(sub, g, sdir, catalogue):
         ax.grid(alpha=0.3)
         if keys and any(keys) or fails or y == "power_hp":
             ax.legend(fontsize=7)
-    for ax in list(axes.flat)[len(present):]:
+    for ax in list(axes.flat)[len(present) :]:
         ax.set_visible(False)
     fig.suptitle(f"{g['name']}: trim envelope" + (f" — {g['description']}" if g["description"] else ""), fontsize=10)
     fig.tight_layout()
@@ -78,8 +82,13 @@ def _modes_plot(sub, g, sdir, x, catalogue):
     from matplotlib.figure import Figure
 
     names, re_, im, xv = (sub.column(c).to_pylist() for c in ("mode_name", "mode_real", "mode_imag", x))
-    pts = [(r, i, xx) for ns, rs, is_, xx in zip(names, re_, im, xv) if ns
-           for n, r, i in zip(ns, rs, is_) if "flapping" not in n and "rotor" not in n and "SCAS" not in n]
+    pts = [
+        (r, i, xx)
+        for ns, rs, is_, xx in zip(names, re_, im, xv, strict=False)
+        if ns
+        for n, r, i in zip(ns, rs, is_, strict=False)
+        if "flapping" not in n and "rotor" not in n and "SCAS" not in n
+    ]
     if not pts:
         return []
     fig = Figure(figsize=(6.5, 4.5))
@@ -102,7 +111,9 @@ def _montecarlo_plot(sub, g, sdir, outs, data, confidence):
     the file written, or None when there is nothing to draw."""
     from matplotlib.figure import Figure
 
-    main = [o for o in outs if o.startswith("sim_") and (o.endswith("_max") or o.endswith("_min") or o.endswith("_std"))]
+    main = [
+        o for o in outs if o.startswith("sim_") and (o.endswith("_max") or o.endswith("_min") or o.endswith("_std"))
+    ]
     main = (main or [o for o in outs if o in ("power_hp", "col_pct", "theta_deg")])[:6]
     if not main:
         return None
@@ -110,10 +121,13 @@ def _montecarlo_plot(sub, g, sdir, outs, data, confidence):
     nrow = math.ceil(len(main) / ncol)
     fig = Figure(figsize=(4.3 * ncol, 3.3 * nrow))
     axes = fig.subplots(nrow, ncol, squeeze=False)
-    for ax, o in zip(axes.flat, main):
+    for ax, o in zip(axes.flat, main, strict=False):
         for gi in sorted(set(data["grid_index"])):
-            vals = [data[o][i] for i in range(sub.num_rows)
-                    if data["grid_index"][i] == gi and data["success"][i] and data[o][i] is not None]
+            vals = [
+                data[o][i]
+                for i in range(sub.num_rows)
+                if data["grid_index"][i] == gi and data["success"][i] and data[o][i] is not None
+            ]
             if not vals:
                 continue
             s = mean_confidence_interval(vals, confidence)
@@ -123,10 +137,13 @@ def _montecarlo_plot(sub, g, sdir, outs, data, confidence):
                 ax.axvspan(s["ci_low"], s["ci_high"], color=line.get_color(), alpha=0.15)
         ax.set_xlabel(o, fontsize=8)
         ax.grid(alpha=0.3)
-    for ax in list(axes.flat)[len(main):]:
+    for ax in list(axes.flat)[len(main) :]:
         ax.set_visible(False)
-    fig.suptitle(f"{g['name']}: Monte Carlo, {g['random']['n']} samples per point (line: mean, band: "
-                 f"{confidence:.0%} CI of the mean)", fontsize=9)
+    fig.suptitle(
+        f"{g['name']}: Monte Carlo, {g['random']['n']} samples per point (line: mean, band: "
+        f"{confidence:.0%} CI of the mean)",
+        fontsize=9,
+    )
     fig.tight_layout()
     path = sdir / f"montecarlo_{g['name']}.png"
     fig.savefig(path, dpi=100)

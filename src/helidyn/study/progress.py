@@ -1,4 +1,5 @@
 """Progress of a running study: :class:`ProgressInfo` and the default display on stderr."""
+
 from __future__ import annotations
 
 import math
@@ -10,14 +11,15 @@ from dataclasses import dataclass
 @dataclass
 class ProgressInfo:
     """State of a running study: counts include earlier sessions; rate and ETA this session's."""
+
     done: int
     failed: int
     total: int
-    computed: int          # cases computed in this session
-    remaining: int         # cases still to compute in this session
+    computed: int  # cases computed in this session
+    remaining: int  # cases still to compute in this session
     elapsed_s: float
-    rate: float            # cases/s in this session
-    eta_s: float           # s, inf when unknown
+    rate: float  # cases/s in this session
+    eta_s: float  # s, inf when unknown
 
 
 def _fmt_s(s):
@@ -43,8 +45,10 @@ class ProgressPrinter:
         if not final and now - self._last < self.interval:
             return
         self._last = now
-        line = (f"  {p.done}/{p.total} cases done, {p.failed} failed; {p.rate:.1f} cases/s, "
-                f"ETA {_fmt_s(p.eta_s) if p.remaining else '0:00'}")
+        line = (
+            f"  {p.done}/{p.total} cases done, {p.failed} failed; {p.rate:.1f} cases/s, "
+            f"ETA {_fmt_s(p.eta_s) if p.remaining else '0:00'}"
+        )
         if self.tty:
             self.stream.write("\r" + line + "\x1b[K" + ("\n" if final else ""))
         else:

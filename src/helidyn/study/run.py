@@ -1,5 +1,6 @@
 """Running a study: :func:`run_study`, :func:`resume_study` and the driver loop that streams
 finished cases into part files and the manifest."""
+
 from __future__ import annotations
 
 import json
@@ -8,38 +9,51 @@ import signal
 import socket
 import threading
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping
 
 from helidyn.study.catalogue import FORMAT
 from helidyn.study.errors import StudyError
 from helidyn.study.executors import _batch_size, _check_where, _choose_executor, _Dask, _InProcess
 from helidyn.study.progress import ProgressInfo, ProgressPrinter
 from helidyn.study.spec import Study, load_study
-from helidyn.study.store import (_atomic_write_bytes, _check_sources, _clear, _completed, _Lock, _need_pyarrow,
-                                 _part_files, _study_of, _write_history, _write_json, _write_parquet, load_results)
+from helidyn.study.store import (
+    _atomic_write_bytes,
+    _check_sources,
+    _clear,
+    _completed,
+    _Lock,
+    _need_pyarrow,
+    _part_files,
+    _study_of,
+    _write_history,
+    _write_json,
+    _write_parquet,
+    load_results,
+)
 from helidyn.study.summary import Summary, summarize
 
 
 @dataclass
 class StudyRun:
     """Outcome of :func:`run_study` / :func:`resume_study`."""
+
     output_dir: str
     name: str
     n_cases: int
-    n_done_before: int          # rows already on disk when this session started
-    n_computed: int             # cases computed by this session
-    n_done: int                 # cases with a result now
-    n_failed: int               # of those, unsuccessful
+    n_done_before: int  # rows already on disk when this session started
+    n_computed: int  # cases computed by this session
+    n_done: int  # cases with a result now
+    n_failed: int  # of those, unsuccessful
     seconds: float
-    rate: float                 # cases/s of this session
-    executor: str               # "in-process", "LocalCluster (2 workers)", "scheduler tcp://..."
+    rate: float  # cases/s of this session
+    executor: str  # "in-process", "LocalCluster (2 workers)", "scheduler tcp://..."
     batch_size: int
     complete: bool
     results_path: str | None = None
-    summary: "Summary | None" = None
-    failures: list = field(default_factory=list)   # (case_id, stage, message), first few
+    summary: Summary | None = None
+    failures: list = field(default_factory=list)  # (case_id, stage, message), first few
 
     @property
     def n_missing(self):
@@ -49,17 +63,29 @@ class StudyRun:
         return load_results(self.output_dir, bookkeeping=bookkeeping)
 
     def describe(self):
-        s = (f"study {self.name!r}: {self.n_done}/{self.n_cases} cases done, {self.n_failed} failed; this session "
-             f"computed {self.n_computed} in {self.seconds:.1f} s ({self.rate:.1f} cases/s, {self.executor})")
+        s = (
+            f"study {self.name!r}: {self.n_done}/{self.n_cases} cases done, {self.n_failed} failed; this session "
+            f"computed {self.n_computed} in {self.seconds:.1f} s ({self.rate:.1f} cases/s, {self.executor})"
+        )
         if not self.complete:
             s += f"; {self.n_missing} missing: resume with 'helidyn study resume {self.output_dir}'"
         return s
 
 
-def run_study(study: str | Path | Mapping | Study, output_dir: str | Path | None = None, *, scheduler=None,
-              workers: int | None = None, progress: bool | Callable | None = True, batch_size: int | None = None,
-              max_cases: int | None = None, overwrite: bool = False, flush_every: int | None = None,
-              flush_seconds: float = 2.0, summary: bool = True) -> StudyRun:
+def run_study(
+    study: str | Path | Mapping | Study,
+    output_dir: str | Path | None = None,
+    *,
+    scheduler=None,
+    workers: int | None = None,
+    progress: bool | Callable | None = True,
+    batch_size: int | None = None,
+    max_cases: int | None = None,
+    overwrite: bool = False,
+    flush_every: int | None = None,
+    flush_seconds: float = 2.0,
+    summary: bool = True,
+) -> StudyRun:
     """Run a study (a path, built-in name, dict or :class:`Study`) into ``output_dir``.
 
     ``output_dir`` defaults to ``out/study/<name>``.  A directory already holding the *same*
@@ -95,31 +121,70 @@ def run_study(study: str | Path | Mapping | Study, output_dir: str | Path | None
         except (StudyError, ValueError, KeyError):
             old = None
         if old is not None and old.hash == st.hash and not overwrite:
-            return _execute(old, out, scheduler, workers, progress, batch_size, max_cases, False, flush_every,
-                            flush_seconds, summary)
+            return _execute(
+                old,
+                out,
+                scheduler,
+                workers,
+                progress,
+                batch_size,
+                max_cases,
+                False,
+                flush_every,
+                flush_seconds,
+                summary,
+            )
         if not overwrite:
-            raise StudyError(str(out), "output", str(out), "holds another study"
-                             + (f" ({old.name!r})" if old else "") + "; choose another directory or overwrite")
+            raise StudyError(
+                str(out),
+                "output",
+                str(out),
+                "holds another study" + (f" ({old.name!r})" if old else "") + "; choose another directory or overwrite",
+            )
         _clear(out)
     elif _part_files(out):
         if not overwrite:
-            raise StudyError(str(out), "output", str(out), "holds study results without study.json; "
-                             "choose another directory or overwrite")
+            raise StudyError(
+                str(out),
+                "output",
+                str(out),
+                "holds study results without study.json; choose another directory or overwrite",
+            )
         _clear(out)
     _write_json(sj, {"spec": st.spec, "source": st.source, "text": st.text, "hash": st.hash})
     if st.text is not None:
         _atomic_write_bytes(out / "study.toml", st.text.encode())
-    _write_json(out / "manifest.json", {"format": FORMAT, "study": st.name, "study_hash": st.hash,
-                                        "n_cases": st.n_cases, "created": _now(), "sessions": [], "parts": [],
-                                        "complete": False})
-    return _execute(st, out, scheduler, workers, progress, batch_size, max_cases, False, flush_every,
-                    flush_seconds, summary)
+    _write_json(
+        out / "manifest.json",
+        {
+            "format": FORMAT,
+            "study": st.name,
+            "study_hash": st.hash,
+            "n_cases": st.n_cases,
+            "created": _now(),
+            "sessions": [],
+            "parts": [],
+            "complete": False,
+        },
+    )
+    return _execute(
+        st, out, scheduler, workers, progress, batch_size, max_cases, False, flush_every, flush_seconds, summary
+    )
 
 
-def resume_study(output_dir: str | Path, *, scheduler=None, workers: int | None = None,
-                 progress: bool | Callable | None = True, batch_size: int | None = None,
-                 max_cases: int | None = None, retry_failed: bool = False, flush_every: int | None = None,
-                 flush_seconds: float = 2.0, summary: bool = True) -> StudyRun:
+def resume_study(
+    output_dir: str | Path,
+    *,
+    scheduler=None,
+    workers: int | None = None,
+    progress: bool | Callable | None = True,
+    batch_size: int | None = None,
+    max_cases: int | None = None,
+    retry_failed: bool = False,
+    flush_every: int | None = None,
+    flush_seconds: float = 2.0,
+    summary: bool = True,
+) -> StudyRun:
     """Continue the study in ``output_dir``: compute only the cases without a result on disk.
 
     Cases lost with a worker (stage ``"worker"``) count as missing; with ``retry_failed``
@@ -129,8 +194,9 @@ def resume_study(output_dir: str | Path, *, scheduler=None, workers: int | None 
     out = Path(output_dir)
     st = _study_of(out)
     _check_sources(st, str(out / "study.json"))
-    return _execute(st, out, scheduler, workers, progress, batch_size, max_cases, retry_failed, flush_every,
-                    flush_seconds, summary)
+    return _execute(
+        st, out, scheduler, workers, progress, batch_size, max_cases, retry_failed, flush_every, flush_seconds, summary
+    )
 
 
 def _now():
@@ -156,8 +222,19 @@ class _SigTerm:
         return False
 
 
-def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max_cases, retry_failed,
-             flush_every, flush_seconds, want_summary) -> StudyRun:
+def _execute(
+    st: Study,
+    out: Path,
+    scheduler,
+    workers,
+    progress,
+    batch_size,
+    max_cases,
+    retry_failed,
+    flush_every,
+    flush_seconds,
+    want_summary,
+) -> StudyRun:
     import pyarrow as pa
 
     if max_cases is not None and (not isinstance(max_cases, int) or isinstance(max_cases, bool) or max_cases < 0):
@@ -167,8 +244,10 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
     schema = st.schema()
     cases = st.cases()
     with _Lock(out):
-        for tmp in list(out.glob("*.tmp")) + list((out / "results").glob("*.tmp")) + list((out / "histories").glob("*.tmp")):
-            tmp.unlink(missing_ok=True)           # left by a killed run; never complete files
+        for tmp in (
+            list(out.glob("*.tmp")) + list((out / "results").glob("*.tmp")) + list((out / "histories").glob("*.tmp"))
+        ):
+            tmp.unlink(missing_ok=True)  # left by a killed run; never complete files
         done = _completed(out)
         redo = {cid for cid, (ok, stage) in done.items() if stage == "worker" or (retry_failed and not ok)}
         todo = [c for c in cases if c.case_id not in done or c.case_id in redo]
@@ -176,9 +255,20 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
         if max_cases is not None:
             todo = todo[:max_cases]
         manifest_path = out / "manifest.json"
-        manifest = json.loads(manifest_path.read_text()) if manifest_path.is_file() else {
-            "format": FORMAT, "study": st.name, "study_hash": st.hash, "n_cases": st.n_cases,
-            "created": _now(), "sessions": [], "parts": [], "complete": False}
+        manifest = (
+            json.loads(manifest_path.read_text())
+            if manifest_path.is_file()
+            else {
+                "format": FORMAT,
+                "study": st.name,
+                "study_hash": st.hash,
+                "n_cases": st.n_cases,
+                "created": _now(),
+                "sessions": [],
+                "parts": [],
+                "complete": False,
+            }
+        )
         session = len(manifest["sessions"])
         t0 = time.perf_counter()
         executor = _InProcess() if not todo else _choose_executor(st, todo, scheduler, workers)
@@ -186,9 +276,17 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
         nw = executor.n_workers if isinstance(executor, _Dask) else 1
         bsize = _batch_size(st, todo, nw, batch_size)
         flush_n = flush_every if flush_every is not None else max(bsize, 20)
-        sess = {"session": session, "started": _now(), "executor": executor.description,
-                "executor_start_s": round(start_s, 3), "batch_size": bsize, "to_compute": len(todo),
-                "computed": 0, "status": "running", "host": socket.gethostname()}
+        sess = {
+            "session": session,
+            "started": _now(),
+            "executor": executor.description,
+            "executor_start_s": round(start_s, 3),
+            "batch_size": bsize,
+            "to_compute": len(todo),
+            "computed": 0,
+            "status": "running",
+            "host": socket.gethostname(),
+        }
         manifest["sessions"].append(sess)
         _write_json(manifest_path, manifest)
         (out / "results").mkdir(exist_ok=True)
@@ -206,8 +304,16 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
             el = time.perf_counter() - t_start
             rate = computed / el if el > 0 else 0.0
             rem = len(todo) - computed
-            return ProgressInfo(n_done, n_failed, st.n_cases, computed, rem, el, rate,
-                                rem / rate if rate > 0 else (0.0 if rem == 0 else math.inf))
+            return ProgressInfo(
+                n_done,
+                n_failed,
+                st.n_cases,
+                computed,
+                rem,
+                el,
+                rate,
+                rem / rate if rate > 0 else (0.0 if rem == 0 else math.inf),
+            )
 
         def flush():
             nonlocal buffer, part_no, last_flush
@@ -224,7 +330,7 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
             part_no += 1
             buffer = []
 
-        batches = [[c.to_dict() for c in todo[i:i + bsize]] for i in range(0, len(todo), bsize)]
+        batches = [[c.to_dict() for c in todo[i : i + bsize]] for i in range(0, len(todo), bsize)]
         try:
             with _SigTerm():
                 for _b, results in executor.run(st.spec, batches):
@@ -252,8 +358,14 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
         finally:
             flush()
             executor.close()
-            sess.update({"status": status, "computed": computed, "ended": _now(),
-                         "seconds": round(time.perf_counter() - t_start, 3)})
+            sess.update(
+                {
+                    "status": status,
+                    "computed": computed,
+                    "ended": _now(),
+                    "seconds": round(time.perf_counter() - t_start, 3),
+                }
+            )
             manifest["complete"] = n_done >= st.n_cases
             _write_json(manifest_path, manifest)
             if show and todo:
@@ -263,9 +375,23 @@ def _execute(st: Study, out: Path, scheduler, workers, progress, batch_size, max
         if n_done >= st.n_cases:
             results_path = out / "results.parquet"
             _write_parquet(results_path, load_results(out))
-    run = StudyRun(str(out), st.name, st.n_cases, n_done_before, computed, n_done, n_failed, seconds,
-                   computed / seconds if seconds > 0 else 0.0, executor.description, bsize,
-                   n_done >= st.n_cases, str(results_path) if results_path else None, None, failures)
+    run = StudyRun(
+        str(out),
+        st.name,
+        st.n_cases,
+        n_done_before,
+        computed,
+        n_done,
+        n_failed,
+        seconds,
+        computed / seconds if seconds > 0 else 0.0,
+        executor.description,
+        bsize,
+        n_done >= st.n_cases,
+        str(results_path) if results_path else None,
+        None,
+        failures,
+    )
     if want_summary and run.complete:
         run.summary = summarize(out)
     return run

@@ -4,6 +4,7 @@ The format is described in the docstring of :mod:`helidyn.study`.  :func:`load_s
 :class:`Study`: the normalised, JSON-serialisable spec (what workers receive and resume reads
 back from ``study.json``) with where it came from.
 """
+
 from __future__ import annotations
 
 import fnmatch
@@ -14,10 +15,10 @@ import math
 import os
 import re
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Mapping
 
 from helidyn.config.loader import BUILTIN, ConfigError, load_aircraft
 from helidyn.config.schema import SECTIONS
@@ -39,6 +40,7 @@ DEFAULT_METRICS = ("nz", "airspeed_kt", "altitude_ft", "theta_deg", "phi_deg", "
 @dataclass
 class Study:
     """A validated study: the normalised, JSON-serialisable ``spec`` and where it came from."""
+
     spec: dict
     source: str = "<dict>"
     text: str | None = None
@@ -91,8 +93,7 @@ def load_study(source: str | Path | Mapping | Study, base_dir: str | Path | None
     else:
         p = Path(source)
         if not p.is_file():
-            raise _missing(str(p), "file", "no such study file (built-in studies: "
-                           + ", ".join(BUILTIN_STUDIES) + ")")
+            raise _missing(str(p), "file", "no such study file (built-in studies: " + ", ".join(BUILTIN_STUDIES) + ")")
         text, label = p.read_text(), str(p)
         bdir = Path(base_dir).resolve() if base_dir else p.resolve().parent
     try:
@@ -175,8 +176,9 @@ def _inputs_spec(file, data, bdir, travel):
             for i, it in enumerate(items):
                 k = f"{key}.{ctl}" + (f"[{i}]" if len(items) > 1 else "")
                 if not isinstance(it, dict) or "kind" not in it:
-                    raise StudyError(file, k, it, "a table with kind = one of " + ", ".join(KINDS)
-                                     + " and that kind's parameters")
+                    raise StudyError(
+                        file, k, it, "a table with kind = one of " + ", ".join(KINDS) + " and that kind's parameters"
+                    )
                 if it["kind"] not in KINDS:
                     raise StudyError(file, f"{k}.kind", it["kind"], "one of " + ", ".join(KINDS))
                 term = dict(it)
@@ -210,7 +212,7 @@ def _normalise(data, file, bdir):
     if not isinstance(desc, str):
         raise StudyError(file, "study.description", desc, "text")
     seed = st.get("seed", 0)
-    if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2 ** 63:
+    if not isinstance(seed, int) or isinstance(seed, bool) or not 0 <= seed < 2**63:
         raise StudyError(file, "study.seed", seed, "an integer >= 0")
     bsize = st.get("batch_size")
     if bsize is not None and (not isinstance(bsize, int) or isinstance(bsize, bool) or not 1 <= bsize <= 100000):
@@ -220,7 +222,7 @@ def _normalise(data, file, bdir):
         raise StudyError(file, "study.rpm_mode", rpm, "'governed' or 'constant'")
     ac_default, ac_base = _resolve_aircraft(file, "study.aircraft", st.get("aircraft"), bdir)
     scas_default = _resolve_scas(file, "study.scas", st.get("scas"), bdir)
-    travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(ac_base))}
+    travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(ac_base), strict=False)}
     inputs = _inputs_spec(file, data.get("inputs", {}), bdir, travel)
     groups_raw = data.get("group")
     if not isinstance(groups_raw, list) or not groups_raw:
@@ -236,14 +238,34 @@ def _normalise(data, file, bdir):
         if gname in seen:
             raise StudyError(file, f"{pre}.name", gname, "group names must be unique")
         seen.add(gname)
-        _check_keys(file, pre, g, ("name", "description", "compute", "keep", "aircraft", "rpm_mode", "scas",
-                                   "fixed", "grid", "random", "linearize", "simulate"))
+        _check_keys(
+            file,
+            pre,
+            g,
+            (
+                "name",
+                "description",
+                "compute",
+                "keep",
+                "aircraft",
+                "rpm_mode",
+                "scas",
+                "fixed",
+                "grid",
+                "random",
+                "linearize",
+                "simulate",
+            ),
+        )
         compute = g.get("compute", ["trim"])
         if not isinstance(compute, list) or not all(c in COMPUTE for c in compute):
             raise StudyError(file, f"{pre}.compute", compute, "a list of " + ", ".join(COMPUTE))
         comp = ["trim"] + [c for c in COMPUTE[1:] if c in compute or (c == "linearize" and "modes" in compute)]
-        gac, gac_obj = (ac_default, ac_base) if "aircraft" not in g else \
-            _resolve_aircraft(file, f"{pre}.aircraft", g["aircraft"], bdir)
+        gac, gac_obj = (
+            (ac_default, ac_base)
+            if "aircraft" not in g
+            else _resolve_aircraft(file, f"{pre}.aircraft", g["aircraft"], bdir)
+        )
         grpm = g.get("rpm_mode", rpm)
         if grpm not in ("governed", "constant"):
             raise StudyError(file, f"{pre}.rpm_mode", grpm, "'governed' or 'constant'")
@@ -277,16 +299,24 @@ def _normalise(data, file, bdir):
                     continue
                 key = f"{pre}.{part}.{var}"
                 if var in variables:
-                    raise StudyError(file, key, spec, f"already set in group.{variables[var]}; set each variable "
-                                     "in one of fixed, grid, random")
+                    raise StudyError(
+                        file,
+                        key,
+                        spec,
+                        f"already set in group.{variables[var]}; set each variable in one of fixed, grid, random",
+                    )
                 kind, info = _classify(file, key, var, inputs)
                 if kind == "sim" and sim is None:
                     raise StudyError(file, key, spec, "a simulation variable, but compute does not list 'simulate'")
                 if kind == "ac":
                     canon = f"{info[0]}.{info[1].key}"
                     if ac_spelling.setdefault(canon, var) != var:
-                        raise StudyError(file, key, allowed=f"{canon} is already named {ac_spelling[canon]!r} in "
-                                         "this study; use one spelling", has_value=False)
+                        raise StudyError(
+                            file,
+                            key,
+                            allowed=f"{canon} is already named {ac_spelling[canon]!r} in this study; use one spelling",
+                            has_value=False,
+                        )
                 variables[var] = part
                 if part == "fixed":
                     fixed[var] = _value(file, key, kind, info, spec, inputs)
@@ -299,36 +329,57 @@ def _normalise(data, file, bdir):
             if part == "random" and "random" in g:
                 n = t.get("n")
                 if not isinstance(n, int) or isinstance(n, bool) or not 1 <= n <= MAX_CASES:
-                    raise StudyError(file, f"{pre}.random.n", n, f"the number of samples, an integer from 1 to {MAX_CASES}")
+                    raise StudyError(
+                        file, f"{pre}.random.n", n, f"the number of samples, an integer from 1 to {MAX_CASES}"
+                    )
                 random_ = random_ or {"n": None, "vars": {}}
                 random_["n"] = n
         for a, b in (("climb_rate", "flight_path_angle"), ("turn_rate", "bank")):
             if a in variables and b in variables:
-                raise StudyError(file, f"{pre}.{variables[b]}.{b}", allowed=f"give either {a} or {b}, not both",
-                                 has_value=False)
+                raise StudyError(
+                    file, f"{pre}.{variables[b]}.{b}", allowed=f"give either {a} or {b}, not both", has_value=False
+                )
         n_grid = math.prod(len(v) for v in grid.values()) if grid else 1
         n_cases = n_grid * (random_["n"] if random_ else 1)
         if n_cases > MAX_CASES:
-            raise StudyError(file, f"{pre}.grid", {k: len(v) for k, v in grid.items()},
-                             f"{n_cases} cases; a study may have at most {MAX_CASES}")
+            raise StudyError(
+                file,
+                f"{pre}.grid",
+                {k: len(v) for k, v in grid.items()},
+                f"{n_cases} cases; a study may have at most {MAX_CASES}",
+            )
         ac_vars = {}
         for v in variables:
             kind, info = _classify(file, v, v, inputs)
             if kind == "ac":
                 ac_vars[v] = f"{info[0]}.{info[1].key}"
-        gspec = {"name": gname, "description": str(g.get("description", "")), "compute": comp,
-                 "aircraft": gac, "rpm_mode": grpm, "scas": gscas, "linearize": lin, "simulate": sim,
-                 "fixed": fixed, "grid": grid, "random": random_, "aircraft_vars": ac_vars,
-                 "aircraft_defaults": {v: _default_ac_value(gac_obj, canon) for v, canon in ac_vars.items()},
-                 "power_available_hp": float(gac_obj.engine.power_max)}
+        gspec = {
+            "name": gname,
+            "description": str(g.get("description", "")),
+            "compute": comp,
+            "aircraft": gac,
+            "rpm_mode": grpm,
+            "scas": gscas,
+            "linearize": lin,
+            "simulate": sim,
+            "fixed": fixed,
+            "grid": grid,
+            "random": random_,
+            "aircraft_vars": ac_vars,
+            "aircraft_defaults": {v: _default_ac_value(gac_obj, canon) for v, canon in ac_vars.items()},
+            "power_available_hp": float(gac_obj.engine.power_max),
+        }
         all_out = [c[0] for c in _group_output_catalogue(gspec, keep=None)]
         keep = g.get("keep", ["*"])
         if not isinstance(keep, list) or not all(isinstance(k, str) for k in keep):
-            raise StudyError(file, f"{pre}.keep", keep, "a list of output-column patterns, e.g. ['power_*', 'theta_deg']")
+            raise StudyError(
+                file, f"{pre}.keep", keep, "a list of output-column patterns, e.g. ['power_*', 'theta_deg']"
+            )
         for k in keep:
             if not any(fnmatch.fnmatchcase(c, k) for c in all_out):
-                raise StudyError(file, f"{pre}.keep", k, "matches no output of this group; outputs are "
-                                 + _short_list(all_out))
+                raise StudyError(
+                    file, f"{pre}.keep", k, "matches no output of this group; outputs are " + _short_list(all_out)
+                )
         gspec["keep"] = list(keep)
         groups.append(gspec)
     # aircraft variables named by any group become columns of every row (value used in the case)
@@ -337,9 +388,16 @@ def _normalise(data, file, bdir):
             if var not in gspec["aircraft_defaults"]:
                 ac = _group_aircraft_for_defaults(gspec)
                 gspec["aircraft_defaults"][var] = _default_ac_value(ac, canon)
-    return {"format": FORMAT, "name": name, "description": desc, "seed": seed, "batch_size": bsize,
-            "inputs": inputs, "groups": groups,
-            "aircraft_columns": {v: c for g in groups for v, c in g["aircraft_vars"].items()}}
+    return {
+        "format": FORMAT,
+        "name": name,
+        "description": desc,
+        "seed": seed,
+        "batch_size": bsize,
+        "inputs": inputs,
+        "groups": groups,
+        "aircraft_columns": {v: c for g in groups for v, c in g["aircraft_vars"].items()},
+    }
 
 
 def _flatten_sections(table):
@@ -383,6 +441,7 @@ def _simulate_spec(file, key, t, hist_cols):
         if s is None or not s > 0 or not math.isfinite(s):
             raise StudyError(file, f"{key}.{k}", v, "a time > 0 (s)")
         return s
+
     duration = seconds("duration", 10.0)
     dt = seconds("dt", 0.01)
     if dt > duration:
@@ -395,21 +454,29 @@ def _simulate_spec(file, key, t, hist_cols):
     if hist_cols is not None:
         for m in metrics:
             if m not in hist_cols or m == "t":
-                raise StudyError(file, f"{key}.metrics", m, "not a time-history column; columns are "
-                                 + _short_list(c for c in hist_cols if c != "t"))
+                raise StudyError(
+                    file,
+                    f"{key}.metrics",
+                    m,
+                    "not a time-history column; columns are " + _short_list(c for c in hist_cols if c != "t"),
+                )
     history = t.get("history", [])
     if not isinstance(history, list) or not all(isinstance(m, str) for m in history):
         raise StudyError(file, f"{key}.history", history, "a list of time-history column names or patterns")
     hist = []
     if history:
-        if hist_cols is None:       # pragma: no cover - see _history_columns
+        if hist_cols is None:  # pragma: no cover - see _history_columns
             hist = list(history)
         else:
             for pat in history:
                 hits = [c for c in hist_cols if fnmatch.fnmatchcase(c, pat)]
                 if not hits:
-                    raise StudyError(file, f"{key}.history", pat, "matches no time-history column; columns are "
-                                     + _short_list(hist_cols))
+                    raise StudyError(
+                        file,
+                        f"{key}.history",
+                        pat,
+                        "matches no time-history column; columns are " + _short_list(hist_cols),
+                    )
                 hist += [c for c in hits if c not in hist]
             if "t" not in hist:
                 hist.insert(0, "t")

@@ -1,4 +1,5 @@
 """Numbers of a study's results: confidence intervals and the Monte Carlo statistics per grid point."""
+
 from __future__ import annotations
 
 import math
@@ -17,15 +18,29 @@ def mean_confidence_interval(values, confidence: float = 0.95) -> dict:
     n = int(x.size)
     mean = float(np.mean(x)) if n else math.nan
     if n < 2:
-        return {"n": n, "mean": mean, "std": math.nan, "sem": math.nan, "ci_low": math.nan,
-                "ci_high": math.nan, "confidence": confidence}
+        return {
+            "n": n,
+            "mean": mean,
+            "std": math.nan,
+            "sem": math.nan,
+            "ci_low": math.nan,
+            "ci_high": math.nan,
+            "confidence": confidence,
+        }
     from scipy.stats import t as student_t
 
     std = float(np.std(x, ddof=1))
     sem = std / math.sqrt(n)
     h = float(student_t.ppf(0.5 + confidence / 2.0, n - 1)) * sem
-    return {"n": n, "mean": mean, "std": std, "sem": sem, "ci_low": mean - h, "ci_high": mean + h,
-            "confidence": confidence}
+    return {
+        "n": n,
+        "mean": mean,
+        "std": std,
+        "sem": sem,
+        "ci_low": mean - h,
+        "ci_high": mean + h,
+        "confidence": confidence,
+    }
 
 
 def _columns_np(table, names):
@@ -52,13 +67,19 @@ def _montecarlo_statistics(sub, g, catalogue, input_cols, confidence):
     for gi in sorted(set(data["grid_index"])):
         rows = [i for i in range(sub.num_rows) if data["grid_index"][i] == gi and data["success"][i]]
         first = next(i for i in range(sub.num_rows) if data["grid_index"][i] == gi)
-        point = ", ".join(f"{c}={data[c][first]:g}" if isinstance(data[c][first], float) else f"{c}={data[c][first]}"
-                          for c in grid_cols) or "all"
+        point = (
+            ", ".join(
+                f"{c}={data[c][first]:g}" if isinstance(data[c][first], float) else f"{c}={data[c][first]}"
+                for c in grid_cols
+            )
+            or "all"
+        )
         for o in outs:
             vals = [data[o][i] for i in rows if data[o][i] is not None]
             if not vals:
                 continue
             s = mean_confidence_interval(vals, confidence)
-            stats.append({"group": g["name"], "grid_index": gi, "point": point, "output": o,
-                          "unit": catalogue[o][2], **s})
+            stats.append(
+                {"group": g["name"], "grid_index": gi, "point": point, "output": o, "unit": catalogue[o][2], **s}
+            )
     return stats, outs, data

@@ -1,5 +1,6 @@
 """Storage of a study directory: atomic JSON and Parquet writes, part files, the lock, results
 and time histories (the layout is under "Output directory" in :mod:`helidyn.study`)."""
+
 from __future__ import annotations
 
 import json
@@ -20,8 +21,9 @@ def _need_pyarrow():
         import pyarrow  # noqa: F401
         import pyarrow.parquet  # noqa: F401
     except ImportError:
-        raise ImportError("helidyn studies write Parquet with pyarrow, which is not installed: "
-                          "pip install 'helidyn[study]'") from None
+        raise ImportError(
+            "helidyn studies write Parquet with pyarrow, which is not installed: pip install 'helidyn[study]'"
+        ) from None
 
 
 def _atomic_write_bytes(path: Path, data: bytes):
@@ -59,8 +61,12 @@ def _completed(out: Path):
     done = {}
     for p in _part_files(out):
         t = pq.read_table(p, columns=["case_id", "success", "stage"])
-        for cid, ok, st in zip(t.column("case_id").to_pylist(), t.column("success").to_pylist(),
-                               t.column("stage").to_pylist()):
+        for cid, ok, st in zip(
+            t.column("case_id").to_pylist(),
+            t.column("success").to_pylist(),
+            t.column("stage").to_pylist(),
+            strict=False,
+        ):
             done[cid] = (ok, st)
     return done
 
@@ -97,8 +103,12 @@ def load_results(output_dir: str | Path, bookkeeping: bool = True):
 def _study_of(out: Path) -> Study:
     p = out / "study.json"
     if not p.is_file():
-        raise _missing(str(out), "study.json", "not a study output directory (no study.json); "
-                       "start one with run_study / helidyn study run FILE --output DIR")
+        raise _missing(
+            str(out),
+            "study.json",
+            "not a study output directory (no study.json); "
+            "start one with run_study / helidyn study run FILE --output DIR",
+        )
     d = json.loads(p.read_text())
     if d.get("spec", {}).get("format") != FORMAT:
         raise StudyError(str(p), "format", d.get("spec", {}).get("format"), f"this helidyn reads {FORMAT}")
@@ -114,9 +124,13 @@ def _check_sources(study: Study, label):
                 if not Path(s["source"]).is_file():
                     raise StudyError(label, f"group.{g['name']}.{what}", s["source"], "the file is gone")
                 if _file_sha(s["source"]) != s["sha256"]:
-                    raise StudyError(label, f"group.{g['name']}.{what}", s["source"],
-                                     "the file changed since the study started; results would mix two "
-                                     "configurations (start a new study)")
+                    raise StudyError(
+                        label,
+                        f"group.{g['name']}.{what}",
+                        s["source"],
+                        "the file changed since the study started; results would mix two "
+                        "configurations (start a new study)",
+                    )
 
 
 class _Lock:
@@ -138,9 +152,12 @@ class _Lock:
                 except (OSError, ValueError):
                     alive = False
                 if alive:
-                    raise StudyError(str(self.path.parent), "lock", self.path.read_text().strip(),
-                                     "another run is writing this study directory (host pid); wait for it or "
-                                     "stop it") from None
+                    raise StudyError(
+                        str(self.path.parent),
+                        "lock",
+                        self.path.read_text().strip(),
+                        "another run is writing this study directory (host pid); wait for it or stop it",
+                    ) from None
                 self.path.unlink(missing_ok=True)
                 continue
             with os.fdopen(fd, "w") as f:
@@ -178,10 +195,16 @@ def _write_history(out: Path, row, hist, st: Study):
     d = out / "histories"
     d.mkdir(exist_ok=True)
     table = pa.table({k: np.asarray(v, dtype=float) for k, v in hist.items()})
-    table = table.replace_schema_metadata({"case_id": row["case_id"], "study": st.name,
-                                           "turbulence_seed": str(row.get("turbulence_seed")),
-                                           "input": str(row.get("input")), "success": str(row["success"]),
-                                           "message": row["message"]})
+    table = table.replace_schema_metadata(
+        {
+            "case_id": row["case_id"],
+            "study": st.name,
+            "turbulence_seed": str(row.get("turbulence_seed")),
+            "input": str(row.get("input")),
+            "success": str(row["success"]),
+            "message": row["message"],
+        }
+    )
     _write_parquet(d / f"{row['case_id']}.parquet", table)
 
 

@@ -1,4 +1,5 @@
 """The summary of a study directory: plots, Monte Carlo statistics and a text, in ``summary/``."""
+
 from __future__ import annotations
 
 import csv
@@ -15,9 +16,10 @@ from helidyn.study.store import _study_of, _write_json, load_results
 @dataclass
 class Summary:
     """What :func:`summarize` wrote: plot and table paths, the Monte Carlo statistics and a text."""
+
     output_dir: str
     files: list
-    statistics: list           # dicts: group, grid_index, point, output, n, mean, std, sem, ci_low, ci_high
+    statistics: list  # dicts: group, grid_index, point, output, n, mean, std, sem, ci_low, ci_high
     text: str
 
 
@@ -41,8 +43,10 @@ def summarize(output_dir: str | Path, confidence: float = 0.95) -> Summary:
     sdir.mkdir(exist_ok=True)
     files, stats, lines = [], [], []
     n_ok = sum(table.column("success").to_pylist()) if table.num_rows else 0
-    lines.append(f"study {st.name!r}: {table.num_rows}/{st.n_cases} cases with results, {n_ok} successful, "
-                 f"{table.num_rows - n_ok} failed")
+    lines.append(
+        f"study {st.name!r}: {table.num_rows}/{st.n_cases} cases with results, {n_ok} successful, "
+        f"{table.num_rows - n_ok} failed"
+    )
     catalogue = {c[0]: c for c in _catalogue(st.spec)}
     input_cols = {c[0] for c in _input_catalogue(st.spec)}
     for g in st.spec["groups"]:
@@ -59,8 +63,20 @@ def summarize(output_dir: str | Path, confidence: float = 0.95) -> Summary:
             if fig:
                 files.append(fig)
     if stats:
-        keys = ["group", "grid_index", "point", "output", "unit", "n", "mean", "std", "sem", "ci_low", "ci_high",
-                "confidence"]
+        keys = [
+            "group",
+            "grid_index",
+            "point",
+            "output",
+            "unit",
+            "n",
+            "mean",
+            "std",
+            "sem",
+            "ci_low",
+            "ci_high",
+            "confidence",
+        ]
         with open(sdir / "statistics.csv", "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=keys)
             w.writeheader()
@@ -72,9 +88,11 @@ def summarize(output_dir: str | Path, confidence: float = 0.95) -> Summary:
         # the reductions of the simulated signals are what a Monte Carlo is usually about
         shown = [s for s in stats if re.match(r"^sim_.+_(min|max|mean|std|final)$", s["output"])] or stats
         for s in shown[:16]:
-            lines.append(f"  {s['group']:<14} {s['point']:<26} {s['output']:<24} n={s['n']:<4d} "
-                         f"mean {s['mean']:11.5g}  std {s['std']:10.4g}  CI [{s['ci_low']:.5g}, {s['ci_high']:.5g}]"
-                         f" {s['unit']}")
+            lines.append(
+                f"  {s['group']:<14} {s['point']:<26} {s['output']:<24} n={s['n']:<4d} "
+                f"mean {s['mean']:11.5g}  std {s['std']:10.4g}  CI [{s['ci_low']:.5g}, {s['ci_high']:.5g}]"
+                f" {s['unit']}"
+            )
         if len(shown) > 16:
             lines.append(f"  ... {len(stats)} rows in all in {sdir / 'statistics.csv'}")
     text = "\n".join(lines)

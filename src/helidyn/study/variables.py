@@ -4,6 +4,7 @@ What each variable is (:data:`CONDITIONS`, :data:`SIM_VARIABLES`, aircraft param
 :mod:`helidyn.config.schema`) and the validation of its values, grids and distributions in the
 study file (display units: kt, ft, deg, ...).
 """
+
 from __future__ import annotations
 
 import difflib
@@ -16,12 +17,13 @@ from helidyn.config.schema import ALIASES, all_params, lookup
 from helidyn.study.errors import StudyError, _check_keys, _missing
 from helidyn.units import FPS_PER_KT, RAD_PER_DEG, parse_quantity
 
-MAX_CASES = 1_000_000          # a typo in a range should not silently ask for a billion cases
+MAX_CASES = 1_000_000  # a typo in a range should not silently ask for a billion cases
 
 
 @dataclass(frozen=True)
 class _Cond:
     """A flight-condition variable: column name, parse_quantity kind, display unit, unit -> internal."""
+
     column: str
     kind: str | None
     unit: str
@@ -44,14 +46,28 @@ def _conditions():
 
 
 CONDITIONS = _conditions()
-CONDITION_DEFAULTS = {"airspeed": 0.0, "altitude": 0.0, "climb_rate": None, "flight_path_angle": None,
-                      "sideslip": 0.0, "heading": 0.0, "turn_rate": None, "bank": None, "lateral": "sideslip",
-                      "temperature_deviation": 0.0}
+CONDITION_DEFAULTS = {
+    "airspeed": 0.0,
+    "altitude": 0.0,
+    "climb_rate": None,
+    "flight_path_angle": None,
+    "sideslip": 0.0,
+    "heading": 0.0,
+    "turn_rate": None,
+    "bank": None,
+    "lateral": "sideslip",
+    "temperature_deviation": 0.0,
+}
 LATERAL = ("sideslip", "wings_level", "ball_centred")
 SIM_VARIABLES = ("input", "turbulence", "turbulence_seed")
 SEVERITIES = ("off", "light", "moderate", "severe")
-DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "triangular": ("low", "mode", "high"),
-                 "integers": ("low", "high"), "choice": ("values",)}
+DISTRIBUTIONS = {
+    "uniform": ("low", "high"),
+    "normal": ("mean", "std"),
+    "triangular": ("low", "mode", "high"),
+    "integers": ("low", "high"),
+    "choice": ("values",),
+}
 
 
 def _is_num(v):
@@ -70,14 +86,21 @@ def _classify(file, key, name, inputs):
         known = list(CONDITIONS) + list(SIM_VARIABLES) + list(ALIASES) + [f"{s}.{p.key}" for s, p in all_params()]
         close = difflib.get_close_matches(name, known, n=1)
         hint = f"did you mean {close[0]!r}? " if close else ""
-        raise StudyError(file, key, allowed=f"unknown variable; {hint}allowed: flight conditions ("
-                         + ", ".join(CONDITIONS) + "), simulation variables (" + ", ".join(SIM_VARIABLES)
-                         + ") or an aircraft parameter (section.key such as mass.weight, an alias such as "
-                         "weight, cg_station, cg_waterline, cg_buttline, rotor_speed, or a Table J-1 mnemonic)",
-                         has_value=False) from None
+        raise StudyError(
+            file,
+            key,
+            allowed=f"unknown variable; {hint}allowed: flight conditions ("
+            + ", ".join(CONDITIONS)
+            + "), simulation variables ("
+            + ", ".join(SIM_VARIABLES)
+            + ") or an aircraft parameter (section.key such as mass.weight, an alias such as "
+            "weight, cg_station, cg_waterline, cg_buttline, rotor_speed, or a Table J-1 mnemonic)",
+            has_value=False,
+        ) from None
     if prm.kind == "vector4":
-        raise StudyError(file, key, allowed=f"{section}.{prm.key} is a 4-vector and cannot be varied by a study",
-                         has_value=False)
+        raise StudyError(
+            file, key, allowed=f"{section}.{prm.key} is a 4-vector and cannot be varied by a study", has_value=False
+        )
     return "ac", (section, prm)
 
 
@@ -106,14 +129,18 @@ def _value(file, key, kind, info, v, inputs, check_range=True):
     if kind == "sim":
         if info == "input":
             if not isinstance(v, str) or (v != "none" and v not in inputs):
-                raise StudyError(file, key, v, "'none' or the name of an [inputs] table ("
-                                 + (", ".join(inputs) or "none defined") + ")")
+                raise StudyError(
+                    file,
+                    key,
+                    v,
+                    "'none' or the name of an [inputs] table (" + (", ".join(inputs) or "none defined") + ")",
+                )
             return v
         if info == "turbulence":
             if v not in SEVERITIES:
                 raise StudyError(file, key, v, "one of " + ", ".join(repr(s) for s in SEVERITIES))
             return v
-        if not isinstance(v, int) or isinstance(v, bool) or not 0 <= v < 2 ** 63:
+        if not isinstance(v, int) or isinstance(v, bool) or not 0 <= v < 2**63:
             raise StudyError(file, key, v, "an integer seed >= 0")
         return int(v)
     section, prm = info
@@ -146,10 +173,17 @@ def _grid_values(file, key, kind, info, spec, inputs):
         _check_keys(file, key, spec, ("start", "stop", "step", "num"))
         if "start" not in spec or "stop" not in spec or (("step" in spec) == ("num" in spec)):
             raise StudyError(file, key, spec, "a range needs start, stop and one of step or num")
-        if kind == "cond" and info.kind is None and info.column == "lateral" or kind == "sim" and info != "turbulence_seed" \
-                or kind == "ac" and info[1].kind == "str":
+        if (
+            kind == "cond"
+            and info.kind is None
+            and info.column == "lateral"
+            or kind == "sim"
+            and info != "turbulence_seed"
+            or kind == "ac"
+            and info[1].kind == "str"
+        ):
             raise StudyError(file, key, spec, "a range needs a numeric variable; give a list")
-        conv = (lambda k, v: _value(file, f"{key}.{k}", kind, info, v, inputs, check_range=False))
+        conv = lambda k, v: _value(file, f"{key}.{k}", kind, info, v, inputs, check_range=False)
         start, stop = float(conv("start", spec["start"])), float(conv("stop", spec["stop"]))
         if "num" in spec:
             num = spec["num"]
@@ -166,8 +200,12 @@ def _grid_values(file, key, kind, info, spec, inputs):
             vals = start + step * np.arange(count)
         # round away the last-bit noise of start + k*step so 0.1-steps print and compare as typed
         out = [float(f"{v:.12g}") for v in vals]
-        return [_value(file, key, kind, info, int(v) if kind == "sim" or kind == "ac" and info[1].kind == "int"
-                       else v, inputs) for v in out]
+        return [
+            _value(
+                file, key, kind, info, int(v) if kind == "sim" or kind == "ac" and info[1].kind == "int" else v, inputs
+            )
+            for v in out
+        ]
     raise StudyError(file, key, spec, "a list of values or a range {start, stop, step | num}")
 
 
@@ -182,8 +220,14 @@ def _distribution(file, key, kind, info, spec, inputs):
     for k in DISTRIBUTIONS[d]:
         if k not in spec:
             raise _missing(file, f"{key}.{k}", f"missing; a {d} distribution needs " + ", ".join(DISTRIBUTIONS[d]))
-    numeric = not (kind == "cond" and info.column == "lateral" or kind == "sim" and info != "turbulence_seed"
-                   or kind == "ac" and info[1].kind == "str")
+    numeric = not (
+        kind == "cond"
+        and info.column == "lateral"
+        or kind == "sim"
+        and info != "turbulence_seed"
+        or kind == "ac"
+        and info[1].kind == "str"
+    )
     integral = kind == "sim" or kind == "ac" and info[1].kind == "int"
     out = {"distribution": d}
     if d == "choice":
@@ -193,8 +237,12 @@ def _distribution(file, key, kind, info, spec, inputs):
         out["values"] = [_value(file, f"{key}.values[{i}]", kind, info, v, inputs) for i, v in enumerate(vals)]
         if "weights" in spec:
             w = spec["weights"]
-            if (not isinstance(w, list) or len(w) != len(vals) or not all(_is_num(x) and x >= 0 for x in w)
-                    or sum(w) <= 0):
+            if (
+                not isinstance(w, list)
+                or len(w) != len(vals)
+                or not all(_is_num(x) and x >= 0 for x in w)
+                or sum(w) <= 0
+            ):
                 raise StudyError(file, f"{key}.weights", w, f"a list of {len(vals)} numbers >= 0 with a positive sum")
             out["weights"] = [float(x) / sum(w) for x in w]
         return out

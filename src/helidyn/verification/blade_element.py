@@ -133,6 +133,7 @@ H, Y and Q are purely aerodynamic (blade inertia in the plane is not
 included: for a steady tip-path plane it averages to zero because the rotor
 centre of mass is then fixed).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -160,9 +161,9 @@ _C0 = 2.25
 _R0 = 22.0
 _GAMMA0 = 5.216
 #: flap inertia from the tabulated Lock number at sea-level density
-_I_BETA0 = _RHO0 * _A0 * _C0 * _R0**4 / _GAMMA0            # ~1508 slug ft^2
+_I_BETA0 = _RHO0 * _A0 * _C0 * _R0**4 / _GAMMA0  # ~1508 slug ft^2
 #: weight moment of a uniform blade hinged at the centre: S = m R^2/2, I = m R^3/3
-_M_BETA0 = 1.5 * _G * _I_BETA0 / _R0                        # ~3309 lb ft
+_M_BETA0 = 1.5 * _G * _I_BETA0 / _R0  # ~3309 lb ft
 
 
 @dataclass(frozen=True)
@@ -259,7 +260,7 @@ class RotorCase:
             return self.m_b
         return 2.0 * self.S_beta / (self.R - self.e)
 
-    def replace(self, **changes) -> "RotorCase":
+    def replace(self, **changes) -> RotorCase:
         """dataclasses.replace shorthand."""
         return dataclasses.replace(self, **changes)
 
@@ -289,11 +290,14 @@ def _first_harmonic_motion(case: RotorCase, psi):
     for beta = a0(t) - a1(t) cos psi - b1(t) sin psi."""
     cp, sp, Om = np.cos(psi), np.sin(psi), case.Omega
     beta = case.a0 - case.a1 * cp - case.b1 * sp
-    bdot = (case.a0d - case.a1d * cp - case.b1d * sp
-            + Om * (case.a1 * sp - case.b1 * cp))
-    bddot = (case.a0dd - case.a1dd * cp - case.b1dd * sp
-             + 2.0 * Om * (case.a1d * sp - case.b1d * cp)
-             + Om**2 * (case.a1 * cp + case.b1 * sp))
+    bdot = case.a0d - case.a1d * cp - case.b1d * sp + Om * (case.a1 * sp - case.b1 * cp)
+    bddot = (
+        case.a0dd
+        - case.a1dd * cp
+        - case.b1dd * sp
+        + 2.0 * Om * (case.a1d * sp - case.b1d * cp)
+        + Om**2 * (case.a1 * cp + case.b1 * sp)
+    )
     return beta, bdot, bddot
 
 
@@ -347,29 +351,27 @@ def _strip_integrals(case: RotorCase, psi, beta, bdot, n_r: int, exact_trig: boo
     p, q = case.p_w, case.q_w
     if exact_trig:
         sb, cb = np.sin(beta), np.cos(beta)
-        r_p = e + s * cb                      # in-plane radius of the strip
-        h = s * sb                            # height above the hub plane
+        r_p = e + s * cb  # in-plane radius of the strip
+        h = s * sb  # height above the hub plane
         UT = Om * r_p + case.mu * V * sp - h * (q * sp - p * cp)
-        UP = (case.lam * V * cb - case.mu * V * sb * cp
-              + (p * sp + q * cp) * (s + e * cb) - s * bdot)
+        UP = case.lam * V * cb - case.mu * V * sb * cp + (p * sp + q * cp) * (s + e * cb) - s * bdot
     else:
         sb, cb = beta, 1.0
         r_p = r + 0.0 * beta
         h = s * beta
         UT = V * (x + case.mu * sp) + 0.0 * beta
         UP = case.lam * V - case.mu * V * beta * cp + r * (p * sp + q * cp) - s * bdot
-    theta = (case.theta0 + case.theta_t * x - case.A1c * cp - case.B1c * sp
-             - case.K1 * beta)
+    theta = case.theta0 + case.theta_t * x - case.A1c * cp - case.B1c * sp - case.K1 * beta
     k = 0.5 * case.rho * case.a * case.c
-    Lp = k * (UT**2 * theta + UT * UP)            # lift per unit span
+    Lp = k * (UT**2 * theta + UT * UP)  # lift per unit span
     Dp = 0.5 * case.rho * case.c * case.delta * UT**2
-    Ft = k * (UT * UP * theta + UP**2) - Dp       # = L' U_P/U_T - D'
-    w = wx * R                                    # dr = R dx
+    Ft = k * (UT * UP * theta + UP**2) - Dp  # = L' U_P/U_T - D'
+    w = wx * R  # dr = R dx
 
     def integ(f):
         return (f * w).sum(axis=1)
 
-    arm = s + e * cb                              # lever of lift about the hub
+    arm = s + e * cb  # lever of lift about the hub
     return {
         "M_flap": integ(s * Lp),
         "F_up": integ(Lp * cb),
@@ -401,8 +403,7 @@ def _flap_moment_other(case: RotorCase, psi, beta, bdot, exact_trig: bool):
     spring = -case.K_beta * beta
     if not exact_trig:
         Ie = I + e * S
-        inertial = Ie * (-Om**2 * beta + 2.0 * Om * (p * cp - q * sp)
-                         + (pd * sp + qd * cp))
+        inertial = Ie * (-(Om**2) * beta + 2.0 * Om * (p * cp - q * sp) + (pd * sp + qd * cp))
         weight = -case.n_H * case.M_beta
         return spring + inertial + weight
     sb, cb = np.sin(beta), np.cos(beta)
@@ -411,16 +412,18 @@ def _flap_moment_other(case: RotorCase, psi, beta, bdot, exact_trig: bool):
     wd = np.broadcast_to(np.array([pd, qd, 0.0]), e_r.shape)
     cross = _cross
 
-    def rigid(vec):   # omega_dot x v + omega x (omega x v)
+    def rigid(vec):  # omega_dot x v + omega x (omega x v)
         return cross(wd, vec) + cross(w, cross(w, vec))
 
     # acceleration of the point at distance s: A + s*B
     A = rigid(e * e_r) + 2.0 * Om * e * cross(w, e_t) - Om**2 * e * e_r
-    B = (rigid(e_s)
-         + 2.0 * cross(w, Om * cb[..., None] * e_t + bdot[..., None] * e_n)
-         - Om**2 * cb[..., None] * e_r
-         - 2.0 * Om * (sb * bdot)[..., None] * e_t
-         - (bdot**2)[..., None] * e_s)
+    B = (
+        rigid(e_s)
+        + 2.0 * cross(w, Om * cb[..., None] * e_t + bdot[..., None] * e_n)
+        - Om**2 * cb[..., None] * e_r
+        - 2.0 * Om * (sb * bdot)[..., None] * e_t
+        - (bdot**2)[..., None] * e_s
+    )
     inertial = -(S * np.sum(A * e_n, axis=-1) + I * np.sum(B * e_n, axis=-1))
     weight = -case.n_H * case.M_beta * cb
     return spring + inertial + weight
@@ -443,13 +446,11 @@ def _aero_flap_moment(case, psi, beta, bdot, n_r, exact_trig):
     if exact_trig:
         sb, cb = np.sin(beta), np.cos(beta)
         UT = Om * (e + s * cb) + case.mu * V * sp - s * sb * (q * sp - p * cp)
-        UP = (case.lam * V * cb - case.mu * V * sb * cp
-              + (p * sp + q * cp) * (s + e * cb) - s * bdot)
+        UP = case.lam * V * cb - case.mu * V * sb * cp + (p * sp + q * cp) * (s + e * cb) - s * bdot
     else:
         UT = V * (x + case.mu * sp)
         UP = case.lam * V - case.mu * V * beta * cp + r * (p * sp + q * cp) - s * bdot
-    theta = (case.theta0 + case.theta_t * x - case.A1c * cp - case.B1c * sp
-             - case.K1 * beta)
+    theta = case.theta0 + case.theta_t * x - case.A1c * cp - case.B1c * sp - case.K1 * beta
     Lp = (0.5 * case.rho * case.a * case.c) * (UT * UT * theta + UT * UP)
     return (s * Lp) @ (wx * R)
 
@@ -473,7 +474,7 @@ def _vertical_inertia(case, psi, beta, bdot, bddot, exact_trig, hub_rate_inertia
     if hub_rate_inertia:
         p, q, Om = case.p_w, case.q_w, case.Omega
         cp, sp = np.cos(psi), np.sin(psi)
-        mr = case.e * case.blade_mass + S * cb     # integral(m r_p ds)
+        mr = case.e * case.blade_mass + S * cb  # integral(m r_p ds)
         # (omega x e_t).e_up = -(p cos psi - q sin psi);
         # (omega x e_n).e_up = sin(beta)(p sin psi + q cos psi)
         shear = shear + 2.0 * Om * mr * (p * cp - q * sp)
@@ -483,8 +484,9 @@ def _vertical_inertia(case, psi, beta, bdot, bddot, exact_trig, hub_rate_inertia
 
 
 # --- public API ------------------------------------------------------------------
-def loads(case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = False,
-          hub_rate_inertia: bool = False) -> dict:
+def loads(
+    case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = False, hub_rate_inertia: bool = False
+) -> dict:
     """Revolution-averaged rotor loads in hub-wind axes (lb, lb ft).
 
     Blades k = 0..n_b-1 sit at psi_j + 2 pi k/n_b, psi_j uniform on [0, 2 pi);
@@ -521,7 +523,7 @@ def loads(case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = Fa
     hub_t = -case.e * shear - case.K_beta * beta
     nb = case.n_b
 
-    def tot(f):   # sum over blades, mean over the revolution
+    def tot(f):  # sum over blades, mean over the revolution
         return float(nb * np.mean(f))
 
     out = {
@@ -541,8 +543,9 @@ def loads(case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = Fa
     return out
 
 
-def flap_accelerations(case: RotorCase, n_r: int = 16, n_psi: int = 64,
-                       exact_trig: bool = False) -> tuple[float, float, float]:
+def flap_accelerations(
+    case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = False
+) -> tuple[float, float, float]:
     """(a0dd, a1dd, b1dd) in rad/s^2 satisfying the projected flap equation.
 
     Each blade obeys  I_beta beta_ddot = G(psi, beta, beta_dot)  with G the
@@ -598,8 +601,9 @@ def _newton(fun, x0, tol=1e-14, max_iter=40, step=1e-6):
     raise RuntimeError("Newton iteration did not converge")
 
 
-def steady_flapping(case: RotorCase, n_r: int = 16, n_psi: int = 64,
-                    exact_trig: bool = False, fix_a0: bool = False) -> tuple[float, float, float]:
+def steady_flapping(
+    case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = False, fix_a0: bool = False
+) -> tuple[float, float, float]:
     """Steady first-harmonic flapping (a0, a1, b1), rad.
 
     Solves flap_accelerations(...) = 0 with all flap derivatives set to zero
@@ -609,19 +613,23 @@ def steady_flapping(case: RotorCase, n_r: int = 16, n_psi: int = 64,
     """
     base = case.replace(a0d=0.0, a1d=0.0, b1d=0.0, a0dd=0.0, a1dd=0.0, b1dd=0.0)
     if fix_a0:
+
         def res(v):
             return flap_accelerations(base.replace(a1=v[0], b1=v[1]), n_r, n_psi, exact_trig)[1:]
+
         a1, b1 = _newton(res, [case.a1, case.b1])
         return float(case.a0), float(a1), float(b1)
 
     def res(v):
         return flap_accelerations(base.replace(a0=v[0], a1=v[1], b1=v[2]), n_r, n_psi, exact_trig)
+
     a0, a1, b1 = _newton(res, [case.a0, case.a1, case.b1])
     return float(a0), float(a1), float(b1)
 
 
-def periodic_flapping(case: RotorCase, n_harmonics: int = 8, n_r: int = 16,
-                      n_psi: int | None = None, exact_trig: bool = False):
+def periodic_flapping(
+    case: RotorCase, n_harmonics: int = 8, n_r: int = 16, n_psi: int | None = None, exact_trig: bool = False
+):
     """Steady periodic flapping of one blade by harmonic balance.
 
     beta(psi) = a0 - sum_k (a_k cos k psi + b_k sin k psi), k = 1..n_harmonics,
@@ -641,27 +649,25 @@ def periodic_flapping(case: RotorCase, n_harmonics: int = 8, n_r: int = 16,
     Om = case.Omega
 
     def series(v):
-        a0, a, b = v[0], v[1:nh + 1, None], v[nh + 1:, None]
+        a0, a, b = v[0], v[1 : nh + 1, None], v[nh + 1 :, None]
         beta = a0 - np.sum(a * ck + b * sk, axis=0)
-        dbeta = -np.sum(k * (-a * sk + b * ck), axis=0)          # d/dpsi
-        ddbeta = np.sum(k**2 * (a * ck + b * sk), axis=0)        # d2/dpsi2
+        dbeta = -np.sum(k * (-a * sk + b * ck), axis=0)  # d/dpsi
+        ddbeta = np.sum(k**2 * (a * ck + b * sk), axis=0)  # d2/dpsi2
         return beta, Om * dbeta, Om**2 * ddbeta
 
     def res(v):
         beta, bdot, bddot = series(v)
         r = bddot - _flap_forcing(case, psi, beta, bdot, n_r, exact_trig) / case.I_beta
-        return np.concatenate([[np.mean(r)], -2.0 * np.mean(r * ck, axis=1),
-                               -2.0 * np.mean(r * sk, axis=1)])
+        return np.concatenate([[np.mean(r)], -2.0 * np.mean(r * ck, axis=1), -2.0 * np.mean(r * sk, axis=1)])
 
     a0, a1, b1 = steady_flapping(case, n_r=n_r, exact_trig=exact_trig)
     v0 = np.zeros(2 * nh + 1)
     v0[0], v0[1], v0[nh + 1] = a0, a1, b1
     v = _newton(res, v0)
-    return float(v[0]), v[1:nh + 1].copy(), v[nh + 1:].copy()
+    return float(v[0]), v[1 : nh + 1].copy(), v[nh + 1 :].copy()
 
 
-def tpp_matrices(case: RotorCase, n_r: int = 16, n_psi: int = 64,
-                 exact_trig: bool = False, step: float | None = None):
+def tpp_matrices(case: RotorCase, n_r: int = 16, n_psi: int = 64, exact_trig: bool = False, step: float | None = None):
     """Linearisation of flap_accelerations about the case's (a, a_dot):
 
         a_ddot = f - D a_dot - K a        (a = (a0, a1, b1), hub-wind)
@@ -690,11 +696,18 @@ def tpp_matrices(case: RotorCase, n_r: int = 16, n_psi: int = 64,
     return D, K, f
 
 
-def single_blade_time_history(case: RotorCase, n_rev: int = 200, n_r: int = 16,
-                              exact_trig: bool = False, rtol: float = 1e-12,
-                              atol: float = 1e-14, periodic_tol: float = 1e-12,
-                              start: str = "steady", n_fourier: int = 256,
-                              full_output: bool = False):
+def single_blade_time_history(
+    case: RotorCase,
+    n_rev: int = 200,
+    n_r: int = 16,
+    exact_trig: bool = False,
+    rtol: float = 1e-12,
+    atol: float = 1e-14,
+    periodic_tol: float = 1e-12,
+    start: str = "steady",
+    n_fourier: int = 256,
+    full_output: bool = False,
+):
     """Integrate ONE blade's flap equation in the rotating frame until periodic.
 
     I_beta beta_ddot = G(psi, beta, beta_dot), psi = Omega t, under the case's
@@ -720,16 +733,15 @@ def single_blade_time_history(case: RotorCase, n_rev: int = 200, n_r: int = 16,
 
     if start == "steady":
         a0, a1, b1 = steady_flapping(case, n_r=n_r, exact_trig=exact_trig)
-        y = np.array([a0 - a1, -Om * b1])        # beta, beta_dot at psi = 0
+        y = np.array([a0 - a1, -Om * b1])  # beta, beta_dot at psi = 0
     elif start == "zero":
         y = np.zeros(2)
     else:
         raise ValueError("start must be 'steady' or 'zero'")
 
     change = np.inf
-    for rev in range(1, n_rev + 1):
-        sol = solve_ivp(rhs, (0.0, T_rev), y, method="DOP853", rtol=rtol, atol=atol,
-                        dense_output=True)
+    for rev in range(1, n_rev + 1):  # noqa: B007 (reported after the loop)
+        sol = solve_ivp(rhs, (0.0, T_rev), y, method="DOP853", rtol=rtol, atol=atol, dense_output=True)
         if not sol.success:
             raise RuntimeError(sol.message)
         y_new = sol.y[:, -1]
@@ -748,6 +760,5 @@ def single_blade_time_history(case: RotorCase, n_rev: int = 200, n_r: int = 16,
     k = np.arange(1, 9)[:, None]
     ak = -2.0 * np.mean(beta * np.cos(k * psi), axis=1)
     bk = -2.0 * np.mean(beta * np.sin(k * psi), axis=1)
-    info = {"n_rev": rev, "periodicity": change, "harmonics": (ak, bk),
-            "psi": psi, "beta": beta}
+    info = {"n_rev": rev, "periodicity": change, "harmonics": (ak, bk), "psi": psi, "beta": beta}
     return (a0, a1, b1), info

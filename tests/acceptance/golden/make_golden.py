@@ -8,6 +8,7 @@ Recorded: trims 0-160 kt every 10 kt (state, controls, power); the App. I 6-DOF 
 linear models and their eigenvalues at 0/60/100 kt; a 10 s longitudinal doublet from 60 kt bare,
 with the example SCAS, and with seeded moderate turbulence plus the SCAS; a batch of four vehicles.
 """
+
 from __future__ import annotations
 
 import sys
@@ -43,8 +44,11 @@ def compute() -> dict:
         lf = hd.linearize_full(tr)
         out[f"linf_{v}_F"] = np.asarray(lf.F, dtype=float)
         out[f"linf_{v}_G"] = np.asarray(lf.G, dtype=float)
-        out[f"modes_{v}_eig"] = np.array(sorted((complex(m.eigenvalue) for m in hd.modes(lf, airspeed=v * FPS_PER_KT)),
-                                                key=lambda z: (z.real, z.imag)))
+        out[f"modes_{v}_eig"] = np.array(
+            sorted(
+                (complex(m.eigenvalue) for m in hd.modes(lf, airspeed=v * FPS_PER_KT)), key=lambda z: (z.real, z.imag)
+            )
+        )
     tr60 = trims[60]
     from helidyn.sim.inputs import Doublet  # the signal library (stable path: helidyn.sim.inputs)
 

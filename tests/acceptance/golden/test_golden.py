@@ -8,6 +8,7 @@ range (RK4 of 1000 steps carries round-off differences through the slowly unstab
 them by well under a factor of 1e4 in 10 s).  Bit-identity where the arithmetic is unchanged is
 checked by the tests of the compiled and Python paths; this file guards the physics.
 """
+
 from __future__ import annotations
 
 import importlib.util

@@ -1,4 +1,5 @@
 """``helidyn fly``: real-time piloted flight (ground contact and ground effect on), FlightGear visuals."""
+
 from __future__ import annotations
 
 import math
@@ -9,20 +10,26 @@ from helidyn.cli.common import CliError, add_common_options, helicopter, quantit
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("fly", help="real-time piloted flight (ground contact and ground effect on), "
-                                          "FlightGear visuals",
-                              epilog="example: helidyn fly --input keyboard\n"
-                                     "FlightGear: fgfs --aircraft=ufo --fdm=external "
-                                     "--native-fdm=socket,in,60,,5550,udp --lat=37.6189 --lon=-122.3750\n"
-                                     "record: every frame is written to --record "
-                                     "(default out/flights/flight-<time>.csv)")
+    p = subparsers.add_parser(
+        "fly",
+        help="real-time piloted flight (ground contact and ground effect on), FlightGear visuals",
+        epilog="example: helidyn fly --input keyboard\n"
+        "FlightGear: fgfs --aircraft=ufo --fdm=external "
+        "--native-fdm=socket,in,60,,5550,udp --lat=37.6189 --lon=-122.3750\n"
+        "record: every frame is written to --record "
+        "(default out/flights/flight-<time>.csv)",
+    )
     add_common_options(p)
     p.add_argument("--start", choices=("ground", "trim"), default="ground", help="on the skids, or from a trim")
     p.add_argument("--speed", default="0kt", help="trim airspeed with --start trim")
     p.add_argument("--altitude", default="500ft", help="trim altitude with --start trim")
-    p.add_argument("--input", choices=("none", "keyboard", "joystick", "flightgear", "json"), default="none",
-                   help="pilot input: none (fixed controls), keyboard/joystick (pygame), FlightGear --native-ctrls, "
-                        "or the UDP/JSON protocol of helidyn.io.flightgear")
+    p.add_argument(
+        "--input",
+        choices=("none", "keyboard", "joystick", "flightgear", "json"),
+        default="none",
+        help="pilot input: none (fixed controls), keyboard/joystick (pygame), FlightGear --native-ctrls, "
+        "or the UDP/JSON protocol of helidyn.io.flightgear",
+    )
     p.add_argument("--mapping", metavar="FILE", help="joystick axis/button mapping (TOML), for --input joystick")
     p.add_argument("--input-port", dest="input_port", type=int, help="UDP port for --input flightgear/json")
     p.add_argument("--fg-host", dest="fg_host", default="127.0.0.1", help="FlightGear host for the FDM packets")
@@ -39,8 +46,8 @@ def add_parser(subparsers):
 def run(args) -> int:
     import time as _time
 
-    from helidyn.realtime.fly import fly
     from helidyn.io.flightgear import DEFAULT_ORIGIN, GeodeticOrigin
+    from helidyn.realtime.fly import fly
 
     heli = helicopter(args, ground_contact=True, ground_effect=True)
     origin = DEFAULT_ORIGIN
@@ -52,11 +59,23 @@ def run(args) -> int:
         origin = GeodeticOrigin(lat, lon, alt)
     record = args.record or str(Path(args.output or "out/flights") / f"flight-{_time.strftime('%Y%m%d-%H%M%S')}.csv")
     dur = quantity(args.duration, "time", "s", "--duration") if args.duration else math.inf
-    loop = fly(heli=heli, start=args.start, speed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
-               altitude=quantity(args.altitude, "length", "ft", "--altitude") or 0.0, duration=dur,
-               rate_hz=args.rate, input_kind=args.input, mapping=args.mapping, input_port=args.input_port,
-               fg_host=None if args.no_flightgear else args.fg_host, fg_port=args.fg_port, origin=origin,
-               record=record, status=not args.quiet, out=sys.stdout)
+    loop = fly(
+        heli=heli,
+        start=args.start,
+        speed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
+        altitude=quantity(args.altitude, "length", "ft", "--altitude") or 0.0,
+        duration=dur,
+        rate_hz=args.rate,
+        input_kind=args.input,
+        mapping=args.mapping,
+        input_port=args.input_port,
+        fg_host=None if args.no_flightgear else args.fg_host,
+        fg_port=args.fg_port,
+        origin=origin,
+        record=record,
+        status=not args.quiet,
+        out=sys.stdout,
+    )
     if not args.quiet:
         print(loop.stats.summary())
         if loop.fault:

@@ -1,4 +1,5 @@
 """``helidyn info``: the configuration summary with Table J-1 names."""
+
 from __future__ import annotations
 
 from helidyn.cli.common import add_common_options, aircraft
@@ -18,9 +19,11 @@ def run(args) -> int:
     d = ac.derived
     print(f"{ac.name}: {ac.description}")
     print(f"  source: {ac.source_file}")
-    print(f"  disk area {d.disk_area:.1f} ft^2, tip speed {d.tip_speed:.1f} ft/s, "
-          f"solidity {d.solidity_geometric:.5f} (table {ac.main_rotor.solidity}), "
-          f"mass {d.mass:.2f} slug, TR gear ratio {d.tr_gear_ratio:.3f}")
+    print(
+        f"  disk area {d.disk_area:.1f} ft^2, tip speed {d.tip_speed:.1f} ft/s, "
+        f"solidity {d.solidity_geometric:.5f} (table {ac.main_rotor.solidity}), "
+        f"mass {d.mass:.2f} slug, TR gear ratio {d.tr_gear_ratio:.3f}"
+    )
     if args.quiet:
         return 0
     section = None
@@ -28,8 +31,11 @@ def run(args) -> int:
         if sec != section:
             section = sec
             print(f"\n[{sec}]")
-        val = ", ".join(f"{v:g}" for v in value) if isinstance(value, tuple) else (
-            f"{value:g}" if isinstance(value, float) else str(value))
+        val = (
+            ", ".join(f"{v:g}" for v in value)
+            if isinstance(value, tuple)
+            else (f"{value:g}" if isinstance(value, float) else str(value))
+        )
         origin = "" if prm.table else "  (not in Table J-1)"
         print(f"  {prm.key:<20} {prm.mnemonic or '-':<8} {prm.symbol:<14} {val:>14} {prm.unit:<16} {prm.name}{origin}")
     return 0

@@ -1,4 +1,5 @@
 """``helidyn linearize``: the linear model (App. I 6-DOF, or the full-order one), optionally Bode plots."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,8 +8,9 @@ from helidyn.cli.common import CliError, add_common_options, add_condition_optio
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("linearize", help="linear model (App. I 6-DOF, or --full)",
-                              epilog="example: helidyn linearize --speed 60kt")
+    p = subparsers.add_parser(
+        "linearize", help="linear model (App. I 6-DOF, or --full)", epilog="example: helidyn linearize --speed 60kt"
+    )
     add_common_options(p)
     add_condition_options(p)
     p.add_argument("--full", action="store_true", help="full-order model (flapping, rotor speed, governor)")
@@ -26,8 +28,8 @@ def run(args) -> int:
     if not args.quiet:
         with np.printoptions(precision=5, suppress=True, linewidth=160):
             print(f"linear model ({lm.kind}) at {res.condition.describe()}")
-            print("states: " + ", ".join(f"{s} [{u}]" for s, u in zip(lm.states, lm.state_units)))
-            print("controls: " + ", ".join(f"{s} [{u}]" for s, u in zip(lm.controls, lm.control_units)))
+            print("states: " + ", ".join(f"{s} [{u}]" for s, u in zip(lm.states, lm.state_units, strict=False)))
+            print("controls: " + ", ".join(f"{s} [{u}]" for s, u in zip(lm.controls, lm.control_units, strict=False)))
             print("F =")
             print(lm.A)
             print("G =")
@@ -40,12 +42,23 @@ def run(args) -> int:
     rows = [["row"] + list(lm.states) + list(lm.controls)]
     for i, s in enumerate(lm.states):
         rows.append([s] + [repr(float(v)) for v in lm.A[i]] + [repr(float(v)) for v in lm.B[i]])
-    path = write_output(args, "linear_model", rows, {"kind": lm.kind, "states": lm.states,
-                                                    "state_units": lm.state_units,
-                                                    "controls": lm.controls, "F": lm.A.tolist(), "G": lm.B.tolist(),
-                                                    "x0": lm.x0.tolist(), "u0": lm.u0.tolist(),
-                                                    "derivatives": {k: v for k, v in d.items()},
-                                                    "condition": res.condition.describe()})
+    path = write_output(
+        args,
+        "linear_model",
+        rows,
+        {
+            "kind": lm.kind,
+            "states": lm.states,
+            "state_units": lm.state_units,
+            "controls": lm.controls,
+            "F": lm.A.tolist(),
+            "G": lm.B.tolist(),
+            "x0": lm.x0.tolist(),
+            "u0": lm.u0.tolist(),
+            "derivatives": {k: v for k, v in d.items()},
+            "condition": res.condition.describe(),
+        },
+    )
     if args.output:
         from helidyn.io.matfile import save_linear_model
 
@@ -61,8 +74,9 @@ def run(args) -> int:
                 raise CliError(f"--bode {args.bode!r}: write OUTPUT/CONTROL pairs, e.g. q/lon,p/lat")
             o, c = (s.strip() for s in item.split("/", 1))
             if o not in lm.states or c not in lm.controls:
-                raise CliError(f"--bode pair {item!r}: outputs are {', '.join(lm.states)}; "
-                               f"controls {', '.join(lm.controls)}")
+                raise CliError(
+                    f"--bode pair {item!r}: outputs are {', '.join(lm.states)}; controls {', '.join(lm.controls)}"
+                )
             pairs.append((o, c))
         png = bode_plot(lm, pairs, Path(args.output or ".") / "bode.png", title=res.condition.describe())
         if not args.quiet:

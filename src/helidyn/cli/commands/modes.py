@@ -1,4 +1,5 @@
 """``helidyn modes``: the eigenvalues of the linear model and the named modes."""
+
 from __future__ import annotations
 
 from helidyn.cli.common import add_common_options, add_condition_options, linear_model, write_output

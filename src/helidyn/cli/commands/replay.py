@@ -1,12 +1,16 @@
 """``helidyn replay``: re-simulate a recorded flight bit for bit; plot it or send it to FlightGear."""
+
 from __future__ import annotations
 
 from pathlib import Path
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("replay", help="re-simulate a recorded flight bit for bit; plot or send to FlightGear",
-                              epilog="example: helidyn replay out/flights/flight-20261212-101500.csv --plot replay.png")
+    p = subparsers.add_parser(
+        "replay",
+        help="re-simulate a recorded flight bit for bit; plot or send to FlightGear",
+        epilog="example: helidyn replay out/flights/flight-20261212-101500.csv --plot replay.png",
+    )
     p.add_argument("file", help="flight recording CSV")
     p.add_argument("--plot", metavar="PNG", help="write a plot of the replayed flight")
     p.add_argument("--flightgear", action="store_true", help="send the replayed flight to FlightGear in real time")
@@ -23,9 +27,15 @@ def run(args) -> int:
     rec = read_recording(args.file)
     res = replay(rec)
     if not args.quiet:
-        print(f"replayed {res.rows} frames of {args.file}: "
-              + ("identical to the recording, bit for bit" if res.identical else
-                 f"{res.n_mismatched_rows} rows differ (largest {res.max_abs_diff:.3g}); first: {res.first_mismatch}"))
+        print(
+            f"replayed {res.rows} frames of {args.file}: "
+            + (
+                "identical to the recording, bit for bit"
+                if res.identical
+                else f"{res.n_mismatched_rows} rows differ (largest {res.max_abs_diff:.3g}); "
+                f"first: {res.first_mismatch}"
+            )
+        )
     if args.plot:
         from helidyn.io.plots import plot_replay
 
@@ -40,9 +50,10 @@ def run(args) -> int:
 def _send_to_flightgear(rec, res, host, port):
     import time as _time
 
-    from helidyn.realtime.fly import fdm_state
     from helidyn.io.flightgear import FlightGearSender
+    from helidyn.realtime.fly import fdm_state
     from helidyn.realtime.recording import helicopter_from_header
+
     h = helicopter_from_header(rec.header)
     with FlightGearSender(host=host, port=port) as snd:
         t0 = _time.perf_counter()

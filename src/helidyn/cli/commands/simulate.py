@@ -1,30 +1,42 @@
 """``helidyn simulate``: a nonlinear simulation from a trim with pilot inputs, turbulence and wind."""
+
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
-from helidyn.cli.common import (CliError, add_common_options, add_condition_options, helicopter, quantity,
-                                trim_from_args)
+from helidyn.cli.common import CliError, add_common_options, add_condition_options, helicopter, quantity, trim_from_args
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("simulate", help="nonlinear simulation from a trim with pilot inputs",
-                              epilog="example: helidyn simulate --speed 60kt --duration 10s "
-                                     "--input lon=doublet,amplitude=0.5,start=1,width=1\n"
-                                     "input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), "
-                                     "csv (path); amplitude in in or %")
+    p = subparsers.add_parser(
+        "simulate",
+        help="nonlinear simulation from a trim with pilot inputs",
+        epilog="example: helidyn simulate --speed 60kt --duration 10s "
+        "--input lon=doublet,amplitude=0.5,start=1,width=1\n"
+        "input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), "
+        "csv (path); amplitude in in or %",
+    )
     add_common_options(p)
     add_condition_options(p)
     p.add_argument("--duration", default="10s", help="simulated time, e.g. 10s")
     p.add_argument("--dt", default="0.01s", help="integration step (RK4), e.g. 0.01s")
     p.add_argument("--input", action="append", metavar="CONTROL=KIND,key=value,...", help="pilot input; repeatable")
-    p.add_argument("--turbulence", choices=("off", "light", "moderate", "severe"), default="off",
-                   help="Dryden turbulence (MIL-F-8785) severity")
+    p.add_argument(
+        "--turbulence",
+        choices=("off", "light", "moderate", "severe"),
+        default="off",
+        help="Dryden turbulence (MIL-F-8785) severity",
+    )
     p.add_argument("--seed", type=int, default=0, help="turbulence random seed (same seed, same run)")
     p.add_argument("--wind", help="mean wind SPEED@FROM, e.g. 20kt@270deg (direction it blows from)")
-    p.add_argument("--wind-profile", dest="wind_profile", choices=("constant", "log"), default="constant",
-                   help="wind speed constant with height, or a logarithmic profile from the 20 ft value")
+    p.add_argument(
+        "--wind-profile",
+        dest="wind_profile",
+        choices=("constant", "log"),
+        default="constant",
+        help="wind speed constant with height, or a logarithmic profile from the 20 ft value",
+    )
     p.add_argument("--plot", action="store_true", help="write a PNG of the response")
     p.add_argument("--linear", action="store_true", help="with --plot: overlay the linear model's response")
     p.set_defaults(func=run)
@@ -49,7 +61,9 @@ def run(args) -> int:
 
     heli = helicopter(args)
     res = trim_from_args(args, heli)
-    travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(heli.aircraft))}
+    travel = {
+        n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(heli.aircraft), strict=False)
+    }
     specs = {}
     for s in args.input or ():
         ctl, inp = parse_input(s, travel)
@@ -62,12 +76,15 @@ def run(args) -> int:
     def progress(t, total):
         if not args.quiet:
             print(f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True, file=sys.stderr)
+
     turb = wind = None
     if args.turbulence != "off":
         from helidyn.environment.turbulence import DrydenTurbulence
+
         turb = DrydenTurbulence.for_aircraft(heli.aircraft, dt, seed=args.seed, severity=args.turbulence)
     if args.wind:
         from helidyn.environment.wind import mean_wind_ned
+
         if "@" not in args.wind:
             raise CliError(f"--wind {args.wind!r}: write SPEED@FROM, e.g. 20kt@270deg")
         spd, frm = args.wind.split("@", 1)
@@ -77,8 +94,18 @@ def run(args) -> int:
 
         def wind(h):
             return mean_wind_ned(h, spd, frm, log_profile=log)
-    hist = simulate(res, duration, inputs=inputs, dt=dt, output_dir=out, name="simulation", progress=progress,
-                    turbulence=turb, wind=wind)
+
+    hist = simulate(
+        res,
+        duration,
+        inputs=inputs,
+        dt=dt,
+        output_dir=out,
+        name="simulation",
+        progress=progress,
+        turbulence=turb,
+        wind=wind,
+    )
     if not args.quiet:
         print(file=sys.stderr)
         print(f"simulation from {res.condition.describe()}: {hist.message}; {len(hist.t)} samples")
@@ -87,6 +114,7 @@ def run(args) -> int:
         from helidyn.analysis.linearize import linearize_full
         from helidyn.io.plots import plot_comparison
         from helidyn.sim.run import linear_response
+
         lin = linear_response(linearize_full(res), hist, inputs) if args.linear else None
         png = plot_comparison(hist, lin, Path(out) / "simulation.png", res.condition.describe())
         if not args.quiet:

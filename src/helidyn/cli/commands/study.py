@@ -6,6 +6,7 @@ word is ``study`` to :func:`run` whole, before parsing (so ``helidyn --help`` me
 examples only, and ``helidyn study --help`` is the study package's help).  :func:`add_parser` is kept
 for the uniform interface of the verbs and registers nothing.
 """
+
 from __future__ import annotations
 
 NAME = "study"

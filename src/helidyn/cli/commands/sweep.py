@@ -1,4 +1,5 @@
 """``helidyn sweep``: a trim sweep over airspeed, altitude, climb rate, weight or c.g."""
+
 from __future__ import annotations
 
 import sys
@@ -7,17 +8,29 @@ from pathlib import Path
 from helidyn.cli.common import CliError, add_common_options, add_condition_options, condition, helicopter, quantity
 
 # the variable -> (quantity kind, default unit) of --from/--to/--step
-KINDS = {"airspeed": ("speed", "kt"), "altitude": ("length", "ft"), "climb_rate": ("speed", "fpm"),
-         "weight": ("weight", "lb"), "cg_station": ("length", "in"), "cg_waterline": ("length", "in")}
+KINDS = {
+    "airspeed": ("speed", "kt"),
+    "altitude": ("length", "ft"),
+    "climb_rate": ("speed", "fpm"),
+    "weight": ("weight", "lb"),
+    "cg_station": ("length", "in"),
+    "cg_waterline": ("length", "in"),
+}
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("sweep", help="trim sweep (airspeed, altitude, climb rate, weight or c.g.)",
-                              epilog="example: helidyn sweep --from 0kt --to 150kt --step 5kt")
+    p = subparsers.add_parser(
+        "sweep",
+        help="trim sweep (airspeed, altitude, climb rate, weight or c.g.)",
+        epilog="example: helidyn sweep --from 0kt --to 150kt --step 5kt",
+    )
     add_common_options(p)
     add_condition_options(p)
-    p.add_argument("--variable", default="airspeed",
-                   help="airspeed (default), altitude, climb_rate, weight, cg_station, cg_waterline")
+    p.add_argument(
+        "--variable",
+        default="airspeed",
+        help="airspeed (default), altitude, climb_rate, weight, cg_station, cg_waterline",
+    )
     p.add_argument("--from", dest="from_", required=True, help="first value, with unit (e.g. 0kt, 7000lb, 190in)")
     p.add_argument("--to", required=True, help="last value")
     p.add_argument("--step", required=True, help="step")
@@ -38,7 +51,7 @@ def run(args) -> int:
         raise CliError(f"--variable {var!r}: allowed {', '.join(KINDS)}")
     kind, unit = KINDS[var]
     lo, hi, st = (quantity(getattr(args, n), kind, unit, f"--{n}") for n in ("from_", "to", "step"))
-    if var in AIRCRAFT_VARIABLES and kind == "length":        # stations are in inches
+    if var in AIRCRAFT_VARIABLES and kind == "length":  # stations are in inches
         lo, hi, st = lo * 12.0, hi * 12.0, st * 12.0
     if st is None or st <= 0:
         raise CliError("--step must be > 0")
@@ -49,6 +62,7 @@ def run(args) -> int:
     def progress(i, total, res):
         if not args.quiet:
             print(f"\r  {i}/{total} {'ok ' if res.success else 'FAIL'}", end="", flush=True, file=sys.stderr)
+
     out = args.output or "out/sweep"
     writer = SweepWriter(out, COLUMNS, var, values, name="sweep")
     try:
@@ -64,8 +78,13 @@ def run(args) -> int:
     ok = [r for r in res.rows if r["success"]]
     if ok:
         sub = type(res)(res.variable, res.values, [r for r in res.results if r.success], ok)
-        xcol = {"airspeed": "airspeed_kt", "altitude": "altitude_ft", "climb_rate": "climb_rate_fpm",
-                "weight": "weight_lb", "cg_station": "cg_station_in"}.get(var, "airspeed_kt")
+        xcol = {
+            "airspeed": "airspeed_kt",
+            "altitude": "altitude_ft",
+            "climb_rate": "climb_rate_fpm",
+            "weight": "weight_lb",
+            "cg_station": "cg_station_in",
+        }.get(var, "airspeed_kt")
         png = plot_sweep(sub, Path(out) / "sweep.png", xcol=xcol, xlabel=xcol)
         if not args.quiet:
             print(f"plot: {png}")

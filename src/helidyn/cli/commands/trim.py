@@ -1,12 +1,14 @@
 """``helidyn trim``: trim at one flight condition."""
+
 from __future__ import annotations
 
 from helidyn.cli.common import add_common_options, add_condition_options, trim_from_args, write_output
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("trim", help="trim at one flight condition",
-                              epilog="example: helidyn trim --speed 60kt --climb 500fpm")
+    p = subparsers.add_parser(
+        "trim", help="trim at one flight condition", epilog="example: helidyn trim --speed 60kt --climb 500fpm"
+    )
     add_common_options(p)
     add_condition_options(p)
     p.set_defaults(func=run)
@@ -42,12 +44,23 @@ def run(args) -> int:
             print(f"  {r[0]:<32} {r[1]:>12} {r[2]}")
         for w in res.warnings:
             print(f"  warning: {w}")
-    path = write_output(args, "trim", rows, {"condition": res.condition.describe(), "controls_in": res.controls_in,
-                                            "controls_percent": res.controls_percent,
-                                            "blade_angles_deg": res.blade_angles_deg,
-                                            "attitude_deg": res.attitude_deg, "flapping_deg": res.flapping_deg,
-                                            "power_hp": res.power_hp, "torque_ftlb": res.torque_ftlb,
-                                            "residuals": res.residuals, "nfev": res.nfev})
+    path = write_output(
+        args,
+        "trim",
+        rows,
+        {
+            "condition": res.condition.describe(),
+            "controls_in": res.controls_in,
+            "controls_percent": res.controls_percent,
+            "blade_angles_deg": res.blade_angles_deg,
+            "attitude_deg": res.attitude_deg,
+            "flapping_deg": res.flapping_deg,
+            "power_hp": res.power_hp,
+            "torque_ftlb": res.torque_ftlb,
+            "residuals": res.residuals,
+            "nfev": res.nfev,
+        },
+    )
     if path and not args.quiet:
         print(f"written: {path}")
     return 0

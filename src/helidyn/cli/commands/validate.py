@@ -1,10 +1,14 @@
 """``helidyn validate``: regenerate the validation record (the verification evidence in human form)."""
+
 from __future__ import annotations
 
 
 def add_parser(subparsers):
-    p = subparsers.add_parser("validate", help="regenerate the validation record (verification evidence in human form)",
-                              epilog="example: helidyn validate --output out/validation")
+    p = subparsers.add_parser(
+        "validate",
+        help="regenerate the validation record (verification evidence in human form)",
+        epilog="example: helidyn validate --output out/validation",
+    )
     p.add_argument("--output", metavar="DIR", help="where to write validation.md and validation.json")
     p.add_argument("--quick", action="store_true", help="fewer random states and a shorter turbulence run")
     p.add_argument("--quiet", action="store_true")

@@ -47,8 +47,16 @@ Then, in the simulation::
 from __future__ import annotations
 
 from helidyn.io.flightgear.net_ctrls import CTRLS_FORMAT, CTRLS_SIZE, CTRLS_VERSION, FGControls, decode_ctrls
-from helidyn.io.flightgear.net_fdm import (AGL_UNKNOWN_M, FDM_FORMAT, FDM_SIZE, FDM_VERSION, FDMState, PacketError,
-                                           decode_fdm, encode_fdm)
+from helidyn.io.flightgear.net_fdm import (
+    AGL_UNKNOWN_M,
+    FDM_FORMAT,
+    FDM_SIZE,
+    FDM_VERSION,
+    FDMState,
+    PacketError,
+    decode_fdm,
+    encode_fdm,
+)
 from helidyn.io.flightgear.udp import DEFAULT_CTRLS_PORT, DEFAULT_FDM_PORT, ControlsReceiver, FlightGearSender
 from helidyn.io.geodetic import DEFAULT_ORIGIN, GeodeticOrigin, ned_to_geodetic, wgs84_radii
 

@@ -224,9 +224,7 @@ def decode_ctrls(data: bytes) -> FGControls:
         raise PacketError(f"FGNetCtrls packet must be bytes, got {type(data).__name__}", "size") from exc
     if len(data) != CTRLS_SIZE:
         hint = " (that is the size of an FGNetFDM v24 packet: ports mixed up?)" if len(data) == FDM_SIZE else ""
-        raise PacketError(
-            f"FGNetCtrls packet must be {CTRLS_SIZE} bytes (version 27), got {len(data)}{hint}", "size"
-        )
+        raise PacketError(f"FGNetCtrls packet must be {CTRLS_SIZE} bytes (version 27), got {len(data)}{hint}", "size")
     fields = _split(_CTRLS_LAYOUT, _CTRLS_STRUCT.unpack(data))
     _check_version("FGNetCtrls", fields["version"], CTRLS_VERSION, _BYTESWAPPED_CTRLS_VERSION)
     for name in _CTRLS_MUST_BE_FINITE:

@@ -165,7 +165,7 @@ def _split(layout: tuple[tuple[str, str, int], ...], values: tuple[Any, ...]) ->
         if count == 1:
             out[name] = values[i]
         else:
-            out[name] = tuple(values[i:i + count])
+            out[name] = tuple(values[i : i + count])
         i += count
     return out
 

@@ -69,8 +69,9 @@ class FlightGearSender:
     construction.
     """
 
-    def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_FDM_PORT,
-                 origin: GeodeticOrigin = DEFAULT_ORIGIN) -> None:
+    def __init__(
+        self, host: str = "127.0.0.1", port: int = DEFAULT_FDM_PORT, origin: GeodeticOrigin = DEFAULT_ORIGIN
+    ) -> None:
         if not isinstance(origin, GeodeticOrigin):
             raise ValueError(f"origin must be a GeodeticOrigin, got {type(origin).__name__}")
         family, self._address = _resolve(host, port)
@@ -205,8 +206,7 @@ class ControlsReceiver(_DrainingReceiver):
     :attr:`errors` ("size", "version", "value").
     """
 
-    def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_CTRLS_PORT,
-                 max_per_poll: int = 1000) -> None:
+    def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_CTRLS_PORT, max_per_poll: int = 1000) -> None:
         super().__init__(host, port, max_per_poll)
 
     def _decode(self, data: bytes) -> tuple[FGControls | None, str, str]:

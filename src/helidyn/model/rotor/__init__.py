@@ -42,22 +42,53 @@ Rotor constants travel as one float array (index constants ``RP_*`` of
 :mod:`helidyn.model.indices`), built once by :func:`rotor_parameters`.  The
 same layout serves the main and the tail rotor.
 """
+
 from __future__ import annotations
 
 from helidyn.model.rotor.blade_constants import flap_frequency_sq, lock_number, rotor_parameters
 from helidyn.model.rotor.flapping import flap_acceleration_increment, flap_accelerations, flap_system
-from helidyn.model.rotor.hub_loads import (hub_wind_forces, hub_wind_moments, profile_drag_coefficient,
-                                           thrust_coefficient_over_f0)
-from helidyn.model.rotor.inflow import _inflow_residual  # noqa: F401  (used by tests/unit/test_rotor.py)
-from helidyn.model.rotor.inflow import solve_inflow, solve_inflow_pair
+from helidyn.model.rotor.hub_loads import (
+    hub_wind_forces,
+    hub_wind_moments,
+    profile_drag_coefficient,
+    thrust_coefficient_over_f0,
+)
+from helidyn.model.rotor.inflow import (
+    _inflow_residual,  # noqa: F401  (used by tests/unit/test_rotor.py)
+    solve_inflow,
+    solve_inflow_pair,
+)
 from helidyn.model.rotor.main_rotor import hub_wind_direction, main_rotor, main_rotor_inflow_problem, main_rotor_loads
-from helidyn.model.rotor.tail_rotor import (tail_rotor, tail_rotor_flapping, tail_rotor_flapping_in_lambda,
-                                            tail_rotor_forces, tail_rotor_inflow_problem, tail_rotor_loads)
+from helidyn.model.rotor.tail_rotor import (
+    tail_rotor,
+    tail_rotor_flapping,
+    tail_rotor_flapping_in_lambda,
+    tail_rotor_forces,
+    tail_rotor_inflow_problem,
+    tail_rotor_loads,
+)
 
 __all__ = [
-    "flap_acceleration_increment", "flap_accelerations", "flap_frequency_sq", "flap_system", "hub_wind_direction",
-    "hub_wind_forces", "hub_wind_moments", "lock_number", "main_rotor", "main_rotor_inflow_problem",
-    "main_rotor_loads", "profile_drag_coefficient", "rotor_parameters", "solve_inflow", "solve_inflow_pair",
-    "tail_rotor", "tail_rotor_flapping", "tail_rotor_flapping_in_lambda", "tail_rotor_forces",
-    "tail_rotor_inflow_problem", "tail_rotor_loads", "thrust_coefficient_over_f0",
+    "flap_acceleration_increment",
+    "flap_accelerations",
+    "flap_frequency_sq",
+    "flap_system",
+    "hub_wind_direction",
+    "hub_wind_forces",
+    "hub_wind_moments",
+    "lock_number",
+    "main_rotor",
+    "main_rotor_inflow_problem",
+    "main_rotor_loads",
+    "profile_drag_coefficient",
+    "rotor_parameters",
+    "solve_inflow",
+    "solve_inflow_pair",
+    "tail_rotor",
+    "tail_rotor_flapping",
+    "tail_rotor_flapping_in_lambda",
+    "tail_rotor_forces",
+    "tail_rotor_inflow_problem",
+    "tail_rotor_loads",
+    "thrust_coefficient_over_f0",
 ]

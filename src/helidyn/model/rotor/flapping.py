@@ -1,18 +1,20 @@
-"""Main-rotor flapping: the tip-path-plane flapping equation, TM-84281 App. C eq. (1) (docs/equations 2.3), and the two-bladed teetering rotor of App. C (docs/equations 2.4).
+"""Main-rotor flapping: the tip-path-plane flapping equation, TM-84281 App. C eq. (1) (docs/equations 2.3),
+and the two-bladed teetering rotor of App. C (docs/equations 2.4).
 
 :func:`flap_system` gives the damping, stiffness and forcing of eq. (1) in hub-wind axes,
 :func:`flap_accelerations` the flapping accelerations it implies, and
 :func:`flap_acceleration_increment` their change with the airframe angular accelerations and the
 load factor.
 """
+
 from __future__ import annotations
 
 from helidyn._jit import njit
-from helidyn.model.rotor.blade_constants import flap_frequency_sq
 from helidyn.model.indices import RP_EPS, RP_G, RP_IBETA, RP_K1, RP_MBETA, RP_R, RP_TEETER, RP_THETA_T
+from helidyn.model.rotor.blade_constants import flap_frequency_sq
 
 
-@njit(inline='always')
+@njit(inline="always")
 def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, o=0):
     """Tip-path-plane flapping equation (TM-84281 App. C eq. (1); docs/equations 2.3), hub-wind axes.
 
@@ -54,25 +56,53 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
     k33 = w2 * (p2 - 1.0 + 3.0 * gamma * k1 * mu2 / 8.0 * h)
     e4 = 0.25 - eps / 3.0
     e3 = 1.0 / 3.0 - 0.5 * eps
-    f1 = (g2 * (e4 + 0.5 * mu2 * h) * theta0 + g2 * ((0.2 - 0.25 * eps) + 0.5 * mu2 * e3) * tt
-          - g2 * mu * e3 * b1c
-          + gamma * mu / 8.0 * (2.0 / 3.0 - eps) * pb
-          + g2 * e3 * lam
-          - rp[o + RP_MBETA] / (rp[o + RP_IBETA] * w2) * n_h)
-    f2 = (g2 * (e4 + 0.25 * mu2 * h) * a1c
-          - 2.0 * ke * pb - g2 * e4 * qb - ke * qdw / w2)
-    f3 = (-g2 * mu * (2.0 / 3.0 - eps) * theta0 - g2 * mu * (0.5 - 2.0 / 3.0 * eps) * tt
-          + g2 * (e4 + 0.75 * mu2 * h) * b1c
-          - g2 * e4 * pb + 2.0 * ke * qb - ke * pdw / w2
-          - g2 * mu * h * lam)
-    return (d11, d12, d13, d21, d22, d23, d31, d32, d33,
-            k11, k12, k13, k21, k22, k23, k31, k32, k33,
-            w2 * f1, w2 * f2, w2 * f3)
+    f1 = (
+        g2 * (e4 + 0.5 * mu2 * h) * theta0
+        + g2 * ((0.2 - 0.25 * eps) + 0.5 * mu2 * e3) * tt
+        - g2 * mu * e3 * b1c
+        + gamma * mu / 8.0 * (2.0 / 3.0 - eps) * pb
+        + g2 * e3 * lam
+        - rp[o + RP_MBETA] / (rp[o + RP_IBETA] * w2) * n_h
+    )
+    f2 = g2 * (e4 + 0.25 * mu2 * h) * a1c - 2.0 * ke * pb - g2 * e4 * qb - ke * qdw / w2
+    f3 = (
+        -g2 * mu * (2.0 / 3.0 - eps) * theta0
+        - g2 * mu * (0.5 - 2.0 / 3.0 * eps) * tt
+        + g2 * (e4 + 0.75 * mu2 * h) * b1c
+        - g2 * e4 * pb
+        + 2.0 * ke * qb
+        - ke * pdw / w2
+        - g2 * mu * h * lam
+    )
+    return (
+        d11,
+        d12,
+        d13,
+        d21,
+        d22,
+        d23,
+        d31,
+        d32,
+        d33,
+        k11,
+        k12,
+        k13,
+        k21,
+        k22,
+        k23,
+        k31,
+        k32,
+        k33,
+        w2 * f1,
+        w2 * f2,
+        w2 * f3,
+    )
 
 
-@njit(inline='always')
-def flap_accelerations(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h,
-                       a0, a1, b1, a0d, a1d, b1d, o=0):
+@njit(inline="always")
+def flap_accelerations(
+    rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, a0, a1, b1, a0d, a1d, b1d, o=0
+):
     """Second derivatives (a0dd, a1dd, b1dd) in hub-wind axes (rad/s^2).
 
     Teetering rotor (TM-84281 App. C; docs/equations 2.4): the coning row is dropped, ``a0`` is held at

@@ -5,13 +5,27 @@ the hub moments from the flap spring and the hinge shear (:func:`hub_wind_moment
 profile drag coefficient (:func:`profile_drag_coefficient`, used by the tail rotor of App. D as
 well).
 """
+
 from __future__ import annotations
 
 from helidyn._jit import njit
-from helidyn.model.indices import RP_A, RP_CHORD, RP_CORIOLIS, RP_EPS, RP_G, RP_K1, RP_KBETA, RP_MBETA, RP_MBLADE, RP_NB, RP_R, RP_THETA_T
+from helidyn.model.indices import (
+    RP_A,
+    RP_CHORD,
+    RP_CORIOLIS,
+    RP_EPS,
+    RP_G,
+    RP_K1,
+    RP_KBETA,
+    RP_MBETA,
+    RP_MBLADE,
+    RP_NB,
+    RP_R,
+    RP_THETA_T,
+)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o=0):
     """T/F0 without the blade-inertia term (TM-84281 App. C, thrust; docs/equations 2.5)."""
     eps = rp[o + RP_EPS]
@@ -19,15 +33,17 @@ def thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, b1c, a0, a1, b1, a0p, b1
     tt = rp[o + RP_THETA_T]
     mu2 = mu * mu
     bb = b1c - k1 * b1
-    return (0.5 * lam * (1.0 - eps * eps)
-            + theta0 * (1.0 / 3.0 + 0.5 * mu2 * (1.0 - eps))
-            + tt * (0.25 + 0.25 * mu2 * (1.0 - eps * eps))
-            - 0.5 * mu * (1.0 - eps * eps) * bb
-            - k1 * a0 * (1.0 / 3.0 + 0.5 * mu2 * (1.0 - eps))
-            + 0.5 * mu * eps * (1.0 - eps) * a1
-            - (1.0 / 3.0 - 0.5 * eps) * a0p
-            + 0.25 * mu * (1.0 - eps) ** 2 * b1p
-            + 0.25 * mu * (1.0 - eps * eps) * pb)
+    return (
+        0.5 * lam * (1.0 - eps * eps)
+        + theta0 * (1.0 / 3.0 + 0.5 * mu2 * (1.0 - eps))
+        + tt * (0.25 + 0.25 * mu2 * (1.0 - eps * eps))
+        - 0.5 * mu * (1.0 - eps * eps) * bb
+        - k1 * a0 * (1.0 / 3.0 + 0.5 * mu2 * (1.0 - eps))
+        + 0.5 * mu * eps * (1.0 - eps) * a1
+        - (1.0 / 3.0 - 0.5 * eps) * a0p
+        + 0.25 * mu * (1.0 - eps) ** 2 * b1p
+        + 0.25 * mu * (1.0 - eps * eps) * pb
+    )
 
 
 @njit
@@ -37,7 +53,7 @@ def profile_drag_coefficient(ct, sigma, a):
     return 0.009 + 0.3 * x * x
 
 
-@njit(inline='always')
+@njit(inline="always")
 def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o=0):
     """H/F0, Y/F0 and Q/(F0 R) in hub-wind axes (TM-84281 App. C; docs/equations 2.5, verified forms)."""
     eps = rp[o + RP_EPS]
@@ -58,46 +74,94 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
     x2 = a1p + b1
     mu2 = mu * mu
 
-    h = (delta * mu / (2.0 * a) * e2
-         - big_t / 4.0 * (2.0 * lam * mu * e1 - mu * em2 * a0p + tw * x1 - 2.0 / 3.0 * a1 + 2.0 / 3.0 * pb)
-         - tt / 4.0 * (mu * lam * e2 - mu * tw * a0p + (0.5 - 2.0 / 3.0 * eps) * x1 - 0.5 * a1 + 0.5 * pb)
-         + aa / 4.0 * (-mu / 4.0 * e2 * b1 + mu / 4.0 * em2 * x2 + 2.0 / 3.0 * a0 + mu / 4.0 * e2 * qb)
-         + bb / 4.0 * (0.75 * mu * em2 * x1 + e2 * (lam - mu / 4.0 * a1) - tw * a0p + 0.75 * mu * e2 * pb)
-         + 0.25 * (4.0 * eps * e1 * lam * x1 - e2 * lam * (2.0 * x1 - a1) - tw * (a1 * a0p + a0 * x2)
-                   - 2.0 / 3.0 * a0 * qb - (2.0 * e2 * lam - 4.0 * th * a0p) * pb + 4.0 * c3 * a0p * x1)
-         + mu / 4.0 * ((eps * e1 + 0.25 * em2) * (a1 * x1 + b1 * x2)
-                       - 0.5 * e2 * (a1 * x1 + b1 * x2 - 2.0 * a0 * a0 - 0.5 * b1 * b1 - 1.5 * a1 * a1)
-                       - 0.25 * e2 * (a1 * pb + b1 * qb)))
+    h = (
+        delta * mu / (2.0 * a) * e2
+        - big_t / 4.0 * (2.0 * lam * mu * e1 - mu * em2 * a0p + tw * x1 - 2.0 / 3.0 * a1 + 2.0 / 3.0 * pb)
+        - tt / 4.0 * (mu * lam * e2 - mu * tw * a0p + (0.5 - 2.0 / 3.0 * eps) * x1 - 0.5 * a1 + 0.5 * pb)
+        + aa / 4.0 * (-mu / 4.0 * e2 * b1 + mu / 4.0 * em2 * x2 + 2.0 / 3.0 * a0 + mu / 4.0 * e2 * qb)
+        + bb / 4.0 * (0.75 * mu * em2 * x1 + e2 * (lam - mu / 4.0 * a1) - tw * a0p + 0.75 * mu * e2 * pb)
+        + 0.25
+        * (
+            4.0 * eps * e1 * lam * x1
+            - e2 * lam * (2.0 * x1 - a1)
+            - tw * (a1 * a0p + a0 * x2)
+            - 2.0 / 3.0 * a0 * qb
+            - (2.0 * e2 * lam - 4.0 * th * a0p) * pb
+            + 4.0 * c3 * a0p * x1
+        )
+        + mu
+        / 4.0
+        * (
+            (eps * e1 + 0.25 * em2) * (a1 * x1 + b1 * x2)
+            - 0.5 * e2 * (a1 * x1 + b1 * x2 - 2.0 * a0 * a0 - 0.5 * b1 * b1 - 1.5 * a1 * a1)
+            - 0.25 * e2 * (a1 * pb + b1 * qb)
+        )
+    )
 
-    y = (-big_t / 4.0 * (-tw * x2 - 2.0 / 3.0 * b1 + 3.0 * mu * e2 * a0 - 2.0 * mu2 * e1 * b1 - 2.0 / 3.0 * qb)
-         - tt / 4.0 * (-(0.5 - 2.0 / 3.0 * eps) * x2 - 0.5 * b1 + 2.0 * mu * a0 - mu2 * e2 * b1 - 0.5 * qb)
-         - aa / 4.0 * (-tw * a0p + e2 * lam + mu * (1.25 * e2 * a1 + 0.25 * em2 * x1) + mu / 4.0 * e2 * pb)
-         - bb / 4.0 * (-2.0 / 3.0 * a0 + mu * (1.75 * e2 * b1 + 0.25 * em2 * x2 + 0.25 * e2 * qb)
-                       - 2.0 * mu2 * e1 * a0)
-         - 0.25 * (4.0 * c3 * a0p * x2 - 2.0 * em2 * lam * x2 + 2.0 / 3.0 * a0 * pb + 2.0 * th * a0 * x1
-                   - 2.0 * b1 * (0.5 * e2 * lam - th * a0p) + (4.0 * th * a0p - 2.0 * e2 * lam) * qb)
-         - mu / 4.0 * (6.0 * e1 * lam * a0 - 0.5 * e2 * a1 * b1 - 3.0 * em2 * a0 * a0p - 1.75 * em2 * a1 * x2
-                       - 1.25 * e2 * b1 * pb - 1.75 * e2 * a1 * qb - 1.25 * em2 * b1 * x1)
-         - mu2 * e1 * a0 * a1)
+    y = (
+        -big_t / 4.0 * (-tw * x2 - 2.0 / 3.0 * b1 + 3.0 * mu * e2 * a0 - 2.0 * mu2 * e1 * b1 - 2.0 / 3.0 * qb)
+        - tt / 4.0 * (-(0.5 - 2.0 / 3.0 * eps) * x2 - 0.5 * b1 + 2.0 * mu * a0 - mu2 * e2 * b1 - 0.5 * qb)
+        - aa / 4.0 * (-tw * a0p + e2 * lam + mu * (1.25 * e2 * a1 + 0.25 * em2 * x1) + mu / 4.0 * e2 * pb)
+        - bb / 4.0 * (-2.0 / 3.0 * a0 + mu * (1.75 * e2 * b1 + 0.25 * em2 * x2 + 0.25 * e2 * qb) - 2.0 * mu2 * e1 * a0)
+        - 0.25
+        * (
+            4.0 * c3 * a0p * x2
+            - 2.0 * em2 * lam * x2
+            + 2.0 / 3.0 * a0 * pb
+            + 2.0 * th * a0 * x1
+            - 2.0 * b1 * (0.5 * e2 * lam - th * a0p)
+            + (4.0 * th * a0p - 2.0 * e2 * lam) * qb
+        )
+        - mu
+        / 4.0
+        * (
+            6.0 * e1 * lam * a0
+            - 0.5 * e2 * a1 * b1
+            - 3.0 * em2 * a0 * a0p
+            - 1.75 * em2 * a1 * x2
+            - 1.25 * e2 * b1 * pb
+            - 1.75 * e2 * a1 * qb
+            - 1.25 * em2 * b1 * x1
+        )
+        - mu2 * e1 * a0 * a1
+    )
 
     e4 = 0.25 - eps / 3.0
-    q = (delta / (4.0 * a) * (1.0 + e2 * mu2)
-         - big_t * (lam / 3.0 - e4 * a0p + mu / 6.0 * b1p - mu * eps / 4.0 * x1 + mu / 6.0 * pb)
-         + aa * ((0.125 - eps / 6.0) * x2 - mu / 6.0 * a0 + mu2 / 16.0 * e2 * b1 + 0.125 * qb)
-         + bb * ((0.125 - eps / 6.0) * x1 - (1.0 / 6.0 - 0.25 * eps) * mu * a0p
-                 + 0.5 * e2 * (0.5 * mu * lam + mu2 / 8.0 * a1) + 0.125 * pb)
-         - tt * (0.25 * lam - (0.2 - 0.25 * eps) * a0p + mu / 8.0 * b1p - mu * eps / 6.0 * x1 + mu / 8.0 * pb)
-         - 0.5 * e2 * (lam * lam + mu * lam * a1 + 2.0 * eps * lam * a0p + mu * eps * (a1 * a0p + a0 * x2)
-                       + mu2 * (0.5 * a0 * a0 + 0.375 * a1 * a1 + 0.125 * b1 * b1))
-         + mu / 3.0 * (a1 * a0p + a0 * x2) + 2.0 / 3.0 * lam * a0p + (mu / 3.0 * a0 - e4 * x2) * qb
-         - e4 * x1 * pb
-         - 0.125 * (pb * pb + qb * qb) - c4 * (a0p * a0p + 0.5 * (x1 * x1 + x2 * x2)))
+    q = (
+        delta / (4.0 * a) * (1.0 + e2 * mu2)
+        - big_t * (lam / 3.0 - e4 * a0p + mu / 6.0 * b1p - mu * eps / 4.0 * x1 + mu / 6.0 * pb)
+        + aa * ((0.125 - eps / 6.0) * x2 - mu / 6.0 * a0 + mu2 / 16.0 * e2 * b1 + 0.125 * qb)
+        + bb
+        * (
+            (0.125 - eps / 6.0) * x1
+            - (1.0 / 6.0 - 0.25 * eps) * mu * a0p
+            + 0.5 * e2 * (0.5 * mu * lam + mu2 / 8.0 * a1)
+            + 0.125 * pb
+        )
+        - tt * (0.25 * lam - (0.2 - 0.25 * eps) * a0p + mu / 8.0 * b1p - mu * eps / 6.0 * x1 + mu / 8.0 * pb)
+        - 0.5
+        * e2
+        * (
+            lam * lam
+            + mu * lam * a1
+            + 2.0 * eps * lam * a0p
+            + mu * eps * (a1 * a0p + a0 * x2)
+            + mu2 * (0.5 * a0 * a0 + 0.375 * a1 * a1 + 0.125 * b1 * b1)
+        )
+        + mu / 3.0 * (a1 * a0p + a0 * x2)
+        + 2.0 / 3.0 * lam * a0p
+        + (mu / 3.0 * a0 - e4 * x2) * qb
+        - e4 * x1 * pb
+        - 0.125 * (pb * pb + qb * qb)
+        - c4 * (a0p * a0p + 0.5 * (x1 * x1 + x2 * x2))
+    )
     return h, y, q
 
 
-@njit(inline='always')
-def hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
-                     a1d, b1d, a1dd, b1dd, pw, qw, o=0):
+@njit(inline="always")
+def hub_wind_moments(
+    rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p, a1d, b1d, a1dd, b1dd, pw, qw, o=0
+):
     """Hub moments L_w, M_w (lb ft) from the flap spring and the hinge shear (TM-84281 App. C; docs/equations 2.5).
 
     Zero for a teetering rotor (eps = K_beta = 0).  With ``rp[o + RP_CORIOLIS]`` set,
@@ -117,17 +181,27 @@ def hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, 
     bb = b1c - k1 * b1
     x1 = b1p - a1
     x2 = a1p + b1
-    sb = rp[o + RP_MBETA] / rp[o + RP_G]        # first mass moment of the blade about the hinge, slug ft
+    sb = rp[o + RP_MBETA] / rp[o + RP_G]  # first mass moment of the blade about the hinge, slug ft
     er = eps * r
     w2 = omega * omega
-    aero = eps * rho * rp[o + RP_A] * rp[o + RP_CHORD] * r ** 4 * w2
-    mw = (0.5 * nb * (rp[o + RP_KBETA] * a1 - er * sb * (a1dd + 2.0 * omega * b1d - w2 * a1))
-          - 0.5 * nb * aero * (-(1.0 / 6.0 + mu2 / 8.0 * e1) * aa - mu / 4.0 * e2 * a0 + mu2 / 8.0 * e1 * b1
-                               + (1.0 / 6.0 - 0.25 * eps) * x2 + qb / 6.0))
-    lw = (0.5 * nb * (rp[o + RP_KBETA] * b1 - er * sb * (b1dd - 2.0 * omega * a1d - w2 * b1))
-          - 0.5 * nb * aero * (0.5 * mu * e2 * big_t - (1.0 / 6.0 + 0.375 * mu2 * e1) * bb + mu / 3.0 * tt
-                               + 0.5 * mu * e1 * lam + mu2 / 8.0 * e1 * a1 - 0.25 * mu * e1 * e1 * a0p
-                               + (1.0 / 6.0 - 0.25 * eps) * x1 + pb / 6.0))
+    aero = eps * rho * rp[o + RP_A] * rp[o + RP_CHORD] * r**4 * w2
+    mw = 0.5 * nb * (rp[o + RP_KBETA] * a1 - er * sb * (a1dd + 2.0 * omega * b1d - w2 * a1)) - 0.5 * nb * aero * (
+        -(1.0 / 6.0 + mu2 / 8.0 * e1) * aa
+        - mu / 4.0 * e2 * a0
+        + mu2 / 8.0 * e1 * b1
+        + (1.0 / 6.0 - 0.25 * eps) * x2
+        + qb / 6.0
+    )
+    lw = 0.5 * nb * (rp[o + RP_KBETA] * b1 - er * sb * (b1dd - 2.0 * omega * a1d - w2 * b1)) - 0.5 * nb * aero * (
+        0.5 * mu * e2 * big_t
+        - (1.0 / 6.0 + 0.375 * mu2 * e1) * bb
+        + mu / 3.0 * tt
+        + 0.5 * mu * e1 * lam
+        + mu2 / 8.0 * e1 * a1
+        - 0.25 * mu * e1 * e1 * a0p
+        + (1.0 / 6.0 - 0.25 * eps) * x1
+        + pb / 6.0
+    )
     if rp[o + RP_CORIOLIS] > 0.5:
         c = nb * omega * er * (er * rp[o + RP_MBLADE] + sb)
         mw -= c * pw

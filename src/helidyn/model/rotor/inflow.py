@@ -1,16 +1,17 @@
-"""Uniform inflow of TM-84281 App. C by momentum theory (docs/equations 2.6), shared by the tail rotor of App. D (docs/equations 3.1).
+"""Uniform inflow of TM-84281 App. C by momentum theory (docs/equations 2.6), shared by the tail rotor of
+App. D (docs/equations 3.1).
 
 :func:`solve_inflow` solves one rotor's inflow ratio, :func:`solve_inflow_pair` the main and the
 tail rotor's side by side.  The iteration is a damped Halley/Newton step with bisection as the
 fallback (docs deviation D22).  Beyond the paper: the empirical vortex-ring-state fit (docs
 deviation D4) and the ground-effect factor (docs deviation D18).
 """
+
 from __future__ import annotations
 
 import math
 
 from helidyn._jit import njit
-
 
 # ---- empirical vortex-ring-state inflow (Johnson, Helicopter Theory, 1980, sec. 4.1.1):
 # v/v_h = kappa + k1 x + k2 x^2 + k3 x^3 + k4 x^4 for climb ratio -2 <= x = V_c/v_h <= 0.
@@ -43,8 +44,9 @@ def _momentum_nu(ct, ctl, mu, lam_m, dlam_m):
     inv_s = 1.0 / s
     nu = 0.5 * ct * inv_s
     dnu = (0.5 * ctl - nu * ds) * inv_s
-    d2nu = 0.0 if clamped else inv_s * inv_s * inv_s * (-ctl * lam_m - 0.5 * ct
-                                                         + 1.5 * ct * lam_m * lam_m * inv_s * inv_s)
+    d2nu = (
+        0.0 if clamped else inv_s * inv_s * inv_s * (-ctl * lam_m - 0.5 * ct + 1.5 * ct * lam_m * lam_m * inv_s * inv_s)
+    )
     return nu, dnu, d2nu, clamped
 
 
@@ -237,7 +239,7 @@ def _inflow_start(mu, mu_z, ct0, ctl):
     ct_est = ct0 + ctl * mu_z
     lh_est = math.sqrt(0.5 * abs(ct_est) + 1e-14)
     if ct_est > 0.0 and mu_z >= 2.0 * lh_est and mu < lh_est:
-        return mu_z                       # windmill-brake side
+        return mu_z  # windmill-brake side
     # helicopter branch: momentum theory with the hover inflow in the root, which is the
     # hover answer at mu = 0 and tends to Glauert's C_T/(2 mu) in fast forward flight
     return mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh_est * lh_est)

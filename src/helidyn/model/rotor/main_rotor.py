@@ -8,16 +8,58 @@ one call; :func:`main_rotor_inflow_problem` and :func:`main_rotor_loads` are its
 either side of the inflow solution.  :func:`hub_wind_direction` (the hub sideslip of T1) serves
 the tail rotor too.
 """
+
 from __future__ import annotations
 
 import math
 
 from helidyn._jit import njit
+from helidyn.model.indices import (
+    MR_A0DD,
+    MR_A1SDD,
+    MR_A1W,
+    MR_B1SDD,
+    MR_B1W,
+    MR_CHI,
+    MR_COS_BW,
+    MR_CT,
+    MR_DELTA,
+    MR_FLAG,
+    MR_H,
+    MR_L,
+    MR_LAM,
+    MR_M,
+    MR_MU,
+    MR_N,
+    MR_Q,
+    MR_SIN_BW,
+    MR_T,
+    MR_VI,
+    MR_WH,
+    MR_X,
+    MR_Y,
+    MR_YW,
+    MR_Z,
+    RP_A,
+    RP_EPS,
+    RP_G,
+    RP_KBETA,
+    RP_MBETA,
+    RP_NB,
+    RP_PRECONE,
+    RP_R,
+    RP_SIGMA,
+    RP_TEETER,
+)
 from helidyn.model.rotor.blade_constants import lock_number
 from helidyn.model.rotor.flapping import flap_accelerations
-from helidyn.model.rotor.hub_loads import hub_wind_forces, hub_wind_moments, profile_drag_coefficient, thrust_coefficient_over_f0
+from helidyn.model.rotor.hub_loads import (
+    hub_wind_forces,
+    hub_wind_moments,
+    profile_drag_coefficient,
+    thrust_coefficient_over_f0,
+)
 from helidyn.model.rotor.inflow import solve_inflow
-from helidyn.model.indices import MR_A0DD, MR_A1SDD, MR_A1W, MR_B1SDD, MR_B1W, MR_CHI, MR_COS_BW, MR_CT, MR_DELTA, MR_FLAG, MR_H, MR_L, MR_LAM, MR_M, MR_MU, MR_N, MR_Q, MR_SIN_BW, MR_T, MR_VI, MR_WH, MR_X, MR_Y, MR_YW, MR_Z, RP_A, RP_EPS, RP_G, RP_KBETA, RP_MBETA, RP_NB, RP_PRECONE, RP_R, RP_SIGMA, RP_TEETER
 
 
 @njit
@@ -35,8 +77,37 @@ def hub_wind_direction(u, v, vr):
 
 
 @njit
-def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
-               theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, out, ge=0.0, o=0, oo=0):
+def main_rotor(
+    rp,
+    rho,
+    omega,
+    ci,
+    si,
+    u_hub,
+    v_hub,
+    w_hub,
+    p,
+    q,
+    r,
+    pd,
+    qd,
+    rd,
+    n_h,
+    theta0,
+    a1s_cyc,
+    b1s_cyc,
+    a0,
+    a1s,
+    b1s,
+    a0d,
+    a1sd,
+    b1sd,
+    cw,
+    out,
+    ge=0.0,
+    o=0,
+    oo=0,
+):
     """Main-rotor loads and flapping accelerations (TM-84281 App. C with T1 and T2).
 
     Inputs (body axes): hub velocity relative to the local air ``u_hub..w_hub``
@@ -59,15 +130,67 @@ def main_rotor(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd,
     assembly can solve the main and the tail rotor's inflow side by side
     (:func:`solve_inflow_pair`).
     """
-    st = main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
-                                   theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, o)
+    st = main_rotor_inflow_problem(
+        rp,
+        rho,
+        omega,
+        ci,
+        si,
+        u_hub,
+        v_hub,
+        w_hub,
+        p,
+        q,
+        r,
+        pd,
+        qd,
+        rd,
+        n_h,
+        theta0,
+        a1s_cyc,
+        b1s_cyc,
+        a0,
+        a1s,
+        b1s,
+        a0d,
+        a1sd,
+        b1sd,
+        cw,
+        o,
+    )
     lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
     main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o, oo)
 
 
 @njit
-def main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q, r, pd, qd, rd, n_h,
-                              theta0, a1s_cyc, b1s_cyc, a0, a1s, b1s, a0d, a1sd, b1sd, cw, o=0):
+def main_rotor_inflow_problem(
+    rp,
+    rho,
+    omega,
+    ci,
+    si,
+    u_hub,
+    v_hub,
+    w_hub,
+    p,
+    q,
+    r,
+    pd,
+    qd,
+    rd,
+    n_h,
+    theta0,
+    a1s_cyc,
+    b1s_cyc,
+    a0,
+    a1s,
+    b1s,
+    a0d,
+    a1sd,
+    b1sd,
+    cw,
+    o=0,
+):
     """First half of :func:`main_rotor` (same inputs): T1, the hub-wind quantities and the inflow problem.
 
     Returns a tuple whose first four entries are the inflow problem
@@ -122,17 +245,47 @@ def main_rotor_inflow_problem(rp, rho, omega, ci, si, u_hub, v_hub, w_hub, p, q,
     tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o)
     tc1 = 0.5 * (1.0 - eps * eps)
     if rp[o + RP_TEETER] > 0.5:
-        dd0 = 0.0                      # the teetering rotor has no coning degree of freedom
+        dd0 = 0.0  # the teetering rotor has no coning degree of freedom
         dd1 = 0.0
     else:
-        dd0 = flap_accelerations(rp, gam, omega, mu, 0.0, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h,
-                                 a0, a1, b1, a0d, a1d, b1d, o)[0]
+        dd0 = flap_accelerations(
+            rp, gam, omega, mu, 0.0, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, a0, a1, b1, a0d, a1d, b1d, o
+        )[0]
         dd1 = omega * omega * 0.5 * gam * (1.0 / 3.0 - 0.5 * eps)
     rho_a = rho * area * vr * vr
     ct0 = (f0 * tc0 - nb_sb * dd0) / rho_a
     ctl = (f0 * tc1 - nb_sb * dd1) / rho_a
-    return (mu, mu_z, ct0, ctl, sgn, w_h, cb, sb, pw, qw, pdw, qdw, a1c, b1c, a0, a1, b1, a0d, a1d, b1d,
-            a0p, a1p, b1p, pb, qb, gam, f0, rho_a, vr)
+    return (
+        mu,
+        mu_z,
+        ct0,
+        ctl,
+        sgn,
+        w_h,
+        cb,
+        sb,
+        pw,
+        qw,
+        pdw,
+        qdw,
+        a1c,
+        b1c,
+        a0,
+        a1,
+        b1,
+        a0d,
+        a1d,
+        b1d,
+        a0p,
+        a1p,
+        b1p,
+        pb,
+        qb,
+        gam,
+        f0,
+        rho_a,
+        vr,
+    )
 
 
 @njit
@@ -142,21 +295,74 @@ def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag,
     ``st`` is the tuple of :func:`main_rotor_inflow_problem`; ``lam, nu, ct,
     flag`` the solution of its inflow problem.
     """
-    (mu, mu_z, ct0, ctl, sgn, w_h, cb, sb, pw, qw, pdw, qdw, a1c, b1c, a0, a1, b1, a0d, a1d, b1d,
-     a0p, a1p, b1p, pb, qb, gam, f0, rho_a, vr) = st
+    (
+        mu,
+        mu_z,
+        ct0,
+        ctl,
+        sgn,
+        w_h,
+        cb,
+        sb,
+        pw,
+        qw,
+        pdw,
+        qdw,
+        a1c,
+        b1c,
+        a0,
+        a1,
+        b1,
+        a0d,
+        a1d,
+        b1d,
+        a0p,
+        a1p,
+        b1p,
+        pb,
+        qb,
+        gam,
+        f0,
+        rho_a,
+        vr,
+    ) = st
     R = rp[o + RP_R]
-    a0dd, a1dd, b1dd = flap_accelerations(rp, gam, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c,
-                                          n_h, a0, a1, b1, a0d, a1d, b1d, o)
+    a0dd, a1dd, b1dd = flap_accelerations(
+        rp, gam, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, a0, a1, b1, a0d, a1d, b1d, o
+    )
     thrust = ct * rho_a
     delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
     hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o)
     h_w = f0 * hh
     y_w = f0 * yy
     torque = f0 * R * qq
-    lw = mw = 0.0                      # exactly zero without hinge offset and flap spring (teetering)
+    lw = mw = 0.0  # exactly zero without hinge offset and flap spring (teetering)
     if rp[o + RP_EPS] != 0.0 or rp[o + RP_KBETA] != 0.0:
-        lw, mw = hub_wind_moments(rp, rho, omega, mu, lam, pb, qb, theta0, a1c, b1c, a0, a1, b1, a0p, a1p, b1p,
-                                  a1d, b1d, a1dd, b1dd, pw, qw, o)
+        lw, mw = hub_wind_moments(
+            rp,
+            rho,
+            omega,
+            mu,
+            lam,
+            pb,
+            qb,
+            theta0,
+            a1c,
+            b1c,
+            a0,
+            a1,
+            b1,
+            a0p,
+            a1p,
+            b1p,
+            a1d,
+            b1d,
+            a1dd,
+            b1dd,
+            pw,
+            qw,
+            o,
+        )
     # T2: hub-wind -> hub-body -> body (TM-84281 App. C; docs/equations 2.8)
     h_h = h_w * cb + y_w * sb
     y_h = -h_w * sb + y_w * cb

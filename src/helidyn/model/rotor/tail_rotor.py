@@ -7,16 +7,37 @@ and back to body axes by T4 (docs/equations 3.5).  :func:`tail_rotor` does it in
 :func:`tail_rotor_inflow_problem` and :func:`tail_rotor_loads` are its two halves, like those of
 :mod:`helidyn.model.rotor.main_rotor`.
 """
+
 from __future__ import annotations
 
 import math
 
 from helidyn._jit import njit
+from helidyn.model.indices import (
+    RP_A,
+    RP_K1,
+    RP_PRECONE,
+    RP_R,
+    RP_SIGMA,
+    RP_THETA_T,
+    TR_CT,
+    TR_FLAG,
+    TR_L,
+    TR_LAM,
+    TR_M,
+    TR_MU,
+    TR_N,
+    TR_Q,
+    TR_T,
+    TR_VI,
+    TR_X,
+    TR_Y,
+    TR_Z,
+)
 from helidyn.model.rotor.blade_constants import lock_number
 from helidyn.model.rotor.hub_loads import profile_drag_coefficient
 from helidyn.model.rotor.inflow import solve_inflow
 from helidyn.model.rotor.main_rotor import hub_wind_direction
-from helidyn.model.indices import RP_A, RP_K1, RP_PRECONE, RP_R, RP_SIGMA, RP_THETA_T, TR_CT, TR_FLAG, TR_L, TR_LAM, TR_M, TR_MU, TR_N, TR_Q, TR_T, TR_VI, TR_X, TR_Y, TR_Z
 
 
 @njit
@@ -26,7 +47,7 @@ def tail_rotor_flapping(gamma, k1, mu, a0, theta0, theta_t, lam, pb, qb):
     return a1_0 + lam * da1, b1_0 + lam * db1
 
 
-@njit(inline='always')
+@njit(inline="always")
 def tail_rotor_flapping_in_lambda(gamma, k1, mu, a0, theta0, theta_t, pb, qb):
     """The quasi-static flapping as linear functions of the inflow: ``(a1(0), b1(0), da1/dlam, db1/dlam)``.
 
@@ -44,7 +65,7 @@ def tail_rotor_flapping_in_lambda(gamma, k1, mu, a0, theta0, theta_t, pb, qb):
     return a1, b1, c, -k1 * c
 
 
-@njit(inline='always')
+@njit(inline="always")
 def tail_rotor_forces(mu, lam, pb, qb, theta0, theta_t, k1, a0, a1, b1, d):
     """T/F0, H/F0, Y/F0 and Q/(F0 R) of the tail rotor in its hub-wind axes (TM-84281 App. D; docs/equations 3.3).
 
@@ -55,33 +76,66 @@ def tail_rotor_forces(mu, lam, pb, qb, theta0, theta_t, k1, a0, a1, b1, d):
     and :func:`hub_wind_forces` in that limit.
     """
     m2 = mu * mu
-    t = (0.5 * lam + theta0 * (1.0 / 3.0 + 0.5 * m2) + theta_t * (0.25 + 0.25 * m2)
-         + k1 * (0.5 * mu * b1 - a0 * (1.0 / 3.0 + 0.5 * m2)) + 0.25 * mu * pb)
-    h = (0.5 * d * mu + theta0 * (a1 / 3.0 - 0.5 * mu * lam - pb / 6.0)
-         + theta_t * (0.25 * a1 - 0.25 * mu * lam - 0.125 * pb)
-         + lam * (0.75 * a1 - 0.5 * pb + k1 * (0.5 * mu * a0 - 0.25 * b1))
-         + 0.25 * mu * (a0 * a0 + a1 * a1) - a0 * b1 / 6.0 - mu / 16.0 * a1 * pb - a0 / 6.0 * qb
-         - mu / 16.0 * b1 * qb
-         + k1 * (-0.5 * a0 * a1 + a0 * pb / 6.0 + 0.25 * mu * a1 * b1 - mu / 16.0 * a1 * qb
-                 - 3.0 * mu / 16.0 * b1 * pb))
-    y = (theta0 * (b1 / 3.0 + 0.5 * m2 * b1 - 0.75 * mu * a0 + qb / 6.0)
-         + theta_t * (0.25 * b1 + 0.25 * m2 * b1 - 0.5 * mu * a0 + 0.125 * qb)
-         + lam * (0.75 * b1 - 1.5 * mu * a0 + 0.5 * qb + 0.25 * k1 * a1)
-         + a0 * a1 / 6.0 - m2 * a0 * a1 + 0.25 * mu * a1 * b1 + 7.0 * mu / 16.0 * a1 * qb - a0 / 6.0 * pb
-         + 5.0 * mu / 16.0 * b1 * pb
-         + k1 * (0.75 * mu * a0 * a0 - m2 * a0 * b1 - 0.5 * a0 * b1 - a0 * qb / 6.0 + 0.25 * mu * a1 * a1
-                 + 0.5 * mu * b1 * b1 + mu / 16.0 * a1 * pb + mu / 16.0 * b1 * qb))
-    q = (0.25 * d * (1.0 + m2) - theta0 * (lam / 3.0 + mu / 6.0 * pb) - theta_t * (0.25 * lam + 0.125 * mu * pb)
-         - 0.5 * lam * lam + lam * (k1 * (a0 / 3.0 - 0.25 * mu * b1) - 0.5 * mu * a1)
-         - 0.25 * m2 * a0 * a0 + mu / 3.0 * a0 * b1 - (0.125 + 3.0 / 16.0 * m2) * a1 * a1
-         - (0.125 + m2 / 16.0) * b1 * b1 + 0.25 * a1 * pb + (mu / 3.0 * a0 - 0.25 * b1) * qb
-         - 0.125 * (pb * pb + qb * qb)
-         + k1 * (mu / 6.0 * a0 * a1 + mu / 6.0 * a0 * pb - 0.125 * m2 * a1 * b1 - 0.125 * a1 * qb
-                 - 0.125 * b1 * pb))
+    t = (
+        0.5 * lam
+        + theta0 * (1.0 / 3.0 + 0.5 * m2)
+        + theta_t * (0.25 + 0.25 * m2)
+        + k1 * (0.5 * mu * b1 - a0 * (1.0 / 3.0 + 0.5 * m2))
+        + 0.25 * mu * pb
+    )
+    h = (
+        0.5 * d * mu
+        + theta0 * (a1 / 3.0 - 0.5 * mu * lam - pb / 6.0)
+        + theta_t * (0.25 * a1 - 0.25 * mu * lam - 0.125 * pb)
+        + lam * (0.75 * a1 - 0.5 * pb + k1 * (0.5 * mu * a0 - 0.25 * b1))
+        + 0.25 * mu * (a0 * a0 + a1 * a1)
+        - a0 * b1 / 6.0
+        - mu / 16.0 * a1 * pb
+        - a0 / 6.0 * qb
+        - mu / 16.0 * b1 * qb
+        + k1 * (-0.5 * a0 * a1 + a0 * pb / 6.0 + 0.25 * mu * a1 * b1 - mu / 16.0 * a1 * qb - 3.0 * mu / 16.0 * b1 * pb)
+    )
+    y = (
+        theta0 * (b1 / 3.0 + 0.5 * m2 * b1 - 0.75 * mu * a0 + qb / 6.0)
+        + theta_t * (0.25 * b1 + 0.25 * m2 * b1 - 0.5 * mu * a0 + 0.125 * qb)
+        + lam * (0.75 * b1 - 1.5 * mu * a0 + 0.5 * qb + 0.25 * k1 * a1)
+        + a0 * a1 / 6.0
+        - m2 * a0 * a1
+        + 0.25 * mu * a1 * b1
+        + 7.0 * mu / 16.0 * a1 * qb
+        - a0 / 6.0 * pb
+        + 5.0 * mu / 16.0 * b1 * pb
+        + k1
+        * (
+            0.75 * mu * a0 * a0
+            - m2 * a0 * b1
+            - 0.5 * a0 * b1
+            - a0 * qb / 6.0
+            + 0.25 * mu * a1 * a1
+            + 0.5 * mu * b1 * b1
+            + mu / 16.0 * a1 * pb
+            + mu / 16.0 * b1 * qb
+        )
+    )
+    q = (
+        0.25 * d * (1.0 + m2)
+        - theta0 * (lam / 3.0 + mu / 6.0 * pb)
+        - theta_t * (0.25 * lam + 0.125 * mu * pb)
+        - 0.5 * lam * lam
+        + lam * (k1 * (a0 / 3.0 - 0.25 * mu * b1) - 0.5 * mu * a1)
+        - 0.25 * m2 * a0 * a0
+        + mu / 3.0 * a0 * b1
+        - (0.125 + 3.0 / 16.0 * m2) * a1 * a1
+        - (0.125 + m2 / 16.0) * b1 * b1
+        + 0.25 * a1 * pb
+        + (mu / 3.0 * a0 - 0.25 * b1) * qb
+        - 0.125 * (pb * pb + qb * qb)
+        + k1 * (mu / 6.0 * a0 * a1 + mu / 6.0 * a0 * pb - 0.125 * m2 * a1 * b1 - 0.125 * a1 * qb - 0.125 * b1 * pb)
+    )
     return t, h, y, q
 
 
-@njit(inline='always')
+@njit(inline="always")
 def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, out, o=0, oo=0):
     """Tail-rotor loads about its hub in body axes (TM-84281 App. D with T3 and T4).
 
@@ -101,7 +155,7 @@ def tail_rotor(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o
     tail_rotor_loads(rp, theta0, st, lam, nu, ct, flag, out, o, oo)
 
 
-@njit(inline='always')
+@njit(inline="always")
 def tail_rotor_inflow_problem(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0, top_forward, o=0):
     """First half of :func:`tail_rotor`: T3 to TR hub-wind axes, quasi-static flapping, the inflow problem.
 
@@ -131,11 +185,31 @@ def tail_rotor_inflow_problem(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0,
     a1_0, b1_0, da1, db1 = tail_rotor_flapping_in_lambda(gam, k1, mu, a0, theta0, tt, pb, qb)
     tc0 = tail_rotor_forces(mu, 0.0, pb, qb, theta0, tt, k1, a0, a1_0, b1_0, 0.0)[0]
     tc1 = 0.5 + 0.5 * k1 * mu * db1
-    return (mu, mu_z, f0 * tc0 / rho_a, f0 * tc1 / rho_a, sgn, cb, sb, pb, qb, a1_0, b1_0, da1, db1, f0, rho_a,
-            vr, k1, tt, a0, R)
+    return (
+        mu,
+        mu_z,
+        f0 * tc0 / rho_a,
+        f0 * tc1 / rho_a,
+        sgn,
+        cb,
+        sb,
+        pb,
+        qb,
+        a1_0,
+        b1_0,
+        da1,
+        db1,
+        f0,
+        rho_a,
+        vr,
+        k1,
+        tt,
+        a0,
+        R,
+    )
 
 
-@njit(inline='always')
+@njit(inline="always")
 def tail_rotor_loads(rp, theta0, st, lam, nu, ct, flag, out, o=0, oo=0):
     """Second half of :func:`tail_rotor`: flapping, forces (TM-84281 App. D) and T4 from the inflow solution."""
     mu, _mu_z, _ct0, _ctl, sgn, cb, sb, pb, qb, a1_0, b1_0, da1, db1, f0, rho_a, vr, k1, tt, a0, R = st

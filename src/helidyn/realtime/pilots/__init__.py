@@ -34,6 +34,7 @@ Modules: :mod:`~helidyn.realtime.pilots.base` (the control vector, its travel an
 :mod:`~helidyn.realtime.pilots.network` (the sources).  The pygame event queue is
 described in :mod:`helidyn.realtime.pilots.base`.
 """
+
 from __future__ import annotations
 
 from helidyn.realtime.pilots.base import CENTRED_CONTROLS, CONTROL_NAMES, LEVER_CONTROLS, PilotSource, control_travel

@@ -21,6 +21,7 @@ drain the whole queue once per frame itself and pass each source its events thro
 usually FlightGear's, and without that hint SDL stops reporting the joystick as soon as
 no pygame window has the focus.
 """
+
 from __future__ import annotations
 
 import math
@@ -58,6 +59,7 @@ _IDX = {n: i for i, n in enumerate(CONTROL_NAMES)}
 # Travel
 # ---------------------------------------------------------------------------------------
 
+
 def control_travel(aircraft: Any = None) -> np.ndarray:
     """Travel of the five controls as a (5, 2) array of (low, high).
 
@@ -83,6 +85,7 @@ def control_travel(aircraft: Any = None) -> np.ndarray:
 # ---------------------------------------------------------------------------------------
 # Base class
 # ---------------------------------------------------------------------------------------
+
 
 class PilotSource:
     """Common part of the pilot sources: travel, held controls, counters, clamping.
@@ -113,8 +116,7 @@ class PilotSource:
         out = (u < lo) | (u > hi)
         if out.any():
             i = int(np.argmax(out))
-            raise ValueError(f"initial {CONTROL_NAMES[i]} = {u[i]!r} is outside its travel "
-                             f"[{lo[i]:g}, {hi[i]:g}]")
+            raise ValueError(f"initial {CONTROL_NAMES[i]} = {u[i]!r} is outside its travel [{lo[i]:g}, {hi[i]:g}]")
         self.initial = u.copy()
         self._u = u.copy()
         self._n_malformed = 0
@@ -171,6 +173,7 @@ class PilotSource:
 # pygame helpers
 # ---------------------------------------------------------------------------------------
 
+
 def _pygame():
     """Import and initialise pygame on first use, with a clear error when it is missing."""
     # Must be set before SDL's joystick subsystem starts (see the module docstring).
@@ -183,8 +186,10 @@ def _pygame():
         try:
             pygame.display.init()  # the event queue belongs to the video subsystem
         except pygame.error as exc:
-            raise RuntimeError(f"pygame cannot start its video subsystem ({exc}); on a machine "
-                               "without a display set SDL_VIDEODRIVER=dummy") from exc
+            raise RuntimeError(
+                f"pygame cannot start its video subsystem ({exc}); on a machine "
+                "without a display set SDL_VIDEODRIVER=dummy"
+            ) from exc
     if not pygame.joystick.get_init():
         pygame.joystick.init()
     return pygame

@@ -2,6 +2,7 @@
 
 pygame is imported when a :class:`JoystickPilot` is made, not with this module.
 """
+
 from __future__ import annotations
 
 import math
@@ -10,8 +11,13 @@ from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from helidyn.realtime.pilots.base import _IDX, LEVER_CONTROLS, PilotSource, _event_getter, _pygame
-from helidyn.realtime.pilots.joystick_mapping import (_BUTTON_KEYS, AxisMapping, JoystickMapping, MappingError,
-                                                      load_joystick_mapping)
+from helidyn.realtime.pilots.joystick_mapping import (
+    _BUTTON_KEYS,
+    AxisMapping,
+    JoystickMapping,
+    MappingError,
+    load_joystick_mapping,
+)
 from helidyn.realtime.pilots.shaping import lever_axis, shape_axis
 
 __all__ = ["JoystickPilot"]
@@ -20,6 +26,7 @@ __all__ = ["JoystickPilot"]
 # ---------------------------------------------------------------------------------------
 # Joystick
 # ---------------------------------------------------------------------------------------
+
 
 class JoystickPilot(PilotSource):
     """A joystick or HOTAS through pygame, configured by a :class:`JoystickMapping`.
@@ -60,12 +67,25 @@ class JoystickPilot(PilotSource):
     :attr:`n_malformed` and held.
     """
 
-    _EVENT_NAMES = ("JOYAXISMOTION", "JOYBALLMOTION", "JOYHATMOTION", "JOYBUTTONDOWN", "JOYBUTTONUP",
-                    "JOYDEVICEADDED", "JOYDEVICEREMOVED")
+    _EVENT_NAMES = (
+        "JOYAXISMOTION",
+        "JOYBALLMOTION",
+        "JOYHATMOTION",
+        "JOYBUTTONDOWN",
+        "JOYBUTTONUP",
+        "JOYDEVICEADDED",
+        "JOYDEVICEREMOVED",
+    )
 
-    def __init__(self, mapping: JoystickMapping | str | os.PathLike | Mapping[str, Any], aircraft: Any = None,
-                 *, initial=None, joystick: Any = None,
-                 event_source: Callable[[], Iterable[Any]] | None = None) -> None:
+    def __init__(
+        self,
+        mapping: JoystickMapping | str | os.PathLike | Mapping[str, Any],
+        aircraft: Any = None,
+        *,
+        initial=None,
+        joystick: Any = None,
+        event_source: Callable[[], Iterable[Any]] | None = None,
+    ) -> None:
         super().__init__(aircraft, initial)
         if isinstance(mapping, JoystickMapping):
             self.mapping = mapping
@@ -82,7 +102,7 @@ class JoystickPilot(PilotSource):
         self._check_device(self.joystick)
         self.connected = True
         self.disconnects = 0
-        self.centre = self.initial.copy()       # centres of lon, lat, ped (col/throttle unused)
+        self.centre = self.initial.copy()  # centres of lon, lat, ped (col/throttle unused)
         self._trim_hold = False
         self.n_trims = 0
         self.n_throttle_toggles = 0
@@ -93,8 +113,9 @@ class JoystickPilot(PilotSource):
         m = self.mapping
         count = pg.joystick.get_count()
         if count == 0:
-            raise RuntimeError(f"{m.source}: no joystick found (pygame sees 0 devices); "
-                               "plug one in or use KeyboardPilot")
+            raise RuntimeError(
+                f"{m.source}: no joystick found (pygame sees 0 devices); plug one in or use KeyboardPilot"
+            )
         if m.device_name:
             names = [pg.joystick.Joystick(i).get_name() for i in range(count)]
             for i, nm in enumerate(names):
@@ -105,8 +126,9 @@ class JoystickPilot(PilotSource):
                 raise RuntimeError(f"{m.source}: no joystick name contains {m.device_name!r}; found {names}")
         else:
             if m.device_index >= count:
-                raise RuntimeError(f"{m.source}: device.index = {m.device_index} but pygame sees only "
-                                   f"{count} joystick(s)")
+                raise RuntimeError(
+                    f"{m.source}: device.index = {m.device_index} but pygame sees only {count} joystick(s)"
+                )
             js = pg.joystick.Joystick(m.device_index)
         if hasattr(js, "init"):
             js.init()
@@ -117,14 +139,18 @@ class JoystickPilot(PilotSource):
         n_axes = js.get_numaxes()
         for am in m.axes.values():
             if am.axis >= n_axes:
-                raise MappingError(m.source, f"axes.{am.control}.axis",
-                                   f"axis {am.axis} does not exist: the joystick has {n_axes} axes (0..{n_axes - 1})")
+                raise MappingError(
+                    m.source,
+                    f"axes.{am.control}.axis",
+                    f"axis {am.axis} does not exist: the joystick has {n_axes} axes (0..{n_axes - 1})",
+                )
         n_buttons = js.get_numbuttons()
         for key, attr in _BUTTON_KEYS.items():
             b = getattr(m, attr)
             if b is not None and b >= n_buttons:
-                raise MappingError(m.source, f"buttons.{key}",
-                                   f"button {b} does not exist: the joystick has {n_buttons} buttons")
+                raise MappingError(
+                    m.source, f"buttons.{key}", f"button {b} does not exist: the joystick has {n_buttons} buttons"
+                )
 
     def close(self) -> None:
         if self._owns_joystick and self.joystick is not None and hasattr(self.joystick, "quit"):

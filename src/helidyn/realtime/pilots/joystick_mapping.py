@@ -4,6 +4,7 @@
 validates the same layout given as nested dicts.  Every problem raises a
 :class:`MappingError` naming the file, the key and what is allowed.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,6 +23,7 @@ __all__ = ["MappingError", "AxisMapping", "JoystickMapping", "load_joystick_mapp
 # ---------------------------------------------------------------------------------------
 # Joystick mapping file
 # ---------------------------------------------------------------------------------------
+
 
 class MappingError(ValueError):
     """A problem in a joystick mapping, naming the file, the key and what is allowed."""
@@ -69,8 +71,11 @@ class JoystickMapping:
 
 
 _AXIS_KEYS = {"axis", "invert", "dead_zone", "expo", "scale"}
-_BUTTON_KEYS = {"cyclic_trim": "cyclic_trim_button", "trim_reset": "trim_reset_button",
-                "throttle_toggle": "throttle_toggle_button"}
+_BUTTON_KEYS = {
+    "cyclic_trim": "cyclic_trim_button",
+    "trim_reset": "trim_reset_button",
+    "throttle_toggle": "throttle_toggle_button",
+}
 
 
 def _index(source: str, key: str, value: Any) -> int:
@@ -104,8 +109,11 @@ def _parse_mapping(data: Mapping[str, Any], source: str) -> JoystickMapping:
     data = _table(source, "(top level)", data)
     unknown = set(data) - {"device", "axes", "buttons", "trim"}
     if unknown:
-        raise MappingError(source, ", ".join(sorted(unknown)),
-                           "unknown section; sections are [device], [axes.<control>], [buttons], [trim]")
+        raise MappingError(
+            source,
+            ", ".join(sorted(unknown)),
+            "unknown section; sections are [device], [axes.<control>], [buttons], [trim]",
+        )
     device = _table(source, "[device]", data.get("device", {}))
     bad = set(device) - {"index", "name"}
     if bad:
@@ -121,13 +129,13 @@ def _parse_mapping(data: Mapping[str, Any], source: str) -> JoystickMapping:
     for control, spec in axes_in.items():
         where = f"axes.{control}"
         if control not in _IDX:
-            raise MappingError(source, where, f"unknown control {control!r}; controls are "
-                               f"{', '.join(CONTROL_NAMES)}")
+            raise MappingError(source, where, f"unknown control {control!r}; controls are {', '.join(CONTROL_NAMES)}")
         spec = _table(source, where, spec)
         bad = set(spec) - _AXIS_KEYS
         if bad:
-            raise MappingError(source, f"{where}.{sorted(bad)[0]}",
-                               f"unknown key; keys are {', '.join(sorted(_AXIS_KEYS))}")
+            raise MappingError(
+                source, f"{where}.{sorted(bad)[0]}", f"unknown key; keys are {', '.join(sorted(_AXIS_KEYS))}"
+            )
         if "axis" not in spec:
             raise MappingError(source, f"{where}.axis", "missing; give the pygame axis index")
         axis = _index(source, f"{where}.axis", spec["axis"])
@@ -142,8 +150,12 @@ def _parse_mapping(data: Mapping[str, Any], source: str) -> JoystickMapping:
         dead_zone = _real(source, f"{where}.dead_zone", spec.get("dead_zone", 0.0), 0.0, dz_hi, False, True)
         if lever and ("expo" in spec or "scale" in spec):
             key = "expo" if "expo" in spec else "scale"
-            raise MappingError(source, f"{where}.{key}", f"applies to centred axes ({', '.join(CENTRED_CONTROLS)}) "
-                               f"only; {control} is a lever mapped onto its whole travel")
+            raise MappingError(
+                source,
+                f"{where}.{key}",
+                f"applies to centred axes ({', '.join(CENTRED_CONTROLS)}) "
+                f"only; {control} is a lever mapped onto its whole travel",
+            )
         expo = _real(source, f"{where}.expo", spec.get("expo", 0.0), 0.0, 1.0, False, False)
         scale = _real(source, f"{where}.scale", spec.get("scale", 1.0), 0.0, 1.0, True, False)
         axes[control] = AxisMapping(control, axis, invert, dead_zone, expo, scale)
@@ -153,23 +165,26 @@ def _parse_mapping(data: Mapping[str, Any], source: str) -> JoystickMapping:
     seen: dict[int, str] = {}
     for key, value in buttons_in.items():
         if key not in _BUTTON_KEYS:
-            raise MappingError(source, f"buttons.{key}", f"unknown button function; functions are "
-                               f"{', '.join(_BUTTON_KEYS)}")
+            raise MappingError(
+                source, f"buttons.{key}", f"unknown button function; functions are {', '.join(_BUTTON_KEYS)}"
+            )
         b = _index(source, f"buttons.{key}", value)
         if b in seen:
             raise MappingError(source, f"buttons.{key}", f"button {b} is already used for {seen[b]!r}")
         seen[b] = key
         buttons[_BUTTON_KEYS[key]] = b
     if "throttle_toggle_button" in buttons and "throttle" in axes:
-        raise MappingError(source, "buttons.throttle_toggle",
-                           "the throttle is also mapped to an axis; use one or the other")
+        raise MappingError(
+            source, "buttons.throttle_toggle", "the throttle is also mapped to an axis; use one or the other"
+        )
     trim = _table(source, "[trim]", data.get("trim", {}))
     bad = set(trim) - {"recentre"}
     if bad:
         raise MappingError(source, f"trim.{sorted(bad)[0]}", "unknown key; keys are recentre")
     recentre = _real(source, "trim.recentre", trim.get("recentre", 0.1), 0.0, 1.0, True, True)
-    return JoystickMapping(axes=axes, device_index=index, device_name=name, trim_recentre=recentre,
-                           source=source, **buttons)
+    return JoystickMapping(
+        axes=axes, device_index=index, device_name=name, trim_recentre=recentre, source=source, **buttons
+    )
 
 
 def load_joystick_mapping(path: str | os.PathLike) -> JoystickMapping:

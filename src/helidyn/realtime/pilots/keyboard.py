@@ -2,6 +2,7 @@
 
 pygame is imported when a :class:`KeyboardPilot` is made, not with this module.
 """
+
 from __future__ import annotations
 
 import math
@@ -10,8 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from helidyn.realtime.pilots.base import _IDX, CENTRED_CONTROLS, PilotSource, _event_getter, _pygame
 from helidyn.model.indices import NU
+from helidyn.realtime.pilots.base import _IDX, CENTRED_CONTROLS, PilotSource, _event_getter, _pygame
 
 __all__ = ["KeyboardPilot"]
 
@@ -19,6 +20,7 @@ __all__ = ["KeyboardPilot"]
 # ---------------------------------------------------------------------------------------
 # Keyboard
 # ---------------------------------------------------------------------------------------
+
 
 class KeyboardPilot(PilotSource):
     """Keyboard flying through pygame key events, with rate-limited controls.
@@ -48,14 +50,33 @@ class KeyboardPilot(PilotSource):
     controls.  Without ``t``, each call advances by ``frame_dt``.
     """
 
-    _DEFAULT_KEYS = {"lon-": "K_UP", "lon+": "K_DOWN", "lat-": "K_LEFT", "lat+": "K_RIGHT",
-                     "col+": "K_w", "col-": "K_s", "ped-": "K_a", "ped+": "K_d",
-                     "cyclic_trim": "K_t", "throttle_toggle": None, "pause": "K_p", "reset": "K_r"}
+    _DEFAULT_KEYS = {
+        "lon-": "K_UP",
+        "lon+": "K_DOWN",
+        "lat-": "K_LEFT",
+        "lat+": "K_RIGHT",
+        "col+": "K_w",
+        "col-": "K_s",
+        "ped-": "K_a",
+        "ped+": "K_d",
+        "cyclic_trim": "K_t",
+        "throttle_toggle": None,
+        "pause": "K_p",
+        "reset": "K_r",
+    }
 
-    def __init__(self, aircraft: Any = None, *, initial=None, rate: float | Mapping[str, float] = 0.25,
-                 centring: float | Mapping[str, float] = 0.5, keys: Mapping[str, int | None] | None = None,
-                 event_source: Callable[[], Iterable[Any]] | None = None, frame_dt: float = 0.01,
-                 max_dt: float = 0.1) -> None:
+    def __init__(
+        self,
+        aircraft: Any = None,
+        *,
+        initial=None,
+        rate: float | Mapping[str, float] = 0.25,
+        centring: float | Mapping[str, float] = 0.5,
+        keys: Mapping[str, int | None] | None = None,
+        event_source: Callable[[], Iterable[Any]] | None = None,
+        frame_dt: float = 0.01,
+        max_dt: float = 0.1,
+    ) -> None:
         super().__init__(aircraft, initial)
         pg = _pygame()
         self._pg = pg
@@ -70,7 +91,7 @@ class KeyboardPilot(PilotSource):
         if len(self._action) != sum(v is not None for v in self.keys.values()):
             raise ValueError("KeyboardPilot: one key is bound to two functions")
         span = self.travel[:, 1] - self.travel[:, 0]
-        self.rate = self._per_control("rate", rate) * span           # in/s
+        self.rate = self._per_control("rate", rate) * span  # in/s
         self.centring = self._per_control("centring", centring) * span  # in/s
         for name, v in (("frame_dt", frame_dt), ("max_dt", max_dt)):
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
@@ -80,7 +101,7 @@ class KeyboardPilot(PilotSource):
         self._focus_lost = getattr(pg, "WINDOWFOCUSLOST", None)
         self._events = event_source or _event_getter(pg, types)
         self.centre = self.initial.copy()
-        self.commands: list[str] = []   # "pause" / "reset" key presses, drained by the loop's owner
+        self.commands: list[str] = []  # "pause" / "reset" key presses, drained by the loop's owner
         self._held: set[str] = set()
         self._last_t: float | None = None
 

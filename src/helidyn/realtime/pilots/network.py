@@ -4,6 +4,7 @@
 (:class:`helidyn.io.flightgear.udp.ControlsReceiver`) onto the controls; :class:`JsonPilot`
 takes the JSON control protocol (:class:`helidyn.io.pilot_json.PilotJsonReceiver`).
 """
+
 from __future__ import annotations
 
 import math
@@ -23,9 +24,14 @@ __all__ = ["FlightGearPilot", "JsonPilot"]
 # Travel in the terms of the network protocols
 # ---------------------------------------------------------------------------------------
 
+
 def _travel_limits(travel: np.ndarray) -> TravelLimits:
-    return TravelLimits(lon=tuple(travel[_IDX["lon"]]), col=tuple(travel[_IDX["col"]]),
-                        lat=tuple(travel[_IDX["lat"]]), ped=tuple(travel[_IDX["ped"]]))
+    return TravelLimits(
+        lon=tuple(travel[_IDX["lon"]]),
+        col=tuple(travel[_IDX["col"]]),
+        lat=tuple(travel[_IDX["lat"]]),
+        ped=tuple(travel[_IDX["ped"]]),
+    )
 
 
 def _from_normalised(n: float, lo: float, hi: float) -> float:
@@ -36,6 +42,7 @@ def _from_normalised(n: float, lo: float, hi: float) -> float:
 # ---------------------------------------------------------------------------------------
 # Network
 # ---------------------------------------------------------------------------------------
+
 
 class FlightGearPilot(PilotSource):
     """Controls from FlightGear's ``--native-ctrls`` packets (FGNetCtrls v27).
@@ -68,8 +75,16 @@ class FlightGearPilot(PilotSource):
         Default: a new one bound to ``host:port`` (closed by :meth:`close`).
     """
 
-    def __init__(self, aircraft: Any = None, *, initial=None, receiver: ControlsReceiver | None = None,
-                 host: str = "127.0.0.1", port: int = DEFAULT_CTRLS_PORT, use_trim: bool = True) -> None:
+    def __init__(
+        self,
+        aircraft: Any = None,
+        *,
+        initial=None,
+        receiver: ControlsReceiver | None = None,
+        host: str = "127.0.0.1",
+        port: int = DEFAULT_CTRLS_PORT,
+        use_trim: bool = True,
+    ) -> None:
         super().__init__(aircraft, initial)
         self._owns = receiver is None
         self.receiver = receiver if receiver is not None else ControlsReceiver(host=host, port=port)
@@ -135,12 +150,20 @@ class JsonPilot(PilotSource):
         Default: a new one bound to ``host:port`` with this aircraft's travel.
     """
 
-    def __init__(self, aircraft: Any = None, *, initial=None, receiver: PilotJsonReceiver | None = None,
-                 host: str = "127.0.0.1", port: int = DEFAULT_JSON_PORT) -> None:
+    def __init__(
+        self,
+        aircraft: Any = None,
+        *,
+        initial=None,
+        receiver: PilotJsonReceiver | None = None,
+        host: str = "127.0.0.1",
+        port: int = DEFAULT_JSON_PORT,
+    ) -> None:
         super().__init__(aircraft, initial)
         self._owns = receiver is None
-        self.receiver = receiver if receiver is not None else PilotJsonReceiver(
-            _travel_limits(self.travel), host=host, port=port)
+        self.receiver = (
+            receiver if receiver is not None else PilotJsonReceiver(_travel_limits(self.travel), host=host, port=port)
+        )
 
     @property
     def n_malformed(self) -> int:
@@ -156,7 +179,7 @@ class JsonPilot(PilotSource):
         cmd = self.receiver.poll()
         if cmd is None:
             return
-        for name, v in zip(("lon", "col", "lat", "ped"), cmd.as_array()):
+        for name, v in zip(("lon", "col", "lat", "ped"), cmd.as_array(), strict=False):
             self._set(name, float(v))  # a receiver with wider limits is clamped here (and counted)
         if cmd.throttle is not None:
             self._set("throttle", float(cmd.throttle))

@@ -4,6 +4,7 @@
 expo.  :func:`lever_axis` serves the levers (collective, throttle): 0..1 with a dead band
 at each end.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,6 +15,7 @@ __all__ = ["shape_axis", "lever_axis"]
 # ---------------------------------------------------------------------------------------
 # Axis shaping
 # ---------------------------------------------------------------------------------------
+
 
 def shape_axis(value: float, *, invert: bool = False, dead_zone: float = 0.0, expo: float = 0.0) -> float:
     """Shape a centred axis reading (-1..1) into a stick command (-1..1).

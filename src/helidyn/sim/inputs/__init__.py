@@ -79,8 +79,14 @@ CONTROL_NAMES = ("lon", "col", "lat", "ped")
 # ---------------------------------------------------------------------------------------
 
 
-def _number(owner: str, name: str, value: Any, unit: str, *, rule: str = "any",
-            ) -> float:
+def _number(
+    owner: str,
+    name: str,
+    value: Any,
+    unit: str,
+    *,
+    rule: str = "any",
+) -> float:
     """Return ``value`` as float or raise one ValueError that says what is allowed.
 
     ``rule`` is one of ``"any"`` (finite), ``">0"`` (finite, positive) or ``">=0"``.
@@ -191,7 +197,7 @@ class Input:
         with open(path, "w", newline="", encoding="utf-8") as fh:
             writer = csv.writer(fh)
             writer.writerow(["time_s", "value_in"])
-            for ti, vi in zip(t, values):
+            for ti, vi in zip(t, values, strict=False):
                 writer.writerow([repr(float(ti)), repr(float(vi))])
 
 
@@ -239,8 +245,7 @@ class Pulse(Input):
         Full control travel, in; makes ``amplitude`` a percentage of it.
     """
 
-    def __init__(self, start: float, amplitude: float, width: float, *,
-                 percent_of: float | None = None) -> None:
+    def __init__(self, start: float, amplitude: float, width: float, *, percent_of: float | None = None) -> None:
         self.start = _number("Pulse", "start", start, "s")
         self.amplitude = _amplitude("Pulse", amplitude, percent_of)
         self.width = _number("Pulse", "width", width, "s", rule=">0")
@@ -280,8 +285,15 @@ class MultiStep(Input):
         Full control travel, in; makes ``amplitude`` a percentage of it.
     """
 
-    def __init__(self, start: float, amplitude: float, dt: float,
-                 pattern: Sequence[float] = (3, 2, 1, 1), *, percent_of: float | None = None) -> None:
+    def __init__(
+        self,
+        start: float,
+        amplitude: float,
+        dt: float,
+        pattern: Sequence[float] = (3, 2, 1, 1),
+        *,
+        percent_of: float | None = None,
+    ) -> None:
         owner = type(self).__name__
         self.start = _number(owner, "start", start, "s")
         self.amplitude = _amplitude(owner, amplitude, percent_of)
@@ -294,8 +306,7 @@ class MultiStep(Input):
             ) from None
         if not items:
             raise ValueError(f"{owner}: pattern = {pattern!r} is invalid; pattern needs at least one step")
-        self.pattern = tuple(_number(owner, f"pattern[{k}]", p, "units of dt", rule=">0")
-                             for k, p in enumerate(items))
+        self.pattern = tuple(_number(owner, f"pattern[{k}]", p, "units of dt", rule=">0") for k, p in enumerate(items))
         # Boundaries relative to start: 0, p0*dt, (p0+p1)*dt, ...
         self._edges = np.concatenate(([0.0], np.cumsum(self.pattern) * self.dt))
         self._signs = np.array([1.0 if k % 2 == 0 else -1.0 for k in range(len(self.pattern))])
@@ -313,8 +324,10 @@ class MultiStep(Input):
         return np.where(inside, self.amplitude * sign, 0.0)
 
     def __repr__(self) -> str:
-        return (f"{type(self).__name__}(start={self.start!r}, amplitude={self.amplitude!r}, "
-                f"dt={self.dt!r}, pattern={self.pattern!r})")
+        return (
+            f"{type(self).__name__}(start={self.start!r}, amplitude={self.amplitude!r}, "
+            f"dt={self.dt!r}, pattern={self.pattern!r})"
+        )
 
 
 class Doublet(MultiStep):
@@ -332,8 +345,7 @@ class Doublet(MultiStep):
         Full control travel, in; makes ``amplitude`` a percentage of it.
     """
 
-    def __init__(self, start: float, amplitude: float, width: float, *,
-                 percent_of: float | None = None) -> None:
+    def __init__(self, start: float, amplitude: float, width: float, *, percent_of: float | None = None) -> None:
         # Check width here, so an error names the parameter the caller actually gave.
         width = _number("Doublet", "width", width, "s", rule=">0")
         super().__init__(start, amplitude, width, (1, 1), percent_of=percent_of)
@@ -358,8 +370,7 @@ class Ramp(Input):
         Full control travel, in; makes ``amplitude`` a percentage of it.
     """
 
-    def __init__(self, start: float, amplitude: float, duration: float, *,
-                 percent_of: float | None = None) -> None:
+    def __init__(self, start: float, amplitude: float, duration: float, *, percent_of: float | None = None) -> None:
         self.start = _number("Ramp", "start", start, "s")
         self.amplitude = _amplitude("Ramp", amplitude, percent_of)
         self._duration = _number("Ramp", "duration", duration, "s", rule=">0")
@@ -408,8 +419,17 @@ class Sweep(Input):
         Full control travel, in; makes ``amplitude`` a percentage of it.
     """
 
-    def __init__(self, start: float, amplitude: float, f0: float, f1: float, duration: float,
-                 fade: float = 0.0, *, percent_of: float | None = None) -> None:
+    def __init__(
+        self,
+        start: float,
+        amplitude: float,
+        f0: float,
+        f1: float,
+        duration: float,
+        fade: float = 0.0,
+        *,
+        percent_of: float | None = None,
+    ) -> None:
         self.start = _number("Sweep", "start", start, "s")
         self.amplitude = _amplitude("Sweep", amplitude, percent_of)
         self.f0 = _number("Sweep", "f0", f0, "Hz", rule=">0")
@@ -455,8 +475,10 @@ class Sweep(Input):
         return np.where(inside, self.amplitude * envelope * np.sin(phi), 0.0)
 
     def __repr__(self) -> str:
-        return (f"Sweep(start={self.start!r}, amplitude={self.amplitude!r}, f0={self.f0!r}, "
-                f"f1={self.f1!r}, duration={self._duration!r}, fade={self.fade!r})")
+        return (
+            f"Sweep(start={self.start!r}, amplitude={self.amplitude!r}, f0={self.f0!r}, "
+            f"f1={self.f1!r}, duration={self._duration!r}, fade={self.fade!r})"
+        )
 
 
 class Sum(Input):
@@ -577,9 +599,17 @@ class CsvInput(Input):
         Largest ``|value|``, in.
     """
 
-    def __init__(self, path: str | os.PathLike, time_column: int | str = 0, value_column: int | str = 1,
-                 *, start: float | None = None, scale: float = 1.0, percent_of: float | None = None,
-                 delimiter: str = ",") -> None:
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        time_column: int | str = 0,
+        value_column: int | str = 1,
+        *,
+        start: float | None = None,
+        scale: float = 1.0,
+        percent_of: float | None = None,
+        delimiter: str = ",",
+    ) -> None:
         self.path = os.fspath(path)
         scale = _number("CsvInput", "scale", scale, "dimensionless")
         if percent_of is not None:
@@ -614,15 +644,18 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def _read_csv_columns(path: str, time_column: int | str, value_column: int | str,
-                      delimiter: str) -> tuple[np.ndarray, np.ndarray]:
+def _read_csv_columns(
+    path: str, time_column: int | str, value_column: int | str, delimiter: str
+) -> tuple[np.ndarray, np.ndarray]:
     """Read two numeric columns; every failure becomes one ValueError naming the file."""
     where = f"CsvInput: file {path!r}"
     try:
         # utf-8-sig strips the byte-order mark that spreadsheet programs write.
         with open(path, newline="", encoding="utf-8-sig") as fh:
-            rows = [(n, [field.strip() for field in row])
-                    for n, row in enumerate(csv.reader(fh, delimiter=delimiter), start=1)]
+            rows = [
+                (n, [field.strip() for field in row])
+                for n, row in enumerate(csv.reader(fh, delimiter=delimiter), start=1)
+            ]
     except FileNotFoundError:
         raise ValueError(f"{where} does not exist; give the path of an existing CSV file") from None
     except IsADirectoryError:
@@ -630,8 +663,7 @@ def _read_csv_columns(path: str, time_column: int | str, value_column: int | str
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise ValueError(f"{where} cannot be read as UTF-8 CSV text: {exc}") from None
 
-    rows = [(n, row) for n, row in rows
-            if any(row) and not row[0].startswith("#")]
+    rows = [(n, row) for n, row in rows if any(row) and not row[0].startswith("#")]
     if not rows:
         raise ValueError(f"{where} is empty; it needs at least one data row 'time, value'")
 
@@ -674,9 +706,7 @@ def _read_csv_columns(path: str, time_column: int | str, value_column: int | str
                     f"{where}, line {line}: {role} {text!r} is not a number; {role}s must be finite numbers"
                 ) from None
             if not math.isfinite(x):
-                raise ValueError(
-                    f"{where}, line {line}: {role} {text!r} is not finite; {role}s must be finite numbers"
-                )
+                raise ValueError(f"{where}, line {line}: {role} {text!r} is not finite; {role}s must be finite numbers")
             out[k] = x
 
     steps = np.diff(times)
@@ -707,10 +737,11 @@ class ControlInputs:
     for a scalar ``t``, or ``(4,) + t.shape`` for an array of times.
     """
 
-    def __init__(self, lon: Input | None = None, col: Input | None = None,
-                 lat: Input | None = None, ped: Input | None = None) -> None:
+    def __init__(
+        self, lon: Input | None = None, col: Input | None = None, lat: Input | None = None, ped: Input | None = None
+    ) -> None:
         self._inputs: dict[str, Input | None] = {}
-        for name, inp in zip(CONTROL_NAMES, (lon, col, lat, ped)):
+        for name, inp in zip(CONTROL_NAMES, (lon, col, lat, ped), strict=False):
             if inp is not None and not isinstance(inp, Input):
                 raise ValueError(f"ControlInputs: {name} = {inp!r} is invalid; it must be an Input or None")
             self._inputs[name] = inp

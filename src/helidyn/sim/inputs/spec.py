@@ -4,6 +4,7 @@ A written input is a kind name and its parameters, e.g. ``{"kind": "doublet", "a
 "start": 1, "width": 1}`` in a study file, or ``lon=doublet,amplitude=0.5,start=1,width=1`` on the
 command line.  An ``amplitude`` may be given as a percentage of the control's full travel (``"5%"``).
 """
+
 from __future__ import annotations
 
 from typing import Any
@@ -12,8 +13,14 @@ from helidyn.sim.inputs import CONTROL_NAMES, CsvInput, Doublet, Input, MultiSte
 
 #: input kind name -> signal class (the one table; ``3211`` is the classic multistep)
 KINDS: dict[str, type[Input]] = {
-    "step": Step, "pulse": Pulse, "doublet": Doublet, "3211": MultiStep, "multistep": MultiStep,
-    "ramp": Ramp, "sweep": Sweep, "csv": CsvInput,
+    "step": Step,
+    "pulse": Pulse,
+    "doublet": Doublet,
+    "3211": MultiStep,
+    "multistep": MultiStep,
+    "ramp": Ramp,
+    "sweep": Sweep,
+    "csv": CsvInput,
 }
 #: parameters that are text, not numbers (per kind)
 TEXT_PARAMETERS: dict[str, tuple[str, ...]] = {"csv": ("path", "file")}
