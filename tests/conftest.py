@@ -27,6 +27,13 @@ def pytest_collection_modifyitems(config, items):
     items.sort(key=tier)  # stable: the order within a tier is the files' order
 
 
+@pytest.fixture(autouse=True)
+def _compiled_before_processes(request):
+    """Tests that start helidyn processes (marker ``subprocess``) get the compiled model cached first."""
+    if request.node.get_closest_marker("subprocess") is not None:
+        request.getfixturevalue("warm_cache")
+
+
 @pytest.fixture(scope="session")
 def ah1g():
     """The built-in AH-1G configuration (TM-84281 Table J-1)."""

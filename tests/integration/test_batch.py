@@ -70,6 +70,7 @@ def test_divergent_vehicle_stops_alone(trims):
 
 
 @pytest.mark.skipif(DISABLED, reason="allocation statistics exist only for the compiled path")
+@pytest.mark.subprocess
 def test_no_allocation_inside_the_compiled_step_loop():
     """The NRT allocation count of a compiled run does not depend on its length: nothing is
     allocated per step (numba's allocation statistics, enabled in a subprocess)."""

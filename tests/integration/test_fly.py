@@ -73,6 +73,8 @@ def test_fdm_state_fields():
     assert st.az_pilot_fps2 == pytest.approx(-32.17, rel=0.02)  # 1 g of specific force, up
 
 
+@pytest.mark.subprocess
+@pytest.mark.realtime
 def test_cli_fly_and_replay(tmp_path):
     rec = tmp_path / "cli.csv"
     r = subprocess.run(

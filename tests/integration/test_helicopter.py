@@ -145,6 +145,7 @@ def test_constant_rpm_mode_matches_an_ideal_governor(hover):
     assert np.allclose(r10.x[:, X_Q], r9.x[:, X_Q], atol=0.05 * np.max(np.abs(r9.x[:, X_Q])) + 1e-6)
 
 
+@pytest.mark.subprocess
 def test_compiled_and_python_paths_agree(hover):
     import subprocess
     import sys

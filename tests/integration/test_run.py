@@ -83,6 +83,7 @@ def test_linear_overlay_and_plot(tr60, tmp_path):
     assert os.path.getsize(png) > 20000
 
 
+@pytest.mark.subprocess
 def test_interrupting_a_long_run_leaves_a_valid_partial_csv(tmp_path):
     code = textwrap.dedent(f"""
         from helidyn.analysis.trim import trim

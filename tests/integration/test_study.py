@@ -122,7 +122,7 @@ def warm():
 
 
 @pytest.fixture(scope="module")
-def client(warm):
+def client(warm, warm_cache):
     distributed = pytest.importorskip("distributed")
     import logging
 
@@ -444,6 +444,7 @@ def test_histories_match_metrics(serial):
         assert not np.array_equal(h0["q"], h1["q"])
 
 
+@pytest.mark.cluster
 def test_cluster_results_identical_to_serial(serial, client, tmp_path):
     path, ref_out, _ = serial
     run = S.run_study(path, tmp_path / "dist", scheduler=client, batch_size=2, progress=False)
@@ -462,6 +463,7 @@ def test_cluster_results_identical_to_serial(serial, client, tmp_path):
     assert sum(1 for n in client.run(lambda: len(study_compute._CONTEXTS)).values() if n > 0) == 2
 
 
+@pytest.mark.cluster
 def test_stop_after_n_then_resume_on_cluster(serial, client, tmp_path):
     path, ref_out, _ = serial
     out = tmp_path / "r"
@@ -526,6 +528,7 @@ metrics = ["q"]
 """
 
 
+@pytest.mark.subprocess
 def test_killed_run_resumes_missing_cases_only(tmp_path, warm):
     p = write(tmp_path, LONG)
     out = tmp_path / "out"
@@ -564,6 +567,7 @@ def test_killed_run_resumes_missing_cases_only(tmp_path, warm):
     assert not (out / ".lock").exists()
 
 
+@pytest.mark.subprocess
 def test_terminated_run_writes_finished_cases_and_resumes(tmp_path, warm):
     p = write(tmp_path, LONG)
     out = tmp_path / "out"
