@@ -121,7 +121,7 @@ def bench_model_and_analysis(rows, details, reps):
     from helidyn import load_helicopter
     from helidyn.analysis.linearize import linearize_6dof
     from helidyn.analysis.trim import trim
-    from helidyn.model.helicopter import derivatives_core
+    from helidyn.model.assembly import derivatives_core
     from helidyn.model.indices import NDIAG
     from helidyn.units import kt_to_fps
 

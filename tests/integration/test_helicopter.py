@@ -181,7 +181,7 @@ def test_state_derivative_without_outputs_is_bit_identical(aircraft, options):
     Random states around a 60 kt trim (rates, attitudes, flapping, rotor speed,
     SCAS filter states and a low altitude for the ground paths all perturbed).
     """
-    from helidyn.model.helicopter import derivatives_core, derivatives_state
+    from helidyn.model.assembly import derivatives_core, derivatives_state
     from helidyn.model.indices import NDIAG
     from helidyn.units import FPS_PER_KT
 

@@ -42,6 +42,7 @@ ALLOWED = {("config", "model.layout"), ("config", "model.indices")}
 LONG_OK = {
     "sim/inputs/__init__.py": "the pilot-input signal library",
     "verification/blade_element.py": "the independent blade-element oracle",
+    "config/schema.py": "the Table J-1 schema: one row per configuration parameter",
 }
 
 
@@ -148,8 +149,17 @@ def test_no_globals_writes_and_no_file_opening_in_the_model():
             assert "open(" not in text and "read_text(" not in text and "tomllib" not in text, name
 
 
+def _length_without_imports(path):
+    """Lines of a module, not counting its import statements (the formatter writes one imported name
+    per line, so a module of the compiled core spends a few hundred lines naming index constants)."""
+    text = path.read_text()
+    tree = ast.parse(text)
+    imports = sum(n.end_lineno - n.lineno + 1 for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom)))
+    return len(text.splitlines()) - imports
+
+
 def test_modules_do_one_job():
-    long = {str(p.relative_to(SRC)): len(p.read_text().splitlines()) for _, p in _modules()}
+    long = {str(p.relative_to(SRC)): _length_without_imports(p) for _, p in _modules()}
     over = {k: n for k, n in long.items() if n > 600 and k not in LONG_OK and k != "model/indices.py"}
     assert not over, over
 

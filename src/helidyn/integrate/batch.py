@@ -21,7 +21,7 @@ import numpy as np
 from helidyn._jit import _numba, njit
 from helidyn.integrate.rk4 import rk4_combine, rk4_stage
 from helidyn.model import state
-from helidyn.model.helicopter import derivatives_core, derivatives_state
+from helidyn.model.assembly import derivatives_core, derivatives_state
 from helidyn.model.indices import NDIAG, NDIAG_PUBLIC, NX
 
 prange = range if _numba is None else _numba.prange

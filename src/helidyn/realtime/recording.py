@@ -202,6 +202,7 @@ class FlightRecorder:
         flush_every: int = 100,
     ) -> None:
         self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)  # a new flights folder is made, as simulate() does
         self.header_file = header_path(self.path)
         x0 = np.array(x0, dtype=float)
         if x0.ndim != 1 or len(state_names) != x0.size or len(state_units) != x0.size:

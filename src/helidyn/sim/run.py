@@ -20,8 +20,9 @@ import numpy as np
 from helidyn.integrate.batch import run_compiled
 from helidyn.integrate.rk4 import check_state, rk4_step
 from helidyn.io.tables import CsvStream, write_json
+from helidyn.model.assembly import derivatives_core, derivatives_state
 from helidyn.model.controls import travel_ranges
-from helidyn.model.helicopter import Helicopter, derivatives_core, derivatives_state
+from helidyn.model.helicopter import Helicopter
 from helidyn.model.indices import (
     D_WIND_U,
     NDIAG,
