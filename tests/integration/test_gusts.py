@@ -9,7 +9,8 @@ from helidyn.analysis.trim import trim
 from helidyn.environment.turbulence import DrydenTurbulence
 from helidyn.environment.wind import mean_wind_ned
 from helidyn.model.indices import COMPONENTS, GUST_NAMES, NU, NU_GUST, U_GUST, X_Q, X_Q0, X_U, X_W
-from helidyn.sim.run import simulate, turbulence_switch
+from helidyn.sim.events import turbulence_switch
+from helidyn.sim.run import simulate
 from helidyn.units import FPS_PER_KT
 
 KT = FPS_PER_KT

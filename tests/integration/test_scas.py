@@ -9,8 +9,9 @@ from helidyn.analysis.trim import trim
 from helidyn.config.scas import ScasError, load_scas, scas_from_dict
 from helidyn.integrate.rk4 import rk4
 from helidyn.model.indices import NX, P_SCAS_XREF, X_ACT0, X_P, X_Q, X_U, X_V
+from helidyn.sim.events import scas_switch
 from helidyn.sim.inputs import ControlInputs, Doublet
-from helidyn.sim.run import scas_switch, simulate
+from helidyn.sim.run import simulate
 from helidyn.units import FPS_PER_KT
 
 KT = FPS_PER_KT

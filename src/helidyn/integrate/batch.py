@@ -7,11 +7,15 @@ stores the state and the model outputs (``diag``) of every step and stops a
 vehicle at the first non-finite or runaway state.  :func:`batch_simulate`
 runs N helicopters at once (each its own parameter vector, initial state and
 control history: different trims, inputs, gust histories) with ``prange``;
-every vehicle gets exactly the numbers of the single-vehicle path.
+every vehicle gets exactly the numbers of the single-vehicle path.  Arrays
+reach the compiled code C-contiguous and writeable (:func:`_owned`): numba
+specialises on the array types, and a read-only broadcast view once made the
+batch compile the whole model a second time.
 
 Nothing is allocated inside the step loop: the stage derivatives and the
-model's scratch space are created once per vehicle (test_batch.py checks the
-allocation count does not grow with the number of steps).
+model's scratch space are created once per vehicle
+(tests/integration/test_batch.py checks the allocation count does not grow
+with the number of steps).
 """
 
 from __future__ import annotations
@@ -100,15 +104,15 @@ def run_compiled(prm, x0, controls, dt, limits=None):
     steps (n unless the run diverged,
     then rows after ``n_done`` are not valid).
     """
-    us = np.ascontiguousarray(controls, dtype=float)
+    us = _owned(controls)
     n = us.shape[0] - 1
     xs = np.zeros((n + 1, NX))
     diags = np.zeros((n + 1, NDIAG_PUBLIC))
-    lim = state.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
+    lim = state.RUNAWAY_LIMITS if limits is None else _owned(limits)
     done = _rk4_loop(
-        np.asarray(x0, dtype=float),
+        _owned(x0),
         us,
-        np.asarray(prm, dtype=float),
+        _owned(prm),
         float(dt),
         n,
         lim,
@@ -121,6 +125,8 @@ def run_compiled(prm, x0, controls, dt, limits=None):
 
 @njit(parallel=True, nrt=True, fastmath=False)
 def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
+    """Each vehicle through :func:`_rk4_loop` (the single-vehicle loop, so every vehicle gets exactly its
+    numbers), on all cores with ``prange``; ``diags`` of zero width stores no outputs."""
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
     for j in prange(nveh):
@@ -145,31 +151,17 @@ def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
         )
 
 
-@njit(parallel=True, nrt=True, fastmath=False)
-def _batch_states_only(x0s, us, prms, dt, n, limits, xs, done):
-    """Batch without stored outputs (a zero-width output array: the same loop, no memory for outputs)."""
-    nveh = x0s.shape[0]
-    nx = x0s.shape[1]
-    for j in prange(nveh):
-        nu = us.shape[2]
-        done[j] = _rk4_loop(
-            x0s[j],
-            us[j],
-            prms[j],
-            dt,
-            n,
-            limits,
-            xs[j],
-            np.empty((n + 1, 0)),
-            np.empty(nx),
-            np.empty(nx),
-            np.empty(nx),
-            np.empty(nx),
-            np.empty(nx),
-            np.empty(NDIAG),
-            np.empty(nx),
-            np.empty(nu),
-        )
+def _owned(a, shape=None):
+    """A C-contiguous, writeable float64 array (a copy when needed, e.g. of a broadcast view).
+
+    The compiled loop is specialised on the array types it is called with; a read-only view would
+    compile the whole model a second time."""
+    a = np.asarray(a, dtype=float)
+    if shape is not None:
+        a = np.broadcast_to(a, shape)
+    if a.flags.c_contiguous and a.flags.writeable:
+        return a
+    return np.array(a, dtype=float, order="C")
 
 
 def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None):
@@ -186,14 +178,14 @@ def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None)
     reuse one buffer instead of having the operating system provide (and zero)
     fresh memory each time, which costs a few per cent at N = 1000.
     """
-    us = np.ascontiguousarray(controls, dtype=float)
+    us = _owned(controls)
     if us.ndim != 3:
         raise ValueError(f"controls must be an (N, n+1, NU) array; got shape {us.shape}")
     nveh, n1 = us.shape[0], us.shape[1]
-    x0s = np.ascontiguousarray(np.broadcast_to(np.asarray(x0s, dtype=float), (nveh, NX)))
+    x0s = _owned(x0s, (nveh, NX))
     prms = np.asarray(prms, dtype=float)
-    prms = np.ascontiguousarray(np.broadcast_to(prms, (nveh, prms.shape[-1])))
-    lim = state.RUNAWAY_LIMITS if limits is None else np.asarray(limits, dtype=float)
+    prms = _owned(prms, (nveh, prms.shape[-1]))
+    lim = state.RUNAWAY_LIMITS if limits is None else _owned(limits)
     if out is None:
         xs = np.zeros((nveh, n1, NX))
     else:
@@ -212,9 +204,6 @@ def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None)
             )
         xs = out
     done = np.zeros(nveh, dtype=np.int64)
-    if outputs:
-        diags = np.zeros((nveh, n1, NDIAG_PUBLIC))
-        _batch(x0s, us, prms, float(dt), n1 - 1, lim, xs, diags, done)
-        return xs, diags, done
-    _batch_states_only(x0s, us, prms, float(dt), n1 - 1, lim, xs, done)
-    return xs, None, done
+    diags = np.zeros((nveh, n1, NDIAG_PUBLIC)) if outputs else np.empty((nveh, n1, 0))  # zero width: no outputs
+    _batch(x0s, us, prms, float(dt), n1 - 1, lim, xs, diags, done)
+    return xs, (diags if outputs else None), done

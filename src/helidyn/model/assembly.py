@@ -375,7 +375,7 @@ def _rigid_accelerations(prm, x, fx, fy, fz, mx, my, mz):
 @njit
 def derivatives_core(t, x, u, prm, xdot, diag):
     """State derivative ``xdot`` and diagnostics ``diag`` of the full model (see module doc)."""
-    _derivatives(t, x, u, prm, xdot, diag, True)
+    _derivatives(t, x, u, prm, xdot, diag, diag.size > 0)  # a run-time flag: one compilation serves both
 
 
 @njit
@@ -388,7 +388,7 @@ def derivatives_state(t, x, u, prm, xdot, diag):
     (Euler angles, flow angles, the zeroing and the stores) saves about a
     tenth of an evaluation.
     """
-    _derivatives(t, x, u, prm, xdot, diag, False)
+    _derivatives(t, x, u, prm, xdot, diag, diag.size < 0)
 
 
 @njit

@@ -51,8 +51,13 @@ if TYPE_CHECKING:
 def _writable(a: Any) -> np.ndarray:
     """A float64 array the compiled core accepts without a second compilation: numba types a read-only
     array (e.g. a frame of the real-time loop) differently, so such an array is copied."""
+    if type(a) is np.ndarray and a.dtype == _F64 and a.flags.writeable:
+        return a
     arr = np.asarray(a, dtype=float)
     return arr if arr.flags.writeable else arr.copy()
+
+
+_F64 = np.dtype(np.float64)
 
 
 class Helicopter:

@@ -38,11 +38,11 @@ from helidyn.model.indices import (
     X_ZD,
 )
 from helidyn.model.state import RUNAWAY_LIMITS
-from helidyn.sim.events import RunContext, scas_switch, turbulence_switch
+from helidyn.sim.events import RunContext
 from helidyn.sim.history import TimeHistory, block, columns, row
 from helidyn.sim.interrupt import StopFlag
 
-__all__ = ["TimeHistory", "linear_response", "scas_switch", "simulate", "turbulence_switch"]
+__all__ = ["linear_response", "simulate"]
 
 
 def simulate(

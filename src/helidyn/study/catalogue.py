@@ -107,13 +107,10 @@ def _simulate_columns(metrics):
 
 
 def _history_columns():
-    """Columns of a helidyn.sim.run time history (for checking metric and history names)."""
-    try:
-        from helidyn.sim.run import _columns
+    """Columns of a simulation's time history (for checking metric and history names)."""
+    from helidyn.sim.history import columns
 
-        return tuple(_columns())
-    except Exception:  # pragma: no cover - the run module changed; names are checked per case
-        return None
+    return tuple(columns())
 
 
 def _group_output_catalogue(g, keep="spec"):
