@@ -7,7 +7,8 @@ import helidyn
 from helidyn import _jit
 
 
-def test_cache_directory_follows_every_source_file_of_the_core(tmp_path):
+def test_cache_directory_follows_every_source_file(tmp_path):
+    """Every source file of the compiled core (helidyn._jit.CORE) names the cache; the rest does not."""
     src = Path(helidyn.__file__).parent
     copy = tmp_path / "helidyn"
     shutil.copytree(src, copy, ignore=shutil.ignore_patterns("__pycache__"))
