@@ -208,14 +208,14 @@ class Helicopter:
     def derivatives(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """State derivative (a new array) for the integrators."""
         xd = np.empty(NX)
-        derivatives_state(t, _writable(x), _writable(u), self.prm, xd, self._diag)
+        derivatives_state(float(t), _writable(x), _writable(u), self.prm, xd, self._diag)
         return xd
 
     def evaluate(self, x: np.ndarray, u: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """``(xdot, diag)`` as new arrays."""
         xd = np.empty(NX)
         dg = np.empty(NDIAG)
-        derivatives_core(t, _writable(x), _writable(u), self.prm, xd, dg)
+        derivatives_core(float(t), _writable(x), _writable(u), self.prm, xd, dg)
         return xd, dg
 
     def outputs(self, x: np.ndarray, u: np.ndarray, t: float = 0.0) -> dict[str, float]:
