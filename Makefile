@@ -32,8 +32,9 @@ venv: $(STAMP)
 run: $(STAMP)
 	$(VENV)/bin/helidyn report --output out/report
 
+# every test, on all cores (pytest-xdist; files stay together, so module fixtures are built once)
 test: $(TSTAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 lint: $(DSTAMP)
 	$(VENV)/bin/ruff check src tests bench docs

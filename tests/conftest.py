@@ -3,8 +3,9 @@
 Tiers (folders): ``unit`` (components against closed forms and the paper), ``integration`` (trim,
 linear models, runs, real time, studies in process), ``oracle`` (the independent blade-element
 checks), ``acceptance`` (the command line and documentation as a user meets them, the golden file).
-They run in that order, so that the compiled model is in numba's on-disk cache before the tests that
-start helidyn processes (``warm_cache``); ``make test`` runs all of them.
+They run in that order (within each pytest-xdist worker: ``make test`` runs ``pytest -n auto --dist
+loadfile``), and a test that starts helidyn processes (marker ``subprocess``) first gets the compiled
+model into numba's on-disk cache (``warm_cache``), so the processes load it instead of compiling it.
 """
 
 from __future__ import annotations
