@@ -1,12 +1,16 @@
 """The numbers did not move: today's code against the golden file recorded before the redesign (issue 17).
 
 ``golden.npz`` was written by ``make_golden.py`` from the code before the house was rebuilt.  The same
-quantities computed now must agree to round-off: trims and linear models to 1e-9 of each array's scale
-(the trim solver stops at a residual far below that, so a round-off change in one derivative moves a
-root by about its condition number times 1e-16), and the 10 s runs and the batch to 1e-8 of each state's
-range (RK4 of 1000 steps carries round-off differences through the slowly unstable modes, which grow
-them by well under a factor of 1e4 in 10 s).  Bit-identity where the arithmetic is unchanged is
-checked by the tests of the compiled and Python paths; this file guards the physics.
+quantities computed now must agree to round-off: trims and linear models to 1e-11 of each array's scale
+(a round-off change in one derivative moves a trim root by about its condition number times 1e-16),
+and the 10 s runs and the batch to 1e-10 of each state's range (RK4 of 1000 steps carries round-off
+differences through the slowly unstable modes).  Measured after the redesign, on the machine that
+recorded the file: trims 3.0e-15, App. I matrices 3.9e-14, full-order matrices 2.5e-14, eigenvalues
+4.3e-15, runs 3.4e-14, batch 5.2e-14 (not bit for bit: the rigid-body sums are now evaluated in the
+one shared function, and the compiler fuses multiply-adds in a different order).  The margins of about
+three orders of magnitude leave room for another processor's rounding.  Bit-identity where the
+arithmetic is unchanged is checked by the tests of the compiled and Python paths; this file guards the
+physics.
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ def golden():
 
 
 def _tol(key):
-    return 1e-8 if key.startswith(("run_", "batch_")) else 1e-9
+    return 1e-10 if key.startswith(("run_", "batch_")) else 1e-11
 
 
 def test_same_quantities(now, golden):
