@@ -87,7 +87,7 @@ def test_hover_power_is_momentum_plus_profile_power():
     assert r.power_hp["main_rotor"] == pytest.approx(p_ind + p_prof, rel=0.02)
     # thrust exceeds weight by the fuselage and stabilizer download: a few per cent
     assert 1.01 < T / ac.mass.weight < 1.06
-    assert 700 < r.power_hp["total"] < 820  # model-notes: ~760 hp
+    assert 700 < r.power_hp["total"] < 820  # docs/equations 2.6, 10.1: ~760 hp
 
 
 def test_simulation_from_trim_does_not_drift():

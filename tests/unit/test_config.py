@@ -107,7 +107,7 @@ def test_every_legible_table_value_is_reproduced_exactly():
             assert match, f"page {pg + 1}: {key} = {value} not found among the OCR values {remaining}"
             remaining.remove(match[0])
         assert not remaining, f"page {pg + 1}: OCR values {remaining} not assigned to any parameter"
-    # the illegible entries are exactly the ones model-notes 10.2 lists (plus BLADES, stated in the text)
+    # the illegible entries are exactly the ones docs/equations 10.2 lists (plus BLADES, stated in the text)
     assert {f"{s}.{p.key}" for s, p, _ in illegible} == {
         "main_rotor.blades",
         "main_rotor.hinge_offset",
@@ -162,7 +162,7 @@ def test_non_table_parameters_carry_a_source():
 def test_derived_quantities():
     ac = load_aircraft()
     d = ac.derived
-    assert d.solidity_geometric == pytest.approx(0.06511, abs=1e-5)  # model-notes 10.1
+    assert d.solidity_geometric == pytest.approx(0.06511, abs=1e-5)  # docs/equations 10.1
     assert d.tip_speed == pytest.approx(723.36)
     assert d.tr_tip_speed == pytest.approx(715.87)
     assert d.disk_area == pytest.approx(math.pi * 22**2)

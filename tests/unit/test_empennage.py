@@ -1,7 +1,7 @@
-"""Tests of the empennage model (App. E; model-notes section 4).
+"""Tests of the empennage model (App. E; docs/equations section 4).
 
 The expected values are independent facts: the AH-1G numbers quoted in
-model-notes 4.4 (from Table J-1 and lifting-line theory), the constraints the
+docs/equations 4.4 (from Table J-1 and lifting-line theory), the constraints the
 paper's prose states (20 %/20 % post-stall rule, zero lift and unit profile
 drag at pi/2, 80 % rearward lift, continuity), and physics (symmetry, a
 passive surface only takes energy from the flow, signs of the lift).
@@ -17,7 +17,7 @@ from helidyn.model import empennage as E
 RHO = 0.002377  # slug/ft^3, sea-level standard
 SPEED = 100.0  # ft/s
 
-# AH-1G, Table J-1 (model-notes 10.1); incidences read as 0 (notes 10.2).
+# AH-1G, Table J-1 (docs/equations 10.1); incidences read as 0 (notes 10.2).
 HS = dict(area=14.7, aspect_ratio=3.0, cl_max=1.2, eta=0.8)
 VF = dict(area=18.6, aspect_ratio=1.56, sweep=0.7853, cl_max=1.2, eta=0.9)
 
@@ -172,7 +172,7 @@ def test_profile_drag_continuous_at_junction(smooth):
     above = E.surface_coefficients(math.nextafter(0.35, 1.0), a_s, 1.2, 3.0, smooth)[1]
     assert abs(above - below) < 1e-4
     assert E.profile_drag(0.35, smooth) == pytest.approx(0.022475, abs=1e-12)
-    # The printed 0.9415 would jump by about 0.30 here (model-notes 4.3).
+    # The printed 0.9415 would jump by about 0.30 here (docs/equations 4.3).
     printed = -0.1254 + 0.9415 * 0.35 + 0.977525 * math.sin(0.35) ** 2
     assert printed - E.profile_drag(0.35, smooth) > 0.25
 

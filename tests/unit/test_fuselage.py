@@ -1,9 +1,9 @@
-"""Tests of the fuselage model (App. F; model-notes section 5).
+"""Tests of the fuselage model (App. F; docs/equations section 5).
 
 Expected values are independent facts: the meaning of the Table J-1
 coefficients (drag area at alpha = beta = 0, at alpha = 90 deg, at
 beta = 90 deg, lift and pitching moment at zero angle), the AH-1G hover
-download of model-notes 5.1 (about 190 lb, 2.3 % of 8000 lb), properties of
+download of docs/equations 5.1 (about 190 lb, 2.3 % of 8000 lb), properties of
 rotations (the wind-to-body transformation keeps magnitudes), physics
 (left-right symmetry, a passive body takes energy from the flow, the side
 force opposes the sideslip), and the paper's continuity requirement.
@@ -20,7 +20,7 @@ RHO = 0.002377
 SPEED = 100.0
 Q = 0.5 * RHO * SPEED**2
 
-# AH-1G, Table J-1 (model-notes 10.1).  YL2 reads 0 (notes 10.2); the
+# AH-1G, Table J-1 (docs/equations 10.1).  YL2 reads 0 (notes 10.2); the
 # "exercise" set uses the geometry estimate 410 ft^3 so that every term acts.
 TABLE = dict(
     D1=5.5,
@@ -115,7 +115,7 @@ def test_hover_download():
     assert z == pytest.approx(Q * 84.7) and x == 0.0 and y == 0.0
     assert m == pytest.approx(-Q * 300.0)  # nose-down in the downwash
     # AH-1G hover at 8000 lb, sea level: momentum theory v_i, seed downwash
-    # ratio 1.299 at chi = 0 -> about 190 lb (model-notes 5.1).
+    # ratio 1.299 at chi = 0 -> about 190 lb (docs/equations 5.1).
     weight, radius = 8000.0, 22.0
     v_i = math.sqrt(weight / (2.0 * RHO * math.pi * radius**2))
     w_f = -1.299 * v_i

@@ -372,7 +372,7 @@ def test_flap_acceleration_increment_equals_a_reevaluation(teeter, cw, tilt):
 
 
 def test_tail_rotor_reduced_forms_equal_the_main_rotor_forms_in_their_limit():
-    """App. D's reduced tail-rotor forces (model-notes 3.3, written out) equal the general closed
+    """App. D's reduced tail-rotor forces (docs/equations 3.3, written out) equal the general closed
     forms (sec. 2.5, oracle-verified) with no cyclic, eps = K_beta = 0 and zero flapping derivatives,
     and the flapping written as linear in the inflow solves the flapping equation.
 
