@@ -30,6 +30,7 @@ nav:
       - The paper in the code: model.md
       - Verification record: verification.md
       - "Vector layouts: states, parameters, outputs": layout.md
+      - "Internals: the compiled core": internals.md
   - Equations:
       - Overview and citation: equations/index.md
       - "0-1: Conventions and structure": equations/conventions.md
