@@ -14,8 +14,8 @@ after a hash of the source of the compiled core (:data:`CORE`: the packages
 and modules that hold compiled functions and everything they import): any
 change there gets a fresh cache, never a stale one, while an edit of the CLI,
 the studies or the docs keeps the compiled model (tests/unit/test_architecture.py
-checks that compiled code lives in CORE and imports only from it).  ``HELIDYN_CACHE_DIR`` overrides the
-parent directory (default: ``$XDG_CACHE_HOME/helidyn`` or ``~/.cache/helidyn``).
+checks that compiled code lives in CORE and imports only from it).
+``HELIDYN_CACHE_DIR`` overrides the parent directory (default: ``$XDG_CACHE_HOME/helidyn`` or ``~/.cache/helidyn``).
 """
 
 from __future__ import annotations
@@ -95,34 +95,15 @@ def njit(func=None, *, nrt=False, **kwargs):
 
     Usable bare (``@njit``) or with options (``@njit(parallel=True)``).
 
-    By default a function is compiled *without* numba's reference-counted
-    memory manager (NRT): the model core never allocates, and without NRT
-    numba emits no atomic reference-count update for each array argument of
-    each call (they cost about a quarter of a derivative evaluation, and in a
-    batch on several cores they contend for shared cache lines).  It also
-    makes "no allocation in the step loop" a compile-time guarantee.  A
-    function that creates arrays says ``@njit(nrt=True)``.
-
-    ``error_model="numpy"``: a float division by zero gives inf/nan (which
-    the integrators' finiteness checks report with the time and state) rather
-    than a branch and an exception path on every division.
-
-    ``fastmath={"contract", "arcp"}``: LLVM may fuse a multiply and an add
-    into one FMA (one rounding instead of two) and replace a division by a
-    multiplication with the reciprocal (within an ulp); together about 11 %
-    off a derivative evaluation.  Deliberately *not* the other fast-math
-    flags: no assumption that values are finite or that zeros are unsigned
-    (the finiteness checks and the four-quadrant angles stay exact), no
-    reassociation, no approximate functions.  The result: the compiled model
-    agrees with the pure-Python fallback to round-off (tests/integration/test_helicopter.py),
-    and a given machine reproduces its own results bit for bit.
-
-    The component functions of the model core are marked
-    ``@njit(inline="always")``: numba then inlines them into their caller
-    before LLVM sees the code, so no call passes a dozen floats and array
-    structures through the stack and results a caller does not use are never
-    computed (LLVM's own inliner leaves functions of this size alone).  About
-    13 % off an evaluation, for some 3 s more of first-run compilation.
+    Defaults: no reference-counted memory manager (``nrt=False``; a function
+    that creates arrays says ``@njit(nrt=True)``), ``error_model="numpy"``
+    (division by zero gives inf/nan for the integrators' finiteness checks)
+    and ``fastmath={"contract", "arcp"}`` only (FMA and reciprocal division;
+    no finiteness, signed-zero, reassociation or approximate-function
+    assumptions), so the compiled model agrees with the pure-Python path to
+    round-off and a machine reproduces its own results bit for bit.  Why each
+    option, what it costs and what triggers a second compilation:
+    docs/internals.md.
     """
 
     def wrap(f):
