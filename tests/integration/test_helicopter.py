@@ -17,6 +17,7 @@ from helidyn.model.indices import (
     U_THROTTLE,
     X_A1S,
     X_B1S,
+    X_GOVINT,
     X_OMEGA,
     X_P,
     X_Q,
@@ -118,6 +119,55 @@ def test_governor_droop_and_recovery(hover):
     # the engine now delivers the new power required
     out = h.outputs(res.x[-1], u)
     assert out["p_e"] == pytest.approx(out["p_req"], rel=1e-3)
+
+
+def test_governor_does_not_wind_up_at_the_power_limit(hover):
+    """Anti-windup (docs deviation D23): 4 s of a collective demand far beyond the 1100 hp available,
+    then back to the trim.  While the power is clipped the integral stops growing, so the governor
+    recovers at once.  Measured without anti-windup (the code before D23): integral -17.3 rad at the
+    release, 11.5 % overspeed afterwards, still 0.27 % off at 20 s; with it: -0.90 rad, 1.9 %, 8e-6."""
+    h = hover.helicopter
+    om0 = h.aircraft.main_rotor.omega
+    u_hi = hover.u.copy()
+    u_hi[U_COL] += 3.0
+    res = rk4(_airframe_held(h), hover.x, 20.0, 0.01, u=lambda t, x: u_hi if t < 4.0 else hover.u)
+    om, gi = res.x[:, X_OMEGA], res.x[:, X_GOVINT]
+    k = int(np.searchsorted(res.t, 4.0))
+    assert h.outputs(res.x[k - 1], u_hi)["p_e"] == pytest.approx(h.aircraft.engine.power_max)  # saturated
+    assert om[:k].min() < 0.9 * om0  # the rotor really slowed: the limit was reached
+    assert abs(gi[k]) < 2.0  # the integral stopped winding
+    assert (om[k:].max() - om0) / om0 < 0.04  # no large overspeed when the demand drops
+    assert abs(om[-1] - om0) / om0 < 5e-4  # back on speed
+
+
+def test_governor_integrator_frozen_only_into_a_saturated_limit():
+    from helidyn.model.engine import engine_derivatives
+
+    args = dict(
+        omega0=30.0,
+        polar_inertia=3000.0,
+        gain=1.0,
+        tau_e=0.1,
+        tau_t=0.1,
+        g1=1.0,
+        g2=1.0,
+        g3=0.0,
+        p_e0=500.0,
+        p_max=1100.0,
+        gov_int=0.0,
+        q_required=1.0e4,
+        throttle_switch=1.0,
+        x_throttle=1.0,
+    )
+    # at full power, rotor slow: the error would wind the integral further: frozen
+    assert engine_derivatives(omega=29.0, p_gas=1200.0, **args)[3] == 0.0
+    # at full power, rotor fast: the error unwinds it: integrates
+    assert engine_derivatives(omega=31.0, p_gas=1200.0, **args)[3] == pytest.approx(1.0)
+    # at zero power, rotor fast: frozen; rotor slow: integrates
+    assert engine_derivatives(omega=31.0, p_gas=-5.0, **args)[3] == 0.0
+    assert engine_derivatives(omega=29.0, p_gas=-5.0, **args)[3] == pytest.approx(-1.0)
+    # within the range: the plain integral of the speed error
+    assert engine_derivatives(omega=29.5, p_gas=600.0, **args)[3] == pytest.approx(-0.5)
 
 
 def test_throttle_off_rotor_speed_decays(hover):

@@ -6,9 +6,14 @@
     dW_f = -(G1 dOmega + G2 int(dOmega) + G3 dOmega_dot)   (PID governor, lb/hr)
     tau_T dx_T/dt = s_T - x_T,  P_E = clip(x_T P_g, 0, P_max)   (throttle on/off)
 
-The governor integrator is frozen while the throttle switch is off
-(anti-windup) (docs/equations 6.1; the realization of the throttle is ours,
-docs deviation D8).
+The governor integrator is frozen while the throttle switch is off (docs
+deviation D8), and while the delivered power sits at a limit of its clip with
+the rotor-speed error driving it further into that limit (conditional
+integration, the usual anti-windup; docs deviation D23): at full power with
+the rotor slow, or at zero power with the rotor fast, the integral no longer
+grows, so the governor recovers at once when the demand comes back within
+the engine's range (docs/equations 6.1; the realization of the throttle is
+ours, docs deviation D8).
 """
 
 from __future__ import annotations
@@ -56,4 +61,8 @@ def engine_derivatives(
     p_dot = (-(p_gas - p_e0) + gain * dwf) / tau_e
     xt_dot = (throttle_switch - x_throttle) / tau_t
     int_dot = d_omega if throttle_switch > 0.5 else 0.0
+    # anti-windup (D23): no integration into a saturated power limit
+    pe_raw = x_throttle * p_gas
+    if (pe_raw >= p_max and d_omega < 0.0) or (pe_raw <= 0.0 and d_omega > 0.0):
+        int_dot = 0.0
     return omega_dot, p_dot, xt_dot, int_dot
