@@ -171,3 +171,14 @@ def test_blade_loading_above_ctm_gives_a_warning():
     r = trim(heavy, airspeed=0.0, altitude=15000.0)
     assert any("exceeds CTM = 0.165" in w for w in r.warnings)
     assert trim(HELI, airspeed=60 * KT).warnings == []
+
+
+def test_trim_refuses_altitudes_the_atmosphere_cannot_represent():
+    """The 1976 standard atmosphere covers -16,404 ft to 104,987 ft; outside it the density would be
+    clamped silently, so trim refuses, naming the altitude and the range."""
+    with pytest.raises(TrimError, match="altitude = nan: must be a finite number"):
+        trim(HELI, airspeed=0.0, altitude=float("nan"))
+    for alt in (-30000.0, -100000.0, 120000.0):
+        with pytest.raises(TrimError, match=r"outside the standard atmosphere's range \[-16404, 104987\] ft"):
+            trim(HELI, airspeed=0.0, altitude=alt)
+    assert trim(HELI, airspeed=60 * KT, altitude=-16000.0).success  # just inside: a dense-air trim

@@ -32,6 +32,7 @@ import numpy as np
 from scipy.optimize import root
 
 from helidyn.config.loader import load_aircraft
+from helidyn.environment.atmosphere import H_MAX, H_MIN
 from helidyn.model.controls import NAMES as CONTROL_NAMES
 from helidyn.model.controls import check_travel, to_percent
 from helidyn.model.helicopter import Helicopter
@@ -147,8 +148,11 @@ class TrimCondition:
             raise TrimError(f"lateral = {self.lateral!r}: allowed 'sideslip', 'wings_level', 'ball_centred'")
         if self.lateral == "wings_level" and self.bank is not None:
             raise TrimError("a wings-level trim cannot also prescribe a bank angle")
-        if not (-1e5 < self.altitude < 1.0e5):
-            raise TrimError(f"altitude {self.altitude!r} ft outside the atmosphere model")
+        if not (math.isfinite(self.altitude) and H_MIN <= self.altitude <= H_MAX):
+            raise TrimError(
+                f"altitude {self.altitude:.6g} ft is outside the standard atmosphere's range "
+                f"[{H_MIN:.0f}, {H_MAX:.0f}] ft"
+            )
         return self
 
     @property
