@@ -343,3 +343,41 @@ def test_control_inputs():
         ControlInputs(lon=3.0)
     with pytest.raises(KeyError, match="yaw"):
         ci["yaw"]
+
+
+# ---- the written form of inputs (helidyn.sim.inputs.spec), as the CLI and studies give them
+TRAVEL = {"lon": 10.0, "col": 9.0, "lat": 10.0, "ped": 5.4}
+
+
+def test_written_inputs_take_their_own_units():
+    from helidyn.sim.inputs.spec import parse_control_input
+
+    ctl, inp = parse_control_input("lon=doublet,amplitude=0.5in,start=1s,width=1s", TRAVEL)
+    assert ctl == "lon" and (inp.start, inp.amplitude, inp.width) == (1.0, 0.5, 1.0)
+    _, sw = parse_control_input("lat=sweep,amplitude=0.2,f0=0.1Hz,f1=2Hz,duration=10s,start=1", TRAVEL)
+    assert (sw.f0, sw.f1, sw.duration) == (0.1, 2.0, 10.0)
+    _, st = parse_control_input("col=step,amplitude=-100%,start=1", TRAVEL)
+    assert st.amplitude == -9.0  # percent of the collective's full travel
+    _, st = parse_control_input("lon=step,amplitude=1e-1,start=.5", TRAVEL)
+    assert (st.start, st.amplitude) == (0.5, 0.1)
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("lon=doublet,amplitude=0.5Hz,start=1,width=1", "unit 'Hz' not allowed; the unit of amplitude is in"),
+        ("lon=sweep,amplitude=0.2,f0=1s,f1=2Hz,duration=10", "f0='1s': unit 's' not allowed; the unit of f0 is Hz"),
+        ("lon=step,amplitude=0.5,start=2in", "start='2in': unit 'in' not allowed; the unit of start is s"),
+        ("lon=", "no input kind after lon=; kinds are step, pulse, doublet"),
+        ("lon=doublet,amplitude=abc%,start=1,width=1", "amplitude = 'abc%': write a number in inches or a percentage"),
+        ("yaw=step,amplitude=1,start=1", "control 'yaw' is not one of lon, col, lat, ped"),
+        ("lon=wobble,amplitude=1", "input kind 'wobble' is not one of step, pulse, doublet"),
+        ("lon=step,amplitude", "'amplitude' is not key=value"),
+    ],
+)
+def test_written_inputs_refuse_with_one_clear_line(text, message):
+    from helidyn.sim.inputs.spec import parse_control_input
+
+    with pytest.raises(ValueError) as e:
+        parse_control_input(text, TRAVEL)
+    assert message in str(e.value) and "\n" not in str(e.value)

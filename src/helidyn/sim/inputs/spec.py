@@ -7,6 +7,7 @@ command line.  An ``amplitude`` may be given as a percentage of the control's fu
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from helidyn.sim.inputs import CONTROL_NAMES, CsvInput, Doublet, Input, MultiStep, Pulse, Ramp, Step, Sweep
@@ -22,6 +23,19 @@ KINDS: dict[str, type[Input]] = {
     "sweep": Sweep,
     "csv": CsvInput,
 }
+#: the unit a parameter may carry on the command line (``start=1s``, ``f1=2Hz``, ``amplitude=0.5in``)
+PARAMETER_UNITS: dict[str, str] = {
+    "amplitude": "in",
+    "start": "s",
+    "width": "s",
+    "dt": "s",
+    "duration": "s",
+    "fade": "s",
+    "f0": "Hz",
+    "f1": "Hz",
+}
+_NUMBER_UNIT = re.compile(r"^([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z]*)$")
+
 #: parameters that are text, not numbers (per kind)
 TEXT_PARAMETERS: dict[str, tuple[str, ...]] = {"csv": ("path", "file")}
 
@@ -86,8 +100,19 @@ def parse_control_input(text: str, travel: dict[str, float]) -> tuple[str, Input
         elif k in TEXT_PARAMETERS.get(kind, ()):
             kw[k] = v
         else:
-            try:
-                kw[k] = float(v.rstrip("insHz").strip())
-            except ValueError:
-                kw[k] = v
+            kw[k] = _number_with_unit(k, v)
     return ctl, from_spec(kind, kw, travel[ctl])
+
+
+def _number_with_unit(key: str, text: str) -> Any:
+    """A number, optionally followed by the parameter's unit; another unit is refused (a frequency is
+    not a length).  Text that is not a number is passed on for the signal to judge."""
+    m = _NUMBER_UNIT.match(text)
+    if m is None:
+        return text
+    value, unit = m.groups()
+    allowed = PARAMETER_UNITS.get(key)
+    if unit and unit != allowed:
+        hint = f"the unit of {key} is {allowed} (e.g. {key}=1{allowed})" if allowed else f"{key} takes a plain number"
+        raise ValueError(f"{key}={text!r}: unit {unit!r} not allowed; {hint}")
+    return float(value)
