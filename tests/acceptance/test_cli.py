@@ -107,6 +107,11 @@ def test_simulate(run, tmp_path):
         (("simulate", "--input", "tail=step,amplitude=1"), "control 'tail' is not one of"),
         (("simulate", "--input", "lon=wiggle"), "input kind 'wiggle'"),
         (("sweep", "--from", "0kt", "--to", "10kt", "--step", "0kt"), "--step must be > 0"),
+        (("sweep", "--from", "0kt", "--to", "100kt", "--step", "1e-9kt"), "100000000001 points from 0kt to 100kt"),
+        (("simulate", "--input", "lon="), "no input kind after lon="),
+        (("simulate", "--input", "lon=doublet,amplitude=0.5Hz,start=1,width=1"), "unit 'Hz' not allowed"),
+        (("simulate", "--turbulence", "light", "--seed=-1"), "--seed -1: must be an integer >= 0"),
+        (("trim", "--altitude=-30000ft"), "outside the standard atmosphere's range [-16404, 104987] ft"),
     ],
 )
 def test_bad_arguments_give_one_clear_line(run, args, msg):
@@ -175,6 +180,13 @@ def test_simulate_with_scas_turbulence_and_wind(run, tmp_path):
     assert meta["scas"]["engaged"] and meta["turbulence"]["severity"] == "moderate"
     r = run("simulate", "--scas", "nope")
     assert r.returncode == 2 and "no such file" in r.stderr
+
+
+def test_a_sweep_may_run_downwards(run, tmp_path):
+    r = run("sweep", "--from", "100kt", "--to", "80kt", "--step", "10kt", "--output", str(tmp_path), "--quiet")
+    assert r.returncode == 0, r.stderr
+    rows = (tmp_path / "sweep.csv").read_text().splitlines()[1:]
+    assert [round(float(row.split(",")[0])) for row in rows] == [100, 90, 80]
 
 
 def test_negative_values_after_an_option(run):

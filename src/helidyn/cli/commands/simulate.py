@@ -78,6 +78,8 @@ def run(args) -> int:
             print(f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True, file=sys.stderr)
 
     turb = wind = None
+    if args.seed < 0:
+        raise CliError(f"--seed {args.seed}: must be an integer >= 0")
     if args.turbulence != "off":
         from helidyn.environment.turbulence import DrydenTurbulence
 

@@ -18,6 +18,10 @@ KINDS = {
 }
 
 
+#: the largest sweep the command line runs (a 0.01 kt step over 100 kt)
+MAX_POINTS = 10_001
+
+
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "sweep",
@@ -55,7 +59,13 @@ def run(args) -> int:
         lo, hi, st = lo * 12.0, hi * 12.0, st * 12.0
     if st is None or st <= 0:
         raise CliError("--step must be > 0")
-    values = np.arange(lo, hi + 0.5 * st, st)
+    npts = int(abs(hi - lo) / st) + 1
+    if npts > MAX_POINTS:
+        raise CliError(
+            f"--step {args.step}: {npts} points from {args.from_} to {args.to}; at most {MAX_POINTS} allowed"
+        )
+    # a sweep may run either way (continuation from the neighbour works both ways)
+    values = np.arange(lo, hi + 0.5 * st, st) if hi >= lo else np.arange(lo, hi - 0.5 * st, -st)
     base = condition(args)
     n = len(values)
 
