@@ -218,3 +218,35 @@ def test_replay_refuses_gaps(flight):
     gap = Recording(rec.header, rec.segment[keep], rec.k[keep], rec.t[keep], rec.u[keep], rec.x[keep])
     with pytest.raises(ValueError, match="rows are missing"):
         replay(gap)
+
+
+def test_replay_verifies_that_the_file_holds_every_recorded_row(hover, tmp_path, capsys):
+    """A closed recording whose CSV was cut short (or holds only its header row) is not 'identical':
+    replay names where it ends; an unclosed one (a crash) is replayed as far as it goes and says so."""
+    from helidyn.cli.main import main
+
+    path = tmp_path / "cut.csv"
+    loop = RealtimeLoop(hover.helicopter.derivatives, hover.x, hover.u, clock=ManualClock())
+    rec = FlightRecorder.for_loop(path, loop, helicopter=hover.helicopter)
+    loop.recorder = rec
+    loop.run(0.3)
+    rec.close()
+    full = path.read_text().splitlines(keepends=True)
+    assert json.loads(header_path(path).read_text())["rows"] == len(full) - 1 == 30
+    assert replay(path).identical
+    for keep in (15, 0):
+        path.write_text("".join(full[: 1 + keep]))
+        res = replay(path)
+        assert not res.identical and res.rows == keep
+        assert res.truncated == f"truncated at row {keep}: the header records 30 rows, the file holds {keep}"
+        assert main(["replay", str(path), "--quiet"]) == 1  # reported even with --quiet
+        assert f"truncated at row {keep}" in capsys.readouterr().out
+    # the same rows from a writer that never closed: checked as far as they go, and flagged
+    hdr = json.loads(header_path(path).read_text())
+    hdr.update(complete=False, rows=0)
+    header_path(path).write_text(json.dumps(hdr))
+    path.write_text("".join(full[:16]))
+    res = replay(path)
+    assert res.identical and not res.complete and res.truncated is None
+    assert main(["replay", str(path)]) == 1
+    assert "the recording is incomplete" in capsys.readouterr().out

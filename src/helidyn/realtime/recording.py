@@ -416,9 +416,13 @@ class ReplayResult:
     """Outcome of :func:`replay`.
 
     ``identical`` is True when every replayed state has exactly the recorded bits (and
-    every recorded time is ``t0 + k dt``).  ``n_mismatched_rows`` counts rows that
-    differ; ``first_mismatch`` describes the first one; ``max_abs_diff`` is the largest
-    absolute state difference; ``x`` holds the replayed states.
+    every recorded time is ``t0 + k dt``) and the file holds every row its header
+    records.  ``n_mismatched_rows`` counts rows that differ; ``first_mismatch``
+    describes the first one; ``max_abs_diff`` is the largest absolute state difference;
+    ``x`` holds the replayed states.  ``complete`` is False for a recording its writer
+    never closed (a crash: the rows present are replayed, but nothing says how many
+    there should be); ``truncated`` says where a closed recording's file ends short of
+    the rows its header records.
     """
 
     identical: bool
@@ -427,6 +431,8 @@ class ReplayResult:
     first_mismatch: str | None
     max_abs_diff: float
     x: np.ndarray
+    complete: bool = True
+    truncated: str | None = None
 
 
 def replay(recording: Recording | str | os.PathLike, derivatives: Callable | None = None) -> ReplayResult:
@@ -472,4 +478,9 @@ def replay(recording: Recording | str | os.PathLike, derivatives: Callable | Non
                         f"row {i} (segment {s}, k = {k}, t = {rec.t[i]!r} s): state {names[j]} "
                         f"recorded {rec.x[i, j]!r}, replayed {x[j]!r}"
                     )
-    return ReplayResult(n_bad == 0, len(rec), n_bad, first, max_diff, out)
+    complete = bool(rec.header.get("complete", False))
+    truncated = None
+    recorded_rows = rec.header.get("rows")
+    if complete and isinstance(recorded_rows, int) and recorded_rows != len(rec):
+        truncated = f"truncated at row {len(rec)}: the header records {recorded_rows} rows, the file holds {len(rec)}"
+    return ReplayResult(n_bad == 0 and truncated is None, len(rec), n_bad, first, max_diff, out, complete, truncated)

@@ -26,16 +26,17 @@ def run(args) -> int:
 
     rec = read_recording(args.file)
     res = replay(rec)
-    if not args.quiet:
-        print(
-            f"replayed {res.rows} frames of {args.file}: "
-            + (
-                "identical to the recording, bit for bit"
-                if res.identical
-                else f"{res.n_mismatched_rows} rows differ (largest {res.max_abs_diff:.3g}); "
-                f"first: {res.first_mismatch}"
-            )
-        )
+    if res.truncated:
+        verdict = res.truncated
+    elif res.identical:
+        verdict = "identical to the recording, bit for bit"
+    else:
+        verdict = f"{res.n_mismatched_rows} rows differ (largest {res.max_abs_diff:.3g}); first: {res.first_mismatch}"
+    if not res.complete:
+        verdict += "; the recording is incomplete (its writer did not close it), so only the rows present were checked"
+    ok = res.identical and res.complete
+    if not ok or not args.quiet:  # a failed check is reported even with --quiet
+        print(f"replayed {res.rows} frames of {args.file}: {verdict}")
     if args.plot:
         from helidyn.io.plots import plot_replay
 
@@ -44,7 +45,7 @@ def run(args) -> int:
             print(f"plot: {png}")
     if args.flightgear:
         _send_to_flightgear(rec, res, args.fg_host, args.fg_port)
-    return 0 if res.identical else 1
+    return 0 if ok else 1
 
 
 def _send_to_flightgear(rec, res, host, port):
