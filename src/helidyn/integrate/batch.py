@@ -8,7 +8,7 @@ vehicle at the first non-finite or runaway state.  :func:`batch_simulate`
 runs N helicopters at once (each its own parameter vector, initial state and
 control history: different trims, inputs, gust histories) with ``prange``;
 every vehicle gets exactly the numbers of the single-vehicle path.  Arrays
-reach the compiled code C-contiguous and writeable (:func:`_owned`): numba
+reach the compiled code C-contiguous and writeable (:func:`~helidyn.model.assembly.as_core_array`): numba
 specialises on the array types, and a read-only broadcast view once made the
 batch compile the whole model a second time.
 
@@ -25,7 +25,7 @@ import numpy as np
 from helidyn._jit import _numba, njit
 from helidyn.integrate.rk4 import rk4_combine, rk4_stage
 from helidyn.model import state
-from helidyn.model.assembly import derivatives_core, derivatives_state
+from helidyn.model.assembly import as_core_array, derivatives_core, derivatives_state
 from helidyn.model.indices import NDIAG, NDIAG_PUBLIC, NX
 
 prange = range if _numba is None else _numba.prange
@@ -104,15 +104,15 @@ def run_compiled(prm, x0, controls, dt, limits=None):
     steps (n unless the run diverged,
     then rows after ``n_done`` are not valid).
     """
-    us = _owned(controls)
+    us = as_core_array(controls)
     n = us.shape[0] - 1
     xs = np.zeros((n + 1, NX))
     diags = np.zeros((n + 1, NDIAG_PUBLIC))
-    lim = state.RUNAWAY_LIMITS if limits is None else _owned(limits)
+    lim = state.RUNAWAY_LIMITS if limits is None else as_core_array(limits)
     done = _rk4_loop(
-        _owned(x0),
+        as_core_array(x0),
         us,
-        _owned(prm),
+        as_core_array(prm),
         float(dt),
         n,
         lim,
@@ -151,19 +151,6 @@ def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
         )
 
 
-def _owned(a, shape=None):
-    """A C-contiguous, writeable float64 array (a copy when needed, e.g. of a broadcast view).
-
-    The compiled loop is specialised on the array types it is called with; a read-only view would
-    compile the whole model a second time."""
-    a = np.asarray(a, dtype=float)
-    if shape is not None:
-        a = np.broadcast_to(a, shape)
-    if a.flags.c_contiguous and a.flags.writeable:
-        return a
-    return np.array(a, dtype=float, order="C")
-
-
 def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None):
     """N vehicles in parallel.
 
@@ -178,14 +165,14 @@ def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None)
     reuse one buffer instead of having the operating system provide (and zero)
     fresh memory each time, which costs a few per cent at N = 1000.
     """
-    us = _owned(controls)
+    us = as_core_array(controls)
     if us.ndim != 3:
         raise ValueError(f"controls must be an (N, n+1, NU) array; got shape {us.shape}")
     nveh, n1 = us.shape[0], us.shape[1]
-    x0s = _owned(x0s, (nveh, NX))
+    x0s = as_core_array(x0s, (nveh, NX))
     prms = np.asarray(prms, dtype=float)
-    prms = _owned(prms, (nveh, prms.shape[-1]))
-    lim = state.RUNAWAY_LIMITS if limits is None else _owned(limits)
+    prms = as_core_array(prms, (nveh, prms.shape[-1]))
+    lim = state.RUNAWAY_LIMITS if limits is None else as_core_array(limits)
     if out is None:
         xs = np.zeros((nveh, n1, NX))
     else:

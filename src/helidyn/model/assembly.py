@@ -32,6 +32,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from helidyn._jit import njit
 
 if TYPE_CHECKING:
@@ -274,6 +276,25 @@ from helidyn.model.rotor.inflow import solve_inflow, solve_inflow_pair
 from helidyn.model.rotor.main_rotor import main_rotor_inflow_problem, main_rotor_loads
 from helidyn.model.rotor.tail_rotor import tail_rotor, tail_rotor_inflow_problem, tail_rotor_loads
 from helidyn.model.scas import scas_controls
+
+_F64 = np.dtype(np.float64)
+
+
+def as_core_array(a, shape=None):
+    """A C-contiguous, writeable float64 array for the compiled core (``a`` itself when it is one).
+
+    numba compiles one version per argument type, and a read-only array (a broadcast view, a frame of
+    the real-time loop) or a strided one is a different type: passed as is, it would compile the whole
+    model a second time (docs/internals.md).  ``shape``: broadcast to it first.
+    """
+    if shape is None and type(a) is np.ndarray and a.dtype == _F64 and a.flags.c_contiguous and a.flags.writeable:
+        return a
+    a = np.asarray(a, dtype=float)
+    if shape is not None:
+        a = np.broadcast_to(a, shape)
+    if a.flags.c_contiguous and a.flags.writeable:
+        return a
+    return np.array(a, dtype=float, order="C")
 
 
 @njit

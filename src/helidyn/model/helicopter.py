@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from helidyn.model import params
-from helidyn.model.assembly import derivatives_core, derivatives_state
+from helidyn.model.assembly import as_core_array, derivatives_core, derivatives_state
 from helidyn.model.indices import (
     COMPONENTS,
     NDIAG,
@@ -46,18 +46,6 @@ from helidyn.model.layout import COCKPIT_CONTROLS
 if TYPE_CHECKING:
     from helidyn.config.loader import Aircraft
     from helidyn.config.scas import ScasConfig
-
-
-def _writable(a: Any) -> np.ndarray:
-    """A float64 array the compiled core accepts without a second compilation: numba types a read-only
-    array (e.g. a frame of the real-time loop) differently, so such an array is copied."""
-    if type(a) is np.ndarray and a.dtype == _F64 and a.flags.writeable:
-        return a
-    arr = np.asarray(a, dtype=float)
-    return arr if arr.flags.writeable else arr.copy()
-
-
-_F64 = np.dtype(np.float64)
 
 
 class Helicopter:
@@ -208,14 +196,14 @@ class Helicopter:
     def derivatives(self, t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """State derivative (a new array) for the integrators."""
         xd = np.empty(NX)
-        derivatives_state(float(t), _writable(x), _writable(u), self.prm, xd, self._diag)
+        derivatives_state(float(t), as_core_array(x), as_core_array(u), self.prm, xd, self._diag)
         return xd
 
     def evaluate(self, x: np.ndarray, u: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """``(xdot, diag)`` as new arrays."""
         xd = np.empty(NX)
         dg = np.empty(NDIAG)
-        derivatives_core(float(t), _writable(x), _writable(u), self.prm, xd, dg)
+        derivatives_core(float(t), as_core_array(x), as_core_array(u), self.prm, xd, dg)
         return xd, dg
 
     def outputs(self, x: np.ndarray, u: np.ndarray, t: float = 0.0) -> dict[str, float]:
