@@ -69,6 +69,7 @@ from helidyn.model.indices import (
     X_V,
     X_W,
 )
+from helidyn.model.layout import COCKPIT_CONTROLS
 from helidyn.model.rigid_body import euler_from_quat, quat_from_euler
 
 if TYPE_CHECKING:
@@ -77,7 +78,7 @@ if TYPE_CHECKING:
 
 STATES_6DOF = ("u", "w", "q", "theta", "v", "p", "phi", "r")
 UNITS_6DOF = ("ft/s", "ft/s", "rad/s", "rad", "ft/s", "rad/s", "rad", "rad/s")
-CONTROLS = ("lon", "col", "lat", "ped")
+CONTROLS = COCKPIT_CONTROLS
 CONTROL_UNITS = ("in", "in", "in", "in")
 STEP = {
     "u": 0.5,

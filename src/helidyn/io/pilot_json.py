@@ -36,6 +36,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from helidyn.io.flightgear.udp import _DrainingReceiver
+from helidyn.model.layout import COCKPIT_CONTROLS
 
 __all__ = [
     "DEFAULT_JSON_PORT",
@@ -63,7 +64,7 @@ The limit keeps a stray large datagram from costing parse time in the simulation
 # JSON control protocol
 # ---------------------------------------------------------------------------------------
 
-CONTROL_NAMES = ("lon", "col", "lat", "ped")
+CONTROL_NAMES = COCKPIT_CONTROLS
 """Cockpit controls in model order: longitudinal cyclic, collective, lateral cyclic, pedals."""
 
 JSON_ERROR_KINDS = (

@@ -30,10 +30,11 @@ import math
 
 from helidyn._jit import njit
 from helidyn.constants import RHO_SL
+from helidyn.model.layout import COCKPIT_CONTROLS
 from helidyn.model.rotor.blade_constants import flap_frequency_sq, rotor_parameters
 
 LON, COL, LAT, PED = 0, 1, 2, 3
-NAMES = ("lon", "col", "lat", "ped")
+NAMES = COCKPIT_CONTROLS
 
 
 def cyclic_phasing(ac, rho=RHO_SL):
@@ -97,6 +98,11 @@ def travel_ranges(ac):
         (-c.lat_travel, c.lat_travel),
         (-c.ped_travel, c.ped_travel),
     )
+
+
+def full_travel(ac):
+    """``{control name: full travel}`` (in), e.g. to turn a percentage amplitude into inches."""
+    return {n: hi - lo for n, (lo, hi) in zip(COCKPIT_CONTROLS, travel_ranges(ac), strict=True)}
 
 
 def to_percent(ac, controls):

@@ -24,6 +24,7 @@ from helidyn.model.indices import (
     P_RH_X,
     P_RH_Y,
     P_RH_Z,
+    RP_R,
     X_GND0,
     X_P,
     X_Q,
@@ -45,7 +46,7 @@ def ground_effect_factor(x, prm, c20, c21, c22):
     """
     hub_d = x[X_ZD] + c20 * prm[P_RH_X] + c21 * prm[P_RH_Y] + c22 * prm[P_RH_Z]
     hgt = -prm[P_GROUND_ELEV] - hub_d
-    radius = prm[P_MR + 0]
+    radius = prm[P_MR + RP_R]
     if hgt > 0.0:
         ge = (radius / (4.0 * hgt)) ** 2
         if ge > 0.5:  # clamp: the fit is meant for z > 0.35 R

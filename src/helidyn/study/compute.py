@@ -219,13 +219,13 @@ def _linearize_case(tr, g, out):
 
 
 def _simulate_case(tr, ac, spec, g, vals, out):
-    from helidyn.model.controls import travel_ranges
+    from helidyn.model.controls import full_travel
     from helidyn.sim.run import simulate
 
     sim = g["simulate"]
     inputs = None
     if vals["input"] not in (None, "none"):
-        travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(ac), strict=False)}
+        travel = full_travel(ac)
         ctl = {}
         for name, terms in spec["inputs"][vals["input"]].items():
             parts = [_make_input(t, travel[name]) for t in terms]

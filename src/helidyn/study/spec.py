@@ -200,7 +200,7 @@ def _make_input(term, travel_in):
 
 def _normalise(data, file, bdir):
     """Validate the parsed TOML and return the normalised spec (see the docstring of helidyn.study)."""
-    from helidyn.model.controls import travel_ranges
+    from helidyn.model.controls import full_travel
 
     _check_keys(file, "", data, ("study", "inputs", "group"))
     st = data.get("study")
@@ -222,7 +222,7 @@ def _normalise(data, file, bdir):
         raise StudyError(file, "study.rpm_mode", rpm, "'governed' or 'constant'")
     ac_default, ac_base = _resolve_aircraft(file, "study.aircraft", st.get("aircraft"), bdir)
     scas_default = _resolve_scas(file, "study.scas", st.get("scas"), bdir)
-    travel = {n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(ac_base), strict=False)}
+    travel = full_travel(ac_base)
     inputs = _inputs_spec(file, data.get("inputs", {}), bdir, travel)
     groups_raw = data.get("group")
     if not isinstance(groups_raw, list) or not groups_raw:

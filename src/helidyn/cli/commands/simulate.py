@@ -54,16 +54,14 @@ def parse_input(spec, travel):
 
 
 def run(args) -> int:
-    from helidyn.model.controls import travel_ranges
+    from helidyn.model.controls import full_travel
     from helidyn.sim.inputs import ControlInputs
     from helidyn.sim.run import simulate
     from helidyn.units import DEG_PER_RAD
 
     heli = helicopter(args)
     res = trim_from_args(args, heli)
-    travel = {
-        n: hi - lo for n, (lo, hi) in zip(("lon", "col", "lat", "ped"), travel_ranges(heli.aircraft), strict=False)
-    }
+    travel = full_travel(heli.aircraft)
     specs = {}
     for s in args.input or ():
         ctl, inp = parse_input(s, travel)

@@ -55,6 +55,8 @@ from typing import Any
 
 import numpy as np
 
+from helidyn.model.layout import COCKPIT_CONTROLS
+
 __all__ = [
     "Input",
     "Step",
@@ -70,7 +72,7 @@ __all__ = [
     "CONTROL_NAMES",
 ]
 
-CONTROL_NAMES = ("lon", "col", "lat", "ped")
+CONTROL_NAMES = COCKPIT_CONTROLS
 """Cockpit controls in model order: longitudinal cyclic, collective, lateral cyclic, pedals."""
 
 
