@@ -876,6 +876,9 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run, noisier numbers)")
     ap.add_argument("--no-jsbsim", action="store_true", help="skip the JSBSim comparison")
     ap.add_argument("--no-cli", action="store_true", help="skip the subprocess (CLI) timings")
+    ap.add_argument(
+        "--no-process", action="store_true", help="skip the whole-process rows (2000 s runs, cold start, 10 h memory)"
+    )
     ap.add_argument("--out", type=Path, default=OUT_DEFAULT, help=f"JSON output (default {OUT_DEFAULT})")
     args = ap.parse_args(argv)
 
@@ -904,6 +907,11 @@ def main(argv=None):
         bench_jsbsim(rows, details, reps, helidyn_rtf)
     if not args.no_cli:
         bench_cli(rows, details, reps)
+    if not args.no_process:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from process_bench import bench_processes
+
+        bench_processes(rows, details, reps, Row, _rate_row, _time_row, _section)
     meta["total_seconds"] = time.perf_counter() - t_start
 
     print_table(rows)

@@ -88,6 +88,7 @@ _QUANTITY_UNITS = {
     "length": {"": 1.0, "ft": 1.0, "in": 1.0 / IN_PER_FT, "m": FT_PER_M},
     "power": {"": 1.0, "hp": 1.0},
     "time": {"": 1.0, "s": 1.0},
+    "frequency": {"": 1.0, "Hz": 1.0, "hz": 1.0},
     "weight": {"": 1.0, "lb": 1.0},
 }
 

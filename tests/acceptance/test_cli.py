@@ -95,6 +95,35 @@ def test_simulate(run, tmp_path):
     assert len(lines) == 202 and (tmp_path / "simulation.png").exists()
 
 
+def test_simulate_output_rate_columns_and_parquet(run, tmp_path):
+    """--output-rate/--output-every thin the rows, --columns picks them, --format parquet writes the
+    same numbers; the JSON records what was written."""
+    import json
+
+    base = ("simulate", "--speed", "60kt", "--duration", "2s", "--input", "lon=step,amplitude=0.2,start=0.5")
+    assert (
+        run(
+            *base, "--output", str(tmp_path / "a"), "--output-rate", "10Hz", "--columns", "states,airspeed_kt"
+        ).returncode
+        == 0
+    )
+    lines = (tmp_path / "a" / "simulation.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    assert len(lines) == 22 and header[:3] == ["t", "u", "v"] and header[-1] == "airspeed_kt" and len(header) == 45
+    assert [float(ln.split(",")[0]) for ln in lines[1:4]] == [0.0, 0.1, 0.2]
+    meta = json.loads((tmp_path / "a" / "simulation.json").read_text())
+    assert meta["rows"] == 21 and meta["output"]["every_steps"] == 10 and meta["columns"] == header
+    pa = pytest.importorskip("pyarrow.parquet")
+    r = run(*base, "--output", str(tmp_path / "b"), "--output-every", "10", "--format", "parquet")
+    assert r.returncode == 0, r.stderr
+    table = pa.read_table(tmp_path / "b" / "simulation.parquet")
+    assert table.num_rows == 21 and table.column_names[0] == "t"
+    a_u = [float(ln.split(",")[1]) for ln in lines[1:]]
+    assert table.column("u").to_pylist() == a_u
+    r = run("simulate", "--list-columns")
+    assert r.returncode == 0 and "states: u, v, w" in r.stdout and "components: main_rotor_X" in r.stdout
+
+
 @pytest.mark.parametrize(
     "args,msg",
     [
@@ -112,6 +141,11 @@ def test_simulate(run, tmp_path):
         (("simulate", "--input", "lon=doublet,amplitude=0.5Hz,start=1,width=1"), "unit 'Hz' not allowed"),
         (("simulate", "--turbulence", "light", "--seed=-1"), "--seed -1: must be an integer >= 0"),
         (("trim", "--altitude=-30000ft"), "outside the standard atmosphere's range [-16404, 104987] ft"),
+        (("simulate", "--output-rate", "30Hz"), "must divide the step rate 100 Hz into whole steps"),
+        (("simulate", "--output-rate", "fast"), "--output-rate: cannot read 'fast'"),
+        (("simulate", "--output-every", "0"), "--output-every 0: must be an integer >= 1"),
+        (("simulate", "--columns", "t,speed"), "--columns: columns: unknown column 'speed'"),
+        (("simulate", "--output-every", "2", "--output-rate", "10Hz"), "not both"),
     ],
 )
 def test_bad_arguments_give_one_clear_line(run, args, msg):

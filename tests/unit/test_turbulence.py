@@ -473,6 +473,36 @@ def test_rotor_size_length_defaults_to_rotor_diameter():
     assert DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN, rotor_radius_ft=30.0).b_ft == 60.0
 
 
+def test_channel_by_channel_discretisation_is_the_full_one_bit_for_bit():
+    """dryden_discrete_cholesky (the loop's, per noise channel) against the 16 x 16 van Loan
+    exponential and the 8 x 8 Cholesky it replaces, over speeds, lengths and steps, including steps
+    long against the time constants (where the doubling runs)."""
+    rng = np.random.default_rng(11)
+    Phi, G = np.empty((8, 8)), np.empty((8, 8))
+    cases = [(V, *LEN, B_FT, DT), (0.5, 50.0, 40.0, 10.0, 44.0, 2.0), (300.0, 1750.0, 1750.0, 1750.0, 10.0, 0.001)]
+    for _ in range(40):
+        cases.append(
+            (
+                10 ** rng.uniform(0.5, 2.6),
+                *10 ** rng.uniform(1.0, 3.3, 3),
+                rng.uniform(5.0, 80.0),
+                10 ** rng.uniform(-3.0, 0.5),
+            )
+        )
+    for c in cases:
+        Phi_ref, Q = filt.dryden_discrete(*c)
+        filt.dryden_discrete_cholesky(*c, Phi, G)
+        assert np.array_equal(Phi, Phi_ref), c
+        assert np.array_equal(G, filt.psd_cholesky(Q)), c
+
+
+def test_the_compiled_parameter_law_interpolates_the_chart_as_numpy():
+    for name, row in (("light", 3), ("moderate", 4), ("severe", 6)):
+        for h in np.r_[np.linspace(2000.0, 90000.0, 301), spec.POE_ALTITUDES_FT[spec.POE_ALTITUDES_FT >= 2000.0]]:
+            ref = np.interp(h, spec.POE_ALTITUDES_FT, spec.POE_SIGMA_FPS[row - 1])
+            assert dryden_parameters(h, severity=name).sigma_u == pytest.approx(ref, rel=1e-15, abs=1e-15)
+
+
 # ----------------------------------------------------------------- parameters and mean wind
 def test_low_altitude_law_and_interpolation():
     w20 = 30.0 * FPS_PER_KT

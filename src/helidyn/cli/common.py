@@ -18,8 +18,8 @@ class CliError(ValueError):
 
 
 # ----------------------------------------------------------------------------- options
-def add_common_options(p):
-    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format``."""
+def add_common_options(p, formats=("csv", "json")):
+    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format`` (one of ``formats``)."""
     p.add_argument(
         "--aircraft", metavar="FILE", default=None, help="aircraft TOML file or built-in name (default: ah1g)"
     )
@@ -38,7 +38,7 @@ def add_common_options(p):
     p.add_argument("--scas", metavar="FILE", help="SCAS configuration (TOML) or built-in name, e.g. ah1g_example")
     p.add_argument("--quiet", action="store_true", help="print less")
     p.add_argument("--output", metavar="DIR", help="write results into DIR")
-    p.add_argument("--format", choices=("csv", "json"), default="csv", help="output file format (default csv)")
+    p.add_argument("--format", choices=formats, default="csv", help="output file format (default csv)")
 
 
 def add_condition_options(p):

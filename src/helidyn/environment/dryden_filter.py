@@ -84,6 +84,9 @@ __all__ = [
     "dryden_stationary_covariance",
     "dryden_discretize",
     "dryden_run",
+    "dryden_discrete_cholesky",
+    "dryden_initial_state",
+    "dryden_step",
 ]
 
 N_STATES = 8
@@ -322,26 +325,181 @@ def dryden_run(x, Phi, G, C, nu):
     """Advance the state over len(nu) steps; returns the gusts after each step, shape (n, 6).
 
     ``x`` (8,) is updated in place; ``nu`` (n, 8) holds standard-normal samples.  Row k of the
-    output is C x_{k+1}.  Adding 0.0 turns a -0.0 from a zero intensity into +0.0.
+    output is C x_{k+1} (:func:`dryden_step`).  Adding 0.0 turns a -0.0 from a zero intensity into +0.0.
     """
     n = nu.shape[0]
-    ns = x.shape[0]
-    no = C.shape[0]
-    y = np.empty((n, no))
-    xn = np.empty(ns)
+    y = np.empty((n, C.shape[0]))
+    xn = np.empty(x.shape[0])
     for k in range(n):
-        for i in range(ns):
-            s = 0.0
-            for j in range(ns):
-                s += Phi[i, j] * x[j]
-            for j in range(i + 1):  # G is lower triangular
-                s += G[i, j] * nu[k, j]
-            xn[i] = s
-        for i in range(ns):
-            x[i] = xn[i]
-        for i in range(no):
-            s = 0.0
-            for j in range(ns):
-                s += C[i, j] * x[j]
-            y[k, i] = s + 0.0
+        dryden_step(x, Phi, G, C, nu[k], xn, y[k])
     return y
+
+
+# the channel blocks (first state, size) of the block-diagonal discrete model: u, v, w, p
+_BLOCK_START = (0, 1, 4, 7)
+_BLOCK_SIZE = (1, 3, 3, 1)
+
+
+@njit
+def _block_matmul(a, b, m, out):
+    """out[:m, :m] = a[:m, :m] @ b[:m, :m], skipping zero entries of ``a`` as :func:`_matmul` does."""
+    for i in range(m):
+        for j in range(m):
+            out[i, j] = 0.0
+        for k in range(m):
+            aik = a[i, k]
+            if aik != 0.0:
+                for j in range(m):
+                    out[i, j] += aik * b[k, j]
+
+
+@njit(nrt=True)
+def dryden_discrete_cholesky(V, L_u, L_v, L_w, b, dt, Phi, G):
+    """Phi = e^{A dt} and G = chol(Q_d) into the given (8, 8) arrays: the work of
+    :func:`dryden_discrete` and :func:`psd_cholesky` channel by channel.
+
+    The discrete model is block diagonal over the four noise channels (u: 1 state, v: 3, w: 3,
+    p: 1), so the 16 x 16 van Loan exponential of :func:`_van_loan_exact` splits into blocks of
+    2, 6, 6 and 2.  The scaling (the 1-norm of the whole block matrix), the number of Taylor terms
+    (the largest term over all blocks) and every product are those of the full computation, whose
+    off-block terms are exact zeros, so the results are the same bits at about a tenth of the
+    cost (tests/unit/test_turbulence.py compares the two).  It runs once per step of a simulation
+    with turbulence, because the airspeed, and with it Phi, changes every step.
+    """
+    n = 8
+    A, B = dryden_continuous(V, L_u, L_v, L_w, b)
+    W = _matmul_bt(B, B)
+    norm = 0.0  # the 1-norm of [[-A dt, W dt], [0, A^T dt]], summed as _van_loan_exact sums it
+    for j in range(2 * n):
+        col = 0.0
+        for i in range(2 * n):
+            if i < n and j < n:
+                v = -A[i, j] * dt
+            elif i < n:
+                v = W[i, j - n] * dt
+            elif j < n:
+                v = 0.0
+            else:
+                v = A[j - n, i - n] * dt
+            col += abs(v)
+        norm = max(norm, col)
+    s = 0
+    if norm > 0.5:
+        s = int(math.ceil(math.log2(norm / 0.5)))
+    scale = 0.5**s
+    nb = len(_BLOCK_START)
+    M = np.zeros((nb, 6, 6))
+    E = np.zeros((nb, 6, 6))
+    T = np.zeros((nb, 6, 6))
+    T2 = np.zeros((6, 6))
+    for c in range(nb):
+        o, m = _BLOCK_START[c], _BLOCK_SIZE[c]
+        for i in range(m):
+            E[c, i, i] = 1.0
+            E[c, m + i, m + i] = 1.0
+            T[c, i, i] = 1.0
+            T[c, m + i, m + i] = 1.0
+            for j in range(m):
+                M[c, i, j] = (-A[o + i, o + j] * dt) * scale
+                M[c, i, m + j] = (W[o + i, o + j] * dt) * scale
+                M[c, m + i, m + j] = (A[o + j, o + i] * dt) * scale
+    for k in range(1, 40):
+        tmax = 0.0
+        for c in range(nb):
+            m2 = 2 * _BLOCK_SIZE[c]
+            _block_matmul(T[c], M[c], m2, T2)
+            for i in range(m2):
+                for j in range(m2):
+                    t = T2[i, j] / k
+                    T[c, i, j] = t
+                    E[c, i, j] += t
+                    tmax = max(tmax, abs(t))
+        if tmax < 1e-18:
+            break
+    P = np.zeros((6, 6))
+    Q = np.zeros((6, 6))
+    X = np.zeros((6, 6))
+    Y = np.zeros((6, 6))
+    for i in range(n):
+        for j in range(n):
+            Phi[i, j] = 0.0
+            G[i, j] = 0.0
+    for c in range(nb):
+        o, m = _BLOCK_START[c], _BLOCK_SIZE[c]
+        for i in range(m):
+            for j in range(m):
+                P[i, j] = E[c, m + j, m + i]
+                X[i, j] = E[c, i, m + j]
+        _block_matmul(P, X, m, Q)
+        for _ in range(s):
+            _block_matmul(P, Q, m, X)  # Phi Q
+            for i in range(m):
+                for j in range(m):
+                    acc = 0.0
+                    for kk in range(m):
+                        acc += X[i, kk] * P[j, kk]
+                    Y[i, j] = acc
+            for i in range(m):
+                for j in range(m):
+                    Q[i, j] = Q[i, j] + Y[i, j]
+            _block_matmul(P, P, m, X)
+            for i in range(m):
+                for j in range(m):
+                    P[i, j] = X[i, j]
+        for i in range(m):
+            for j in range(i + 1, m):
+                h = 0.5 * (Q[i, j] + Q[j, i])
+                Q[i, j] = h
+                Q[j, i] = h
+        for i in range(m):
+            for j in range(m):
+                Phi[o + i, o + j] = P[i, j]
+        # psd_cholesky of the block (its off-block entries are exact zeros)
+        for j in range(m):
+            d = Q[j, j]
+            for kk in range(j):
+                d -= G[o + j, o + kk] * G[o + j, o + kk]
+            if d <= 1e-12 * Q[j, j]:
+                continue
+            g = math.sqrt(d)
+            G[o + j, o + j] = g
+            for i in range(j + 1, m):
+                acc = Q[i, j]
+                for kk in range(j):
+                    acc -= G[o + i, o + kk] * G[o + j, o + kk]
+                G[o + i, o + j] = acc / g
+
+
+@njit(nrt=True)
+def dryden_initial_state(L_u, L_v, L_w, b, nu, x):
+    """x = chol(P) nu: a draw of the 8 states from their stationary distribution (P from
+    :func:`dryden_stationary_covariance`, V-independent); ``nu`` holds 8 standard-normal samples."""
+    L = psd_cholesky(dryden_stationary_covariance(L_u, L_v, L_w, b))
+    for i in range(x.shape[0]):
+        acc = 0.0
+        for j in range(i + 1):
+            acc += L[i, j] * nu[j]
+        x[i] = acc
+
+
+@njit
+def dryden_step(x, Phi, G, C, nu, xn, y):
+    """One step in place: x <- Phi x + G nu, y = C x (the gusts after the step); ``xn`` is work space.
+
+    The step of :func:`dryden_run`, allocation-free, for the compiled simulation loop.
+    """
+    ns = x.shape[0]
+    for i in range(ns):
+        s = 0.0
+        for j in range(ns):
+            s += Phi[i, j] * x[j]
+        for j in range(i + 1):
+            s += G[i, j] * nu[j]
+        xn[i] = s
+    for i in range(ns):
+        x[i] = xn[i]
+    for i in range(C.shape[0]):
+        s = 0.0
+        for j in range(ns):
+            s += C[i, j] * x[j]
+        y[i] = s + 0.0

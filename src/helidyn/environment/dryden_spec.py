@@ -27,6 +27,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from helidyn._jit import njit
 from helidyn.environment._checks import _invalid, _nonneg, _real
 from helidyn.units import FPS_PER_KT
 
@@ -97,18 +98,69 @@ def _resolve_severity(severity):
     raise _invalid("severity", severity, "one of 'light', 'moderate', 'severe', or a POE row number 1..7")
 
 
+@njit
 def _low_altitude(h, w20):
     # MIL-F-8785C low-altitude law (docs/equations 9.2); h in ft AGL, already clipped >= 10 ft.
     f = 0.177 + 0.000823 * h
     L_uv = h / f**1.2
     sigma_w = 0.1 * w20
     sigma_uv = sigma_w / f**0.4
-    return DrydenParameters(L_uv, L_uv, h, sigma_uv, sigma_uv, sigma_w)
+    return L_uv, L_uv, h, sigma_uv, sigma_uv, sigma_w
 
 
-def _high_altitude(h, row):
-    s = float(np.interp(h, POE_ALTITUDES_FT, POE_SIGMA_FPS[row - 1]))
-    return DrydenParameters(_L_HIGH_FT, _L_HIGH_FT, _L_HIGH_FT, s, s, s)
+@njit
+def _interp(h, xp, fp):
+    """Linear interpolation in a table, the end values held outside it (as numpy.interp)."""
+    n = xp.size
+    if h <= xp[0]:
+        return fp[0]
+    if h >= xp[n - 1]:
+        return fp[n - 1]
+    j = 0
+    while xp[j + 1] < h:
+        j += 1
+    return (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j]) * (h - xp[j]) + fp[j]
+
+
+@njit
+def _high_altitude(h, sigma_row):
+    s = _interp(h, POE_ALTITUDES_FT, sigma_row)
+    return _L_HIGH_FT, _L_HIGH_FT, _L_HIGH_FT, s, s, s
+
+
+@njit
+def dryden_parameters_core(h, w20, sigma_row):
+    """The numbers of :func:`dryden_parameters` for a checked input: h (ft AGL, any value, clipped
+    here at 10 ft), W20 (ft/s; NaN when not given), ``sigma_row`` the POE chart row (12 values,
+    NaN when no row is given).  Returns (L_u, L_v, L_w, sigma_u, sigma_v, sigma_w); NaN where the
+    law needs the missing W20 or row.  Compiled, so the simulation loop uses the same numbers."""
+    h = max(h, _H_CLIP_FT)
+    if h <= _H_LOW_FT:
+        return _low_altitude(h, w20)
+    if h >= _H_HIGH_FT:
+        return _high_altitude(h, sigma_row)
+    lo = _low_altitude(_H_LOW_FT, w20)
+    hi = _high_altitude(_H_HIGH_FT, sigma_row)
+    t = (h - _H_LOW_FT) / (_H_HIGH_FT - _H_LOW_FT)
+    return (
+        (1.0 - t) * lo[0] + t * hi[0],
+        (1.0 - t) * lo[1] + t * hi[1],
+        (1.0 - t) * lo[2] + t * hi[2],
+        (1.0 - t) * lo[3] + t * hi[3],
+        (1.0 - t) * lo[4] + t * hi[4],
+        (1.0 - t) * lo[5] + t * hi[5],
+    )
+
+
+_NO_ROW = np.full(POE_ALTITUDES_FT.size, np.nan)
+
+
+def severity_numbers(severity, w20_fps=None):
+    """(W20 in ft/s or NaN, POE sigma row or a row of NaN) of a checked severity and W20, the data
+    :func:`dryden_parameters_core` takes."""
+    w20_default, row = _resolve_severity(severity)
+    w20 = w20_default if w20_fps is None else float(w20_fps)
+    return (np.nan if w20 is None else float(w20)), (_NO_ROW if row is None else POE_SIGMA_FPS[row - 1].copy())
 
 
 def dryden_parameters(h_agl_ft, w20_fps=None, severity=None) -> DrydenParameters:
@@ -151,11 +203,5 @@ def dryden_parameters(h_agl_ft, w20_fps=None, severity=None) -> DrydenParameters
             severity,
             f"a POE row (a named severity or 1..7) is required above {_H_LOW_FT:g} ft AGL (h_agl_ft={h:g})",
         )
-    if h <= _H_LOW_FT:
-        return _low_altitude(h, w20)
-    if h >= _H_HIGH_FT:
-        return _high_altitude(h, row)
-    lo = _low_altitude(_H_LOW_FT, w20)
-    hi = _high_altitude(_H_HIGH_FT, row)
-    t = (h - _H_LOW_FT) / (_H_HIGH_FT - _H_LOW_FT)
-    return DrydenParameters(*((1.0 - t) * a + t * b for a, b in zip(lo, hi, strict=False)))
+    w20n, sigma_row = severity_numbers(severity, w20)
+    return DrydenParameters(*dryden_parameters_core(h, w20n, sigma_row))

@@ -31,16 +31,16 @@ from helidyn.environment.dryden_filter import (
     N_STATES,
     STATE_NAMES,
     dryden_continuous,
-    dryden_discrete,
+    dryden_discrete_cholesky,
+    dryden_initial_state,
     dryden_output_matrix,
     dryden_run,
-    dryden_stationary_covariance,
-    psd_cholesky,
 )
 from helidyn.environment.dryden_spec import (
     DrydenParameters,
     _resolve_severity,
     dryden_parameters,
+    severity_numbers,
 )
 
 __all__ = [
@@ -177,8 +177,8 @@ class DrydenTurbulence:
         Ve = max(V, self.v_min_fps)
         key = (Ve, p.L_u, p.L_v, p.L_w, self.b_ft, self.dt)
         if key != self._cache_key:
-            Phi, Q = dryden_discrete(Ve, p.L_u, p.L_v, p.L_w, self.b_ft, self.dt)
-            self._Phi, self._G = Phi, psd_cholesky(Q)
+            self._Phi, self._G = np.empty((N_STATES, N_STATES)), np.empty((N_STATES, N_STATES))
+            dryden_discrete_cholesky(Ve, p.L_u, p.L_v, p.L_w, self.b_ft, self.dt, self._Phi, self._G)
             self._cache_key = key
         ckey = (p.sigma_u, p.sigma_v, p.sigma_w, p.L_w, self.b_ft)
         if ckey != self._cache_c_key:
@@ -218,8 +218,8 @@ class DrydenTurbulence:
 
     def _initialise(self, p):
         # One noise row sets the state from the stationary distribution (V-independent).
-        P = dryden_stationary_covariance(p.L_u, p.L_v, p.L_w, self.b_ft)
-        self._x = psd_cholesky(P) @ self._noise(1)[0]
+        self._x = np.empty(N_STATES)
+        dryden_initial_state(p.L_u, p.L_v, p.L_w, self.b_ft, self._noise(1)[0], self._x)
         self._need_init = False
 
     # ---- stepping
@@ -259,6 +259,50 @@ class DrydenTurbulence:
         y = dryden_run(self._x, Phi, G, C, self._noise(n))
         self.n_steps += n
         return y
+
+    # ---- the compiled simulation loop (helidyn.integrate.loop) steps the same filter from data
+    def loop_data(self):
+        """The numbers the compiled loop needs, or None if a height may lack its law (then the
+        run steps this object from Python, which raises a clear error where that happens).
+
+        Returns ``(config, sigma_row, state)``: config = (b, dt, v_min, W20, L_u, L_v, L_w,
+        sigma_u, sigma_v, sigma_w, stationary_start) with NaN for what comes from the height
+        law; sigma_row the POE chart row (NaN without one); state = (need_init, enabled, n_steps)
+        followed by the 8 filter states.
+        """
+        fixed_l = self._lengths is not None
+        fixed_s = self._sigmas is not None
+        w20, row = severity_numbers(self._severity, self._w20)
+        if not (fixed_l and fixed_s) and (np.isnan(w20) or np.isnan(row[0])):
+            return None
+        config = np.array(
+            [
+                self.b_ft,
+                self.dt,
+                self.v_min_fps,
+                w20,
+                *(self._lengths if fixed_l else (np.nan,) * 3),
+                *(self._sigmas if fixed_s else (np.nan,) * 3),
+                float(self.stationary_start),
+            ]
+        )
+        state = np.concatenate(([float(self._need_init), float(self.enabled), float(self.n_steps)], self._x))
+        return config, row, state
+
+    def draw_noise(self, n):
+        """The next ``n`` rows of the noise streams (N(0, I_8)); :meth:`return_noise` gives back
+        the rows a run did not use, so the streams continue exactly where the run stopped."""
+        return self._noise(n)
+
+    def return_noise(self, rows, state):
+        """Put unused noise ``rows`` back at the head of the streams and take the loop's ``state``
+        (the layout of :meth:`loop_data`)."""
+        rest = self._buf[self._pos :]
+        self._buf, self._pos = np.concatenate((np.asarray(rows, dtype=float).reshape(-1, N_STATES), rest)), 0
+        self._need_init = bool(state[0] > 0.5)
+        self.enabled = bool(state[1] > 0.5)
+        self.n_steps = int(state[2])
+        self._x = np.array(state[3:], dtype=float)
 
     @property
     def state(self) -> np.ndarray:

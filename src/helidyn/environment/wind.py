@@ -13,12 +13,14 @@ import math
 
 import numpy as np
 
+from helidyn._jit import njit
 from helidyn.environment._checks import _invalid, _nonneg, _positive, _real
-from helidyn.units import rad
+from helidyn.units import RAD_PER_DEG
 
 __all__ = [
     "Z0_CATEGORY_C_FT",
     "Z0_OTHER_FT",
+    "WindProfile",
     "wind_speed_log_profile",
     "mean_wind_ned",
 ]
@@ -43,8 +45,23 @@ def wind_speed_log_profile(h_agl_ft, w20_fps, z0_ft=Z0_OTHER_FT, h_min_ft=3.0, h
         raise _invalid("z0_ft", z0_ft, f"a roughness length > 0 and < min(h_min_ft, 20 ft) (h_min_ft={h_min:g})")
     if h_max < h_min:
         raise _invalid("h_max_ft", h_max_ft, f"a height >= h_min_ft={h_min:g}")
+    return log_profile_speed(h, w20, z0, h_min, h_max)
+
+
+@njit
+def log_profile_speed(h, w20, z0, h_min, h_max):
+    """The number of :func:`wind_speed_log_profile` for checked inputs (compiled: the simulation
+    loop evaluates the profile every step)."""
     h = min(max(h, h_min), h_max)
     return w20 * math.log(h / z0) / math.log(20.0 / z0)
+
+
+@njit
+def wind_ned(w, from_deg):
+    """(north, east, down) velocity of the air for a horizontal wind of speed w (ft/s) blowing
+    from ``from_deg`` (degrees true)."""
+    a = from_deg * RAD_PER_DEG
+    return -w * math.cos(a), -w * math.sin(a), 0.0
 
 
 def mean_wind_ned(h_agl_ft, speed_fps, from_deg, *, log_profile=False, z0_ft=Z0_OTHER_FT) -> np.ndarray:
@@ -62,5 +79,31 @@ def mean_wind_ned(h_agl_ft, speed_fps, from_deg, *, log_profile=False, z0_ft=Z0_
     else:
         _real("h_agl_ft", h_agl_ft, "a finite height above ground in ft")
         w = _nonneg("speed_fps", speed_fps, "a finite wind speed >= 0 (ft/s)")
-    a = rad(psi)
-    return np.array([-w * math.cos(a), -w * math.sin(a), 0.0])
+    return np.array(wind_ned(w, psi))
+
+
+class WindProfile:
+    """A mean wind as data: ``WindProfile(speed_fps, from_deg, log_profile=False, z0_ft=2.0)``.
+
+    Called with a height (ft AGL) it gives :func:`mean_wind_ned`; a simulation given one
+    evaluates it inside the compiled loop (:mod:`helidyn.integrate.loop`) with the same numbers.
+    """
+
+    def __init__(self, speed_fps, from_deg, *, log_profile=False, z0_ft=Z0_OTHER_FT):
+        self.speed_fps = _nonneg("speed_fps", speed_fps, "a finite wind speed >= 0 (ft/s)")
+        self.from_deg = _real("from_deg", from_deg, "a finite wind direction in degrees true")
+        self.log_profile = bool(log_profile)
+        self.z0_ft = _positive("z0_ft", z0_ft, "a finite roughness length > 0 and < 3 ft")
+        if self.log_profile:
+            wind_speed_log_profile(20.0, self.speed_fps, self.z0_ft)  # checks z0 against the band
+
+    def __call__(self, h_agl_ft):
+        return mean_wind_ned(h_agl_ft, self.speed_fps, self.from_deg, log_profile=self.log_profile, z0_ft=self.z0_ft)
+
+    def loop_data(self):
+        """(log_profile, speed or W20, from_deg, z0, h_min, h_max) for the compiled loop."""
+        return (float(self.log_profile), self.speed_fps, self.from_deg, self.z0_ft, 3.0, 1000.0)
+
+    def __repr__(self):
+        kind = f"log profile, z0 = {self.z0_ft:g} ft" if self.log_profile else "constant"
+        return f"WindProfile({self.speed_fps:g} ft/s from {self.from_deg:g} deg, {kind})"

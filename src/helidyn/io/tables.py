@@ -1,8 +1,10 @@
-"""Tables to files: streaming CSV (every value to 17 significant digits) and JSON metadata.
+"""Tables to files: streaming CSV (every value exactly: it reads back to the same double), Parquet
+blocks and JSON metadata.
 
-Long runs write as they go: :class:`CsvStream` appends rows and flushes on request, so an interrupted
-run leaves a valid partial file.  :func:`write_json` replaces a file atomically (a reader never sees
-half a document).
+Long runs write as they go: :class:`CsvStream` appends rows, :class:`BlockCsvWriter` and
+:class:`ParquetBlockWriter` whole blocks of a simulation history, so an interrupted run leaves a
+valid file up to its last block.  :func:`write_json` replaces a file atomically (a reader never
+sees half a document).
 """
 
 from __future__ import annotations
@@ -43,6 +45,64 @@ class CsvStream:
     def __exit__(self, *exc: object) -> bool:
         self.close()
         return False
+
+
+def encode_rows(values) -> bytes:
+    """CSV lines (no header) of a 2-D float array, each value the shortest text that reads back to
+    the same double (Python's ``repr``)."""
+    return "".join(",".join(map(repr, r)) + "\n" for r in values.tolist()).encode()
+
+
+class BlockCsvWriter:
+    """A CSV file written a block of rows at a time: ``write_block(2-D float array)``, flushed after
+    each block, so the file is valid up to the last block whatever stops the writer."""
+
+    def __init__(self, path: str, columns: Sequence[str]) -> None:
+        self.path = str(path)
+        self.columns = list(columns)
+        self._f = open(self.path, "wb")
+        self._f.write((",".join(self.columns) + "\n").encode())
+        self._f.flush()
+
+    def write_block(self, rows) -> None:
+        if len(rows):
+            self._f.write(encode_rows(rows))
+            self._f.flush()
+
+    def close(self) -> None:
+        if not self._f.closed:
+            self._f.close()
+
+
+class ParquetBlockWriter:
+    """A Parquet file (pyarrow) of float64 columns, a row group per block.  A Parquet file is only
+    readable once closed (its footer comes last): a run stopped by a signal closes it, a killed
+    process leaves an unreadable file, which is why CSV stays the default."""
+
+    def __init__(self, path: str, columns: Sequence[str], metadata: dict | None = None) -> None:
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise ValueError(
+                "the Parquet format needs pyarrow: pip install 'helidyn[parquet]' (or write CSV)"
+            ) from None
+        self._pa = pa
+        self.path = str(path)
+        self.columns = list(columns)
+        meta = {"helidyn": json.dumps(metadata, default=str)} if metadata else None
+        self._schema = pa.schema([(c, pa.float64()) for c in self.columns], metadata=meta)
+        self._w = pq.ParquetWriter(self.path, self._schema)
+
+    def write_block(self, rows) -> None:
+        if len(rows):
+            arrays = [self._pa.array(rows[:, i]) for i in range(rows.shape[1])]
+            self._w.write_table(self._pa.Table.from_arrays(arrays, schema=self._schema))
+
+    def close(self) -> None:
+        if self._w is not None:
+            self._w.close()
+            self._w = None
 
 
 def write_rows_csv(path: str, columns: Sequence[str], rows: Iterable[Iterable[Any]]) -> str:

@@ -394,6 +394,31 @@ def _rigid_accelerations(prm, x, fx, fy, fz, mx, my, mz):
 
 
 @njit
+def wind_in_body(c00, c01, c02, c10, c11, c12, c20, c21, c22, prm):
+    """The mean wind (prm's north, east, down velocity of the air) resolved in body axes, ft/s:
+    the transpose of the body-to-earth matrix applied to it (docs/equations 0.3)."""
+    wn, we, wd = prm[P_WIND_N], prm[P_WIND_E], prm[P_WIND_D]
+    return (
+        c00 * wn + c10 * we + c20 * wd,
+        c01 * wn + c11 * we + c21 * wd,
+        c02 * wn + c12 * we + c22 * wd,
+    )
+
+
+@njit
+def mean_air_speed(x, prm):
+    """Speed of the c.g. relative to the mean air mass (the wind, without gusts), ft/s: the speed
+    that drives the Dryden filters (no gust in it, so no algebraic loop).  The body wind is the
+    one :func:`derivatives_core` uses (and stores as its wind_u/v/w outputs)."""
+    q0, q1, q2, q3 = x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3]
+    nq = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_elements(q0 / nq, q1 / nq, q2 / nq, q3 / nq)
+    wbu, wbv, wbw = wind_in_body(c00, c01, c02, c10, c11, c12, c20, c21, c22, prm)
+    du, dv, dw = x[X_U] - wbu, x[X_V] - wbv, x[X_W] - wbw
+    return math.sqrt(du * du + dv * dv + dw * dw)
+
+
+@njit
 def derivatives_core(t, x, u, prm, xdot, diag):
     """State derivative ``xdot`` and diagnostics ``diag`` of the full model (see module doc)."""
     _derivatives(t, x, u, prm, xdot, diag, diag.size > 0)  # a run-time flag: one compilation serves both
@@ -428,10 +453,7 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         omega = x[X_OMEGA]
     # --- air-relative c.g. velocity: V_B minus the wind resolved in body axes, minus the gust
     c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_elements(e0, e1, e2, e3)
-    wn, we, wd = prm[P_WIND_N], prm[P_WIND_E], prm[P_WIND_D]
-    wbu = c00 * wn + c10 * we + c20 * wd
-    wbv = c01 * wn + c11 * we + c21 * wd
-    wbw = c02 * wn + c12 * we + c22 * wd
+    wbu, wbv, wbw = wind_in_body(c00, c01, c02, c10, c11, c12, c20, c21, c22, prm)
     ua, va, wa = x[X_U] - wbu, x[X_V] - wbv, x[X_W] - wbw
     # gusts (optional inputs u[5:11], helidyn.environment.turbulence): the air mass moves with
     # (u_g, v_g, w_g) and rotates with (p_g, q_g, r_g); every component sees its local air

@@ -8,7 +8,6 @@ forces and moments.  :func:`block` turns the compiled loop's state and output ar
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -60,23 +59,59 @@ OUTPUTS = (
 COMPONENT_COLUMNS = tuple(OUTPUT_NAMES[: D_TOTAL + 6])
 
 
-@dataclass
 class TimeHistory:
-    """A simulated time history.  ``data`` is a NumPy structured array with one field per column."""
+    """A simulated time history.  ``data`` is a NumPy structured array with one field per column.
 
-    data: np.ndarray
-    success: bool
-    message: str
-    meta: dict = field(default_factory=dict)
-    csv_path: str | None = None
-    json_path: str | None = None
+    A long run streamed to a file and not kept in memory (:func:`helidyn.sim.run.simulate`'s
+    ``in_memory``) reads its file the first time ``data`` is asked for; ``in_memory`` says which.
+    ``output_path`` is the file the rows went to (``csv_path`` when it is a CSV), ``json_path`` the
+    metadata beside it.
+    """
+
+    def __init__(
+        self,
+        data,
+        success: bool,
+        message: str,
+        meta: dict | None = None,
+        csv_path: str | None = None,
+        json_path: str | None = None,
+        *,
+        loader=None,
+        output_path: str | None = None,
+    ):
+        self._data = data
+        self._loader = loader
+        self.success = success
+        self.message = message
+        self.meta = {} if meta is None else meta
+        self.csv_path = csv_path
+        self.json_path = json_path
+        self.output_path = output_path if output_path is not None else csv_path
+
+    @property
+    def in_memory(self) -> bool:
+        return self._data is not None
+
+    @property
+    def data(self):
+        if self._data is None:
+            if self._loader is None:
+                raise ValueError("this history holds no rows and has no file to read them from")
+            self._data = self._loader()
+        return self._data
 
     @property
     def t(self):
         return self.data["t"]
 
     def __getitem__(self, name):
+        if name not in self.columns:
+            raise KeyError(f"no column {name!r} in this history (it has {len(self.columns)}: see .columns)")
         return self.data[name]
+
+    def __len__(self):
+        return len(self.data)
 
     @property
     def columns(self):
@@ -84,6 +119,9 @@ class TimeHistory:
 
     def states(self):
         """(n, NX) array of the model states."""
+        missing = [n for n in STATE_NAMES if n not in self.columns]
+        if missing:
+            raise ValueError(f"this history was written without the state columns ({', '.join(missing[:3])}, ...)")
         return np.column_stack([self.data[n] for n in STATE_NAMES])
 
     def to_dataframe(self):
@@ -93,10 +131,20 @@ class TimeHistory:
         return pd.DataFrame({n: self.data[n] for n in self.columns})
 
     def to_csv(self, path):
-        """Write the history to CSV (every value to 17 significant digits); returns ``path``."""
-        from helidyn.io.tables import write_rows_csv
+        """Write the history to CSV (every value exactly: it reads back to the same double); returns ``path``."""
+        from helidyn.io.tables import BlockCsvWriter
 
-        return write_rows_csv(path, self.columns, self.data)
+        w = BlockCsvWriter(path, self.columns)
+        try:
+            d = self.data
+            w.write_block(np.column_stack([d[n] for n in self.columns]) if len(d) else np.zeros((0, len(self.columns))))
+        finally:
+            w.close()
+        return str(path)
+
+    def __repr__(self):
+        state = f"{len(self._data)} rows" if self._data is not None else f"rows in {self.output_path}"
+        return f"<TimeHistory: {self.message}; {state}>"
 
 
 def columns():

@@ -1,11 +1,11 @@
 """Simulation runs: the nonlinear model from a trim (or any state) with pilot inputs.
 
-:func:`simulate` composes the pieces of a run: the control history (:mod:`helidyn.sim.inputs`), the
-environment (turbulence and wind, :mod:`helidyn.environment`), scheduled events
-(:mod:`helidyn.sim.events`), the one RK4 (:mod:`helidyn.integrate.rk4`, compiled in
-:mod:`helidyn.integrate.batch`) and the history (:mod:`helidyn.sim.history`).  With ``output_dir``
-the history is streamed to CSV (:mod:`helidyn.io.tables`, flushed every ``flush_every`` steps) with
-a JSON metadata file beside it, so an interrupted run (Ctrl-C, SIGTERM) leaves a valid partial CSV;
+:func:`simulate` composes the pieces of a run: the control history (:mod:`helidyn.sim.inputs`,
+evaluated as arrays), the environment (turbulence and wind, :mod:`helidyn.environment`), scheduled
+events (:mod:`helidyn.sim.events`), the compiled loop (:mod:`helidyn.integrate.loop`, the one RK4
+of :mod:`helidyn.integrate.rk4`) and the output (:mod:`helidyn.sim.output`: columns, rate, file,
+memory).  With ``output_dir`` the history is streamed to CSV or Parquet a block at a time with a
+JSON metadata file beside it, so an interrupted run (Ctrl-C, SIGTERM) leaves a valid partial file;
 the result then says ``interrupted``.
 """
 
@@ -17,15 +17,28 @@ from typing import Any
 
 import numpy as np
 
-from helidyn.integrate.batch import run_compiled
+from helidyn.environment.wind import WindProfile
+from helidyn.integrate.loop import (
+    DIVERGED,
+    ENV_GROUND,
+    ENV_H_MAX,
+    ENV_H_MIN,
+    ENV_TURBULENCE,
+    ENV_WIND_FROM,
+    ENV_WIND_LOG,
+    ENV_WIND_SPEED,
+    ENV_Z0,
+    N_ENV,
+    run_chunk,
+)
 from helidyn.integrate.rk4 import check_state, rk4_step
-from helidyn.io.tables import CsvStream, write_json
-from helidyn.model.assembly import derivatives_core, derivatives_state
+from helidyn.io.tables import write_json
+from helidyn.model.assembly import as_core_array, derivatives_core, derivatives_state, mean_air_speed
 from helidyn.model.controls import travel_ranges
 from helidyn.model.helicopter import Helicopter
 from helidyn.model.indices import (
-    D_WIND_U,
     NDIAG,
+    NDIAG_PUBLIC,
     NU,
     NU_GUST,
     NX,
@@ -34,15 +47,52 @@ from helidyn.model.indices import (
     P_WIND_N,
     STATE_NAMES,
     U_GUST,
-    X_U,
     X_ZD,
 )
 from helidyn.model.state import RUNAWAY_LIMITS
 from helidyn.sim.events import RunContext
-from helidyn.sim.history import TimeHistory, block, columns, row
+from helidyn.sim.history import TimeHistory
+from helidyn.sim.inputs import ControlInputs, Input
 from helidyn.sim.interrupt import StopFlag
+from helidyn.sim.output import FORMATS, HistorySink, select_columns
 
 __all__ = ["linear_response", "simulate"]
+
+
+def _event_steps(events, dt):
+    """Events sorted by time with the step each fires at: the first k with t_event <= k dt + 1e-9 dt
+    (the test of the reference loop, evaluated the same way)."""
+    out = []
+    for e in sorted(events, key=lambda e: e[0]):
+        te = float(e[0])
+        k = max(0, math.ceil((te - 1e-9 * dt) / dt))
+        while k > 0 and te <= (k - 1) * dt + 1e-9 * dt:
+            k -= 1
+        while not te <= k * dt + 1e-9 * dt:
+            k += 1
+        out.append((k, e))
+    return out
+
+
+def _output_every(output_every, output_rate_hz, dt):
+    if output_rate_hz is not None:
+        if output_every not in (None, 1):
+            raise ValueError("give output_every or output_rate_hz, not both")
+        r = float(output_rate_hz)
+        if not (r > 0 and math.isfinite(r)):
+            raise ValueError(f"output rate {output_rate_hz!r} Hz: must be a finite number > 0")
+        steps = 1.0 / (r * dt)
+        every = int(round(steps))
+        if every < 1 or abs(steps - every) > 1e-6 * steps:
+            raise ValueError(
+                f"output rate {r:g} Hz: must divide the step rate {1.0 / dt:g} Hz into whole steps "
+                f"(e.g. {1.0 / dt:g}, {0.5 / dt:g} or {0.1 / dt:g} Hz)"
+            )
+        return every
+    every = 1 if output_every is None else output_every
+    if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
+        raise ValueError(f"output_every = {output_every!r}: must be an integer >= 1 (steps)")
+    return int(every)
 
 
 def simulate(
@@ -63,6 +113,11 @@ def simulate(
     wind: Any = None,
     ground_elevation: float = 0.0,
     events: Any = (),
+    output_every: int | None = None,
+    output_rate_hz: float | None = None,
+    columns: Any = None,
+    output_format: str = "csv",
+    in_memory: bool | None = None,
     _force_python: bool = False,
 ) -> TimeHistory:
     """Simulate the nonlinear model.
@@ -77,16 +132,25 @@ def simulate(
 
     ``turbulence``: a :class:`~helidyn.environment.turbulence.DrydenTurbulence`
     (its ``dt`` must equal the run's); its gusts are drawn once per step at the
-    current airspeed and height above ``ground_elevation`` and held over the
-    step.  ``wind``: a function ``h_agl -> (north, east, down)`` of the mean
-    wind (ft/s, velocity of the air), e.g. a log profile from
-    :func:`helidyn.environment.wind.mean_wind_ned`; evaluated once per step.
+    current airspeed relative to the mean air mass and height above ``ground_elevation`` and held
+    over the step.  ``wind``: the mean wind, a :class:`~helidyn.environment.wind.WindProfile` or any
+    function ``h_agl -> (north, east, down)`` (ft/s, velocity of the air); evaluated once per step.
     ``events``: ``(t, fire)`` pairs (:func:`~helidyn.sim.events.scas_switch`,
     :func:`~helidyn.sim.events.turbulence_switch`) applied at the first step at or after ``t``.
     The run works on its own copy of the parameter vector.
 
-    Without turbulence, wind profile and events the run uses the compiled loop
-    of :mod:`helidyn.integrate.batch` (identical numbers, far faster).
+    Output: a row every ``output_every`` steps (or at ``output_rate_hz``, which must divide the
+    step rate) and at the last step; ``columns`` selects columns (names or groups,
+    :func:`helidyn.sim.output.select_columns`).  With ``output_dir`` the rows go to
+    ``<name>.csv`` (or ``.parquet`` with ``output_format="parquet"``, which needs pyarrow) a block
+    at a time, with ``<name>.json`` beside it; ``in_memory`` keeps them in memory too (default:
+    unless that would exceed 64 MB), otherwise the returned history reads its file when asked.
+
+    Every run goes through the compiled loop (:mod:`helidyn.integrate.loop`): the pilot's inputs
+    are evaluated as arrays, the wind profile, the turbulence and the built-in events as data.
+    Only a wind or an event given as an arbitrary Python function, or turbulence whose law
+    lacks data at some height, runs the reference loop in Python (``_force_python`` forces it;
+    the tests compare the two).
     """
     if not (duration > 0 and math.isfinite(duration)):
         raise ValueError(f"duration = {duration!r} s: must be a finite number > 0")
@@ -106,36 +170,17 @@ def simulate(
         trim_info = None
     if x0.shape != (NX,) or u0.shape != (NU,):
         raise ValueError(f"state must have {NX} and controls {NU} entries")
-    lo = np.array([r[0] for r in travel_ranges(heli.aircraft)])
-    hi = np.array([r[1] for r in travel_ranges(heli.aircraft)])
+    every = _output_every(output_every, output_rate_hz, dt)
+    names = select_columns(columns)
+    if output_format not in FORMATS:
+        raise ValueError(f"output_format {output_format!r}: use one of {', '.join(FORMATS)}")
     n = int(round(duration / dt))
-    cols = columns()
-    data = np.zeros(n + 1, dtype=[(c, "f8") for c in cols])
-
     prm = heli.prm.copy()
     if turbulence is not None and abs(turbulence.dt - dt) > 1e-12 * dt:
         raise ValueError(f"turbulence dt = {turbulence.dt} s differs from the run's dt = {dt} s")
-    ctx = RunContext(prm, turbulence)
-    pending = sorted(events, key=lambda e: e[0])
-    gust = np.zeros(6)
-    xd = np.empty(NX)
-    dg = np.empty(NDIAG)
-    clipped = 0
-
-    def controls_at(t):
-        nonlocal clipped
-        u = np.zeros(NU_GUST) if turbulence is not None else np.zeros(NU)
-        u[:NU] = u0[:NU]
-        if turbulence is not None:
-            u[U_GUST:] = gust
-        if inputs is not None:
-            u[:4] += np.asarray(inputs(t), dtype=float).reshape(4)
-        if clamp_to_travel:
-            c = np.clip(u[:4], lo, hi)
-            if np.any(c != u[:4]):
-                clipped += 1
-            u[:4] = c
-        return u
+    scheduled = _event_steps(events, dt)
+    if turbulence is None and any(getattr(e, "turbulence", None) is not None for _, e in scheduled):
+        raise ValueError("turbulence_switch: the run has no turbulence")
 
     info = {
         "aircraft": heli.aircraft.name,
@@ -157,120 +202,278 @@ def simulate(
             "b_ft": turbulence.b_ft,
             "enabled": turbulence.enabled,
         },
+        "wind": None if wind is None else repr(wind),
         "events": [e[0] for e in events],
+        "output": {"every_steps": every, "rate_hz": 1.0 / (every * dt), "format": output_format},
         **(meta or {}),
     }
-    csv_path = json_path = None
-    stream = None
+    out_path = json_path = None
     if output_dir is not None:
         from helidyn import __version__
 
         out = Path(output_dir)
         out.mkdir(parents=True, exist_ok=True)
-        csv_path, json_path = str(out / f"{name}.csv"), str(out / f"{name}.json")
+        out_path, json_path = str(out / f"{name}.{output_format}"), str(out / f"{name}.json")
         info["helidyn_version"] = __version__
-        info["columns"] = list(cols)
+        info["columns"] = list(names)
         write_json(json_path, info)
-        stream = CsvStream(csv_path, cols)
+    sink = HistorySink(names, out_path, output_format, in_memory, n // every + 2, metadata=info)
 
-    def state_derivative(t, xs, u):  # the RK4 stages 2-4 of the Python path
+    lo = np.array([r[0] for r in travel_ranges(heli.aircraft)])
+    hi = np.array([r[1] for r in travel_ranges(heli.aircraft)])
+    clipped = 0
+
+    def pilot_controls(k_first, k_last):
+        """Cockpit controls of steps k_first..k_last (rows), trim plus inputs, clipped to travel."""
+        nonlocal clipped
+        ts = np.arange(k_first, k_last + 1) * dt
+        us = np.repeat(u0[None, :NU], len(ts), axis=0)
+        if inputs is not None:
+            if isinstance(inputs, (ControlInputs, Input)):
+                du = inputs(ts)
+                us[:, :4] += du.T if du.ndim == 2 else du[:, None]
+            else:
+                us[:, :4] += np.array([np.asarray(inputs(t), dtype=float).reshape(4) for t in ts])
+        if clamp_to_travel:
+            c = np.clip(us[:, :4], lo, hi)
+            clipped += int(np.count_nonzero(np.any(c != us[:, :4], axis=1)))
+            us[:, :4] = c
+        return us
+
+    compiled = not _force_python and all(getattr(e, "settings", None) is not None for _, e in scheduled)
+    compiled = compiled and (wind is None or isinstance(wind, WindProfile))
+    tdata = turbulence.loop_data() if turbulence is not None else None
+    compiled = compiled and (turbulence is None or tdata is not None)
+    run = _run_compiled if compiled else _run_reference
+    info["loop"] = "compiled" if compiled else "python (reference)"
+    try:
+        with StopFlag() as flag:
+            success, message = run(
+                heli,
+                prm,
+                x0,
+                u0,
+                dt,
+                n,
+                every,
+                pilot_controls,
+                scheduled,
+                wind,
+                turbulence,
+                tdata,
+                ground_elevation,
+                sink,
+                flag,
+                progress,
+                max(int(flush_every), 1) * 40,
+            )
+    finally:
+        sink.close()
+    info.update(
+        {
+            "success": success,
+            "message": message,
+            "clipped_control_samples": clipped,
+            "t_end_s": sink.t_last,
+            "rows": sink.rows,
+        }
+    )
+    if json_path is not None:
+        write_json(json_path, info)
+    data = sink.data() if sink.in_memory else None
+    return TimeHistory(
+        data,
+        success,
+        message,
+        info,
+        out_path if output_format == "csv" else None,
+        json_path,
+        loader=None if sink.in_memory else sink.loader(),
+        output_path=out_path,
+    )
+
+
+def _run_compiled(
+    heli,
+    prm,
+    x0,
+    u0,
+    dt,
+    n,
+    every,
+    pilot_controls,
+    scheduled,
+    wind,
+    turbulence,
+    tdata,
+    ground,
+    sink,
+    flag,
+    progress,
+    chunk,
+):
+    """The run through :func:`helidyn.integrate.loop.run_chunk`, a chunk of steps at a time (the
+    file grows as the run goes, and a signal stops it between chunks)."""
+    ev_k = np.array([k for k, e in scheduled for _ in e.settings], dtype=np.int64)
+    ev_slot = np.array([s for _, e in scheduled for s, _v in e.settings], dtype=np.int64)
+    ev_val = np.array([v for _, e in scheduled for _s, v in e.settings], dtype=float)
+    evp = np.zeros(1, dtype=np.int64)
+    env = np.zeros(N_ENV)
+    env[ENV_GROUND] = ground
+    if wind is not None:
+        log, spd, frm, z0, hmin, hmax = wind.loop_data()
+        env[ENV_WIND_LOG], env[ENV_WIND_SPEED], env[ENV_WIND_FROM] = log, spd, frm
+        env[ENV_Z0], env[ENV_H_MIN], env[ENV_H_MAX] = z0, hmin, hmax
+        if not log:  # a constant wind: the same numbers every step
+            prm[P_WIND_N : P_WIND_D + 1] = wind(0.0)
+    nu = NU
+    if turbulence is not None:
+        env[ENV_TURBULENCE] = 1.0
+        tcfg, trow, ts = tdata
+        nu = NU_GUST
+    else:
+        tcfg, trow, ts = np.zeros(11), np.zeros(1), np.zeros(3)
+    Phi, G, C, key = np.zeros((8, 8)), np.zeros((8, 8)), np.zeros((6, 8)), np.zeros(10)
+    x = as_core_array(x0)
+    u = np.zeros(nu)
+    work = np.zeros((6, NX))
+    diag = np.zeros(NDIAG)
+    rows_cap = chunk // every + 2
+    xs, us_out = np.zeros((rows_cap, NX)), np.zeros((rows_cap, nu))
+    dgs, rows_k = np.zeros((rows_cap, NDIAG_PUBLIC)), np.zeros(rows_cap, dtype=np.int64)
+    k0 = 0
+    while k0 <= n:
+        kstop = min(k0 + chunk, n + 1)
+        us = pilot_controls(k0, kstop - 1)
+        noise = turbulence.draw_noise(kstop - k0 + 1) if turbulence is not None else np.zeros((1, 8))
+        status, k, r, npos = run_chunk(
+            x,
+            us,
+            prm,
+            dt,
+            k0,
+            kstop,
+            n,
+            every,
+            RUNAWAY_LIMITS,
+            ev_k,
+            ev_slot,
+            ev_val,
+            evp,
+            env,
+            tcfg,
+            trow,
+            ts,
+            Phi,
+            G,
+            C,
+            key,
+            noise,
+            xs,
+            us_out,
+            dgs,
+            rows_k,
+            work,
+            diag,
+            u,
+        )
+        if turbulence is not None:
+            turbulence.return_noise(noise[npos:], ts)
+        sink.add(rows_k[:r] * dt, xs[:r], us_out[:r], dgs[:r])
+        if progress is not None:
+            progress(min(k, n) * dt, n * dt)
+        if status == DIVERGED:
+            msg = check_state((k + 1) * dt, work[5], STATE_NAMES, RUNAWAY_LIMITS)
+            return False, f"simulation diverged: {msg}; the history up to t = {k * dt:.3f} s is kept"
+        k0 = kstop
+        if flag.stop and k0 <= n:
+            return False, f"interrupted at t = {(k0 - 1) * dt:.3f} s"
+    return True, "completed"
+
+
+def _run_reference(
+    heli,
+    prm,
+    x0,
+    u0,
+    dt,
+    n,
+    every,
+    pilot_controls,
+    scheduled,
+    wind,
+    turbulence,
+    tdata,
+    ground,
+    sink,
+    flag,
+    progress,
+    chunk,
+):
+    """The reference loop in Python (the same steps as the compiled loop, with the same compiled
+    model): for a wind or an event given as a Python function, and for the tests."""
+    ctx = RunContext(prm, turbulence)
+    pending = list(scheduled)
+    nu = NU_GUST if turbulence is not None else NU
+    xd, dg = np.empty(NX), np.empty(NDIAG)
+    rows_t, rows_x, rows_u, rows_d = [], [], [], []
+
+    def state_derivative(t, xs, u):  # the RK4 stages 2-4
         out = np.empty(NX)
         derivatives_state(t, xs, u, prm, out, dg)
         return out
 
+    def keep(t, x, u):
+        rows_t.append(t)
+        rows_x.append(x.copy())
+        rows_u.append(u.copy())
+        rows_d.append(dg[:NDIAG_PUBLIC].copy())
+
+    def emit():
+        if rows_t:
+            sink.add(np.array(rows_t), np.array(rows_x), np.array(rows_u), np.array(rows_d))
+            for rows in (rows_t, rows_x, rows_u, rows_d):
+                rows.clear()
+
     x = x0.copy()
-    t = 0.0
-    success, message = True, "completed"
-    last = 0
-    fast = turbulence is None and wind is None and not pending and not _force_python
-    try:
-        with StopFlag() as flag:
-            if fast:
-                # the compiled RK4 (bit-identical to the Python path below) in chunks, so the CSV grows
-                # as the run goes and a signal stops it between chunks
-                tgrid = np.arange(n + 1) * dt
-                ctl = np.array([controls_at(ti) for ti in tgrid])
-                k0 = 0
-                chunk = max(int(flush_every), 1) * 20
-                while k0 < n:
-                    k1_ = min(k0 + chunk, n)
-                    xs, dgs, done = run_compiled(prm, x, ctl[k0 : k1_ + 1], dt)
-                    m = done + 1
-                    rows = block(tgrid[k0 : k0 + m], xs[:m], ctl[k0 : k0 + m], dgs[:m])
-                    # the chunk's first row repeats the previous chunk's last one
-                    start_row = 0 if k0 == 0 else 1
-                    for r in rows[start_row:]:
-                        data[k0 + start_row] = tuple(r)
-                        if stream is not None:
-                            stream.write(r)
-                        start_row += 1
-                    last = k0 + m - 1
-                    if stream is not None:
-                        stream.flush()
-                    if progress is not None:
-                        progress(last * dt, duration)
-                    if done < k1_ - k0:
-                        xbad = xs[done + 1]
-                        msg = check_state((k0 + done + 1) * dt, xbad, STATE_NAMES, RUNAWAY_LIMITS)
-                        success = False
-                        message = f"simulation diverged: {msg}; the history up to t = {last * dt:.3f} s is kept"
-                        break
-                    x = xs[m - 1].copy()
-                    k0 = k1_
-                    if flag.stop:
-                        # also when the signal came during the last chunk: the caller asked to stop
-                        success, message = False, f"interrupted at t = {last * dt:.3f} s"
-                        break
-            else:
-                k = -1
-                while k < n:
-                    k += 1
-                    t = k * dt
-                    ctx.t = t
-                    while pending and pending[0][0] <= t + 1e-9 * dt:
-                        pending.pop(0)[1](ctx)
-                    if wind is not None or turbulence is not None:
-                        h_agl = max(-x[X_ZD] - ground_elevation, 0.0)
-                        if wind is not None:
-                            prm[P_WIND_N : P_WIND_D + 1] = wind(h_agl)
-                        if turbulence is not None:
-                            # speed relative to the mean air mass (no gust: no algebraic loop)
-                            derivatives_core(t, x, u0[:NU], prm, xd, dg)
-                            v_mean = math.sqrt(sum((x[X_U + i] - dg[D_WIND_U + i]) ** 2 for i in range(3)))
-                            gust[:] = turbulence.step(v_mean, max(h_agl, 10.0))
-                    u = controls_at(t)
-                    derivatives_core(t, x, u, prm, xd, dg)
-                    data[k] = tuple(row(t, x, u, dg))
-                    last = k
-                    if stream is not None:
-                        stream.write(data[k])
-                        if k % flush_every == 0:
-                            stream.flush()
-                    if progress is not None and k % 100 == 0:
-                        progress(t, duration)
-                    if k == n:
-                        break
-                    if flag.stop:
-                        success, message = False, f"interrupted at t = {t:.3f} s"
-                        break
-                    # the one RK4 with the controls held over the step; stage 1 is the evaluation above
-                    xn = rk4_step(state_derivative, t, x, u, dt, k1=xd.copy())
-                    msg = check_state(t + dt, xn, STATE_NAMES, RUNAWAY_LIMITS)
-                    if msg:
-                        success = False
-                        message = f"simulation diverged: {msg}; the history up to t = {t:.3f} s is kept"
-                        break
-                    x = xn
-    finally:
-        if stream is not None:
-            stream.close()
-    data = data[: last + 1]
-    info.update(
-        {"success": success, "message": message, "clipped_control_samples": clipped, "t_end_s": float(data["t"][-1])}
-    )
-    if json_path is not None:
-        write_json(json_path, info)
-    return TimeHistory(data, success, message, info, csv_path, json_path)
+    for k in range(n + 1):
+        t = k * dt
+        ctx.t = t
+        while pending and pending[0][0] <= k:
+            pending.pop(0)[1][1](ctx)
+        u = np.zeros(nu)
+        if wind is not None or turbulence is not None:
+            h_agl = max(-x[X_ZD] - ground, 0.0)
+            if wind is not None:
+                prm[P_WIND_N : P_WIND_D + 1] = wind(h_agl)
+            if turbulence is not None:
+                u[U_GUST:] = turbulence.step(mean_air_speed(x, prm), max(h_agl, 10.0))
+        u[:NU] = pilot_controls(k, k)[0]
+        derivatives_core(t, x, u, prm, xd, dg)
+        if k % every == 0 or k == n:
+            keep(t, x, u)
+        if len(rows_t) >= chunk or k == n:
+            emit()
+            if progress is not None:
+                progress(t, n * dt)
+        if k == n:
+            break
+        if flag.stop:
+            if k % every != 0:
+                keep(t, x, u)
+            emit()
+            return False, f"interrupted at t = {t:.3f} s"
+        # the one RK4 with the controls held over the step; stage 1 is the evaluation above
+        xn = rk4_step(state_derivative, t, x, u, dt, k1=xd.copy())
+        msg = check_state(t + dt, xn, STATE_NAMES, RUNAWAY_LIMITS)
+        if msg:
+            if k % every != 0:
+                keep(t, x, u)
+            emit()
+            return False, f"simulation diverged: {msg}; the history up to t = {t:.3f} s is kept"
+        x = xn
+    emit()
+    return True, "completed"
 
 
 def linear_response(lm, history: TimeHistory, inputs):

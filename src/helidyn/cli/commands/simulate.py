@@ -17,7 +17,7 @@ def add_parser(subparsers):
         "input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), "
         "csv (path); amplitude in in or %",
     )
-    add_common_options(p)
+    add_common_options(p, formats=("csv", "parquet"))  # the history's file: CSV, or Parquet (needs pyarrow)
     add_condition_options(p)
     p.add_argument("--duration", default="10s", help="simulated time, e.g. 10s")
     p.add_argument("--dt", default="0.01s", help="integration step (RK4), e.g. 0.01s")
@@ -37,6 +37,20 @@ def add_parser(subparsers):
         default="constant",
         help="wind speed constant with height, or a logarithmic profile from the 20 ft value",
     )
+    p.add_argument(
+        "--output-rate",
+        dest="output_rate",
+        metavar="RATE",
+        help="rows written per simulated second, e.g. 10Hz (must divide the step rate; default: every step)",
+    )
+    p.add_argument("--output-every", dest="output_every", type=int, metavar="N", help="a row every N steps")
+    p.add_argument(
+        "--columns",
+        metavar="LIST",
+        help="columns written, comma-separated names or groups: states, controls, gusts, outputs, commands, "
+        "components, all (default all; t always first)",
+    )
+    p.add_argument("--list-columns", dest="list_columns", action="store_true", help="print the columns and exit")
     p.add_argument("--plot", action="store_true", help="write a PNG of the response")
     p.add_argument("--linear", action="store_true", help="with --plot: overlay the linear model's response")
     p.set_defaults(func=run)
@@ -59,6 +73,25 @@ def run(args) -> int:
     from helidyn.sim.run import simulate
     from helidyn.units import DEG_PER_RAD
 
+    from helidyn.sim.output import COLUMN_GROUPS, select_columns
+
+    if args.list_columns:
+        for group, names in COLUMN_GROUPS.items():
+            if names is not None:
+                print(f"{group}: {', '.join(names)}")
+        print(
+            f"other: {', '.join(c for c in select_columns(None) if not any(c in g for g in COLUMN_GROUPS.values() if g))}"
+        )
+        return 0
+    try:
+        cols = select_columns(args.columns)
+    except ValueError as exc:
+        raise CliError(f"--columns: {exc}") from None
+    if args.output_rate is not None and args.output_every is not None:
+        raise CliError("give --output-rate or --output-every, not both")
+    if args.output_every is not None and args.output_every < 1:
+        raise CliError(f"--output-every {args.output_every}: must be an integer >= 1 (steps)")
+    rate = None if args.output_rate is None else quantity(args.output_rate, "frequency", "Hz", "--output-rate")
     heli = helicopter(args)
     res = trim_from_args(args, heli)
     travel = full_travel(heli.aircraft)
@@ -83,33 +116,38 @@ def run(args) -> int:
 
         turb = DrydenTurbulence.for_aircraft(heli.aircraft, dt, seed=args.seed, severity=args.turbulence)
     if args.wind:
-        from helidyn.environment.wind import mean_wind_ned
+        from helidyn.environment.wind import WindProfile
 
         if "@" not in args.wind:
             raise CliError(f"--wind {args.wind!r}: write SPEED@FROM, e.g. 20kt@270deg")
         spd, frm = args.wind.split("@", 1)
         spd = quantity(spd, "speed", "kt", "--wind")
         frm = quantity(frm, "angle", "deg", "--wind") * DEG_PER_RAD
-        log = args.wind_profile == "log"
+        wind = WindProfile(spd, frm, log_profile=args.wind_profile == "log")
 
-        def wind(h):
-            return mean_wind_ned(h, spd, frm, log_profile=log)
-
-    hist = simulate(
-        res,
-        duration,
-        inputs=inputs,
-        dt=dt,
-        output_dir=out,
-        name="simulation",
-        progress=progress,
-        turbulence=turb,
-        wind=wind,
-    )
+    try:
+        hist = simulate(
+            res,
+            duration,
+            inputs=inputs,
+            dt=dt,
+            output_dir=out,
+            name="simulation",
+            progress=progress,
+            turbulence=turb,
+            wind=wind,
+            output_every=args.output_every,
+            output_rate_hz=rate,
+            columns=cols,
+            output_format=args.format,
+            in_memory=False if not args.plot else None,
+        )
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
     if not args.quiet:
         print(file=sys.stderr)
-        print(f"simulation from {res.condition.describe()}: {hist.message}; {len(hist.t)} samples")
-        print(f"written: {hist.csv_path}, {hist.json_path}")
+        print(f"simulation from {res.condition.describe()}: {hist.message}; {hist.meta['rows']} rows")
+        print(f"written: {hist.output_path}, {hist.json_path}")
     if args.plot:
         from helidyn.analysis.linearize import linearize_full
         from helidyn.io.plots import plot_comparison
