@@ -19,7 +19,7 @@ class CliError(ValueError):
 
 # ----------------------------------------------------------------------------- options
 def add_common_options(p, formats=("csv", "json")):
-    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format`` (one of ``formats``)."""
+    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format`` (``formats``)."""
     p.add_argument(
         "--aircraft", metavar="FILE", default=None, help="aircraft TOML file or built-in name (default: ah1g)"
     )

@@ -70,18 +70,16 @@ def parse_input(spec, travel):
 def run(args) -> int:
     from helidyn.model.controls import full_travel
     from helidyn.sim.inputs import ControlInputs
+    from helidyn.sim.output import COLUMN_GROUPS, select_columns
     from helidyn.sim.run import simulate
     from helidyn.units import DEG_PER_RAD
-
-    from helidyn.sim.output import COLUMN_GROUPS, select_columns
 
     if args.list_columns:
         for group, names in COLUMN_GROUPS.items():
             if names is not None:
                 print(f"{group}: {', '.join(names)}")
-        print(
-            f"other: {', '.join(c for c in select_columns(None) if not any(c in g for g in COLUMN_GROUPS.values() if g))}"
-        )
+        grouped = {c for g in COLUMN_GROUPS.values() if g for c in g}
+        print(f"other: {', '.join(c for c in select_columns(None) if c not in grouped)}")
         return 0
     try:
         cols = select_columns(args.columns)
