@@ -125,3 +125,20 @@ def test_a_streamed_run_above_the_memory_limit_keeps_no_rows(trim_60kt, tmp_path
     assert h.success and not h.in_memory and max(kept) == 0 and len(kept) > 5
     assert len(h.t) == 301
     assert simulate(trim_60kt, 3.0).in_memory
+
+
+def test_gust_statistics_on_the_compiled_path(trim_60kt, heli):
+    """The gusts the compiled loop feeds the model have the intensities they are given.
+
+    Fixed intensities (3, 4, 2 ft/s) and short scale lengths (100, 80, 60 ft): at ~100 ft/s the
+    correlation times are ~1 s, so 400 s hold ~400 independent samples of u_g and the variance
+    estimate has a relative standard deviation of about sqrt(2/400) = 7 %; the bound is 4.5 of
+    those (tests/unit/test_turbulence.py sizes its checks the same way; the seed is fixed).
+    """
+    sig = (3.0, 4.0, 2.0)
+    turb = _turbulence(heli, 5, sigmas=sig, scale_lengths=(100.0, 80.0, 60.0))
+    h = simulate(trim_60kt, 400.0, turbulence=turb, columns="gusts,airspeed_kt", output_every=2)
+    assert h.meta["loop"] == "compiled" and h.success
+    for name, s in zip(("u_g", "v_g", "w_g"), sig, strict=True):
+        var = np.mean(h[name] ** 2)
+        assert abs(var / s**2 - 1.0) < 4.5 * np.sqrt(2 / 400), name

@@ -78,7 +78,9 @@ def _turbulence(v, h, tcfg, trow, ts, Phi, G, C, key, noise, npos, tx, tn, gust)
     return npos + 1
 
 
-@njit(nrt=True, fastmath=False)  # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
+# fastmath off: the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4); nogil: the
+# history writer (helidyn.sim.output) encodes the previous block meanwhile
+@njit(nrt=True, fastmath=False, nogil=True)
 def run_chunk(
     x,
     us,

@@ -9,6 +9,9 @@ to disk holds one block at a time, so its memory does not grow with its length; 
 
 from __future__ import annotations
 
+import queue
+import threading
+
 import numpy as np
 
 from helidyn.model.indices import CONTROL_NAMES, GUST_NAMES, STATE_NAMES
@@ -91,24 +94,57 @@ class HistorySink:
             else:
                 raise ValueError(f"output format {fmt!r}: use one of {', '.join(FORMATS)}")
         self.fmt = fmt
+        # the file is written by a thread of its own, so encoding a block overlaps computing the next
+        # (the compiled loop and the CSV encoder release the GIL); at most two blocks wait
+        self._queue: queue.Queue | None = None
+        self._thread = None
+        self._error: BaseException | None = None
+        if self._writer is not None:
+            self._queue = queue.Queue(maxsize=2)
+            self._thread = threading.Thread(target=self._write_blocks, name="helidyn-history-writer", daemon=True)
+            self._thread.start()
+
+    def _write_blocks(self):
+        while True:
+            rows = self._queue.get()
+            if rows is None:
+                return
+            if self._error is None:
+                try:
+                    self._writer.write_block(rows)
+                except BaseException as exc:  # reported by the next add() or by close()
+                    self._error = exc
+
+    def _raise_writer_error(self):
+        if self._error is not None:
+            exc, self._error = self._error, None
+            raise exc
 
     def add(self, ts, xs, us, dgs):
         """Rows for the samples at times ``ts`` (states, controls with gusts, model outputs)."""
+        self._raise_writer_error()
         if len(ts) == 0:
             return
         rows = block(ts, xs, us, dgs)
         if not self._all:
             rows = np.ascontiguousarray(rows[:, self._index])
-        if self._writer is not None:
-            self._writer.write_block(rows)
+        if self._queue is not None:
+            self._queue.put(rows)
         if self.in_memory:
             self._blocks.append(rows)
         self.rows += len(rows)
         self.t_last = float(ts[-1])
 
     def close(self):
+        """Write what is queued, close the file; raises what the writer met (e.g. a full disk)."""
+        if self._thread is not None:
+            self._queue.put(None)
+            self._thread.join()
+            self._thread = None
         if self._writer is not None:
             self._writer.close()
+            self._writer = None
+        self._raise_writer_error()
 
     def data(self):
         """The rows kept in memory as a structured array (a view: no copy of the joined blocks)."""
