@@ -19,16 +19,17 @@ def test_cache_directory_follows_every_source_file(tmp_path):
     f.write_text(f.read_text() + "\n# layout change\n")
     h1 = _jit._source_hash(copy)
     assert h1 != h0
-    # and so does a change in the constants, the units or the integrator
-    for rel in ("constants.py", "units.py", "integrate/rk4.py", "environment/atmosphere.py"):
+    # and so does a change in the constants, the units, the integrator or the CSV text encoder
+    for rel in ("constants.py", "units.py", "integrate/rk4.py", "environment/atmosphere.py", "io/csvtext.py"):
         f = copy / rel
         f.write_text(f.read_text() + "\n# change\n")
         h2 = _jit._source_hash(copy)
         assert h2 != h1, rel
         h1 = h2
     # an application module holds no compiled code: editing it keeps the compiled model
-    f = copy / "cli" / "main.py"
-    f.write_text(f.read_text() + "\n# change\n")
-    assert _jit._source_hash(copy) == h1
+    for rel in ("cli/main.py", "io/tables.py"):
+        f = copy / rel
+        f.write_text(f.read_text() + "\n# change\n")
+        assert _jit._source_hash(copy) == h1, rel
     if _jit.CACHE_DIR is not None:
         assert _jit.CACHE_DIR.endswith(h0)

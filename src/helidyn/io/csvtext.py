@@ -1,0 +1,427 @@
+"""A compiled CSV text encoder for float64 blocks: :func:`encode_block`.
+
+``encode_block(values)`` turns a 2-D array (rows x columns) into CSV text, returned as a 1-D
+``uint8`` array of ASCII bytes: one line per row, the values separated by ``,``, every line ending
+in ``\\n``, no header.  Every value is written exactly as Python's ``repr(float(v))`` writes it
+(``0.1``, ``1.5``, ``-0.0``, ``100.0``, ``1e-05``, ``1.2345678901234567e+300``, ``5e-324``, ``nan``,
+``inf``, ``-inf``), so ``float(field)`` gives back the same double bit for bit; a NaN reads back as
+a NaN (like ``repr``, the text keeps neither the sign nor the payload of a NaN).
+``numpy.loadtxt(..., delimiter=",")`` and pandas read the same spellings.
+
+The digits: Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020), written here
+from the paper.  A finite nonzero double is ``v = c 2^q`` (``c`` the integer significand).  The
+reals that read back as ``v`` (round to nearest, ties to even) form its rounding interval
+``R = [v - 2^(q-1), v + 2^(q-1)]``, or ``[v - 2^(q-2), v + 2^(q-1)]`` when ``v`` is a power of two
+above the subnormals (its neighbour below is closer); the ends belong to ``R`` only for an even
+``c``.  Let ``10^k <= width of R < 10^(k+1)`` and ``s = floor(v / 10^k)``.  Then ``R`` holds at most
+one multiple of ``10^(k+1)`` (two are further apart than ``R`` is wide), and when it holds one,
+that is the shortest decimal in ``R``.  Otherwise every decimal in ``R`` has a nonzero digit at
+the ``10^k`` place or below, and the shortest are the multiples of ``10^k`` in ``R``, of which the
+closest to ``v`` is ``s 10^k`` or ``(s+1) 10^k`` (they bracket ``v`` and are ``10^k``, at most the
+width of ``R``, apart, so at least one of them is in ``R``): the one in ``R``, or when both are,
+the closer, the even ``s`` on a tie.  That is the
+shortest digit string that reads back as ``v`` and, among those, the closest to ``v``: the digits
+of ``repr`` (David Gay's ``dtoa``, mode 0).  Any string chosen this way lies in ``R``, so it reads
+back as ``v``: the round trip does not depend on the choice being the shortest.
+
+The arithmetic: the decision needs ``4 v / 10^k`` and the ends of ``R`` times ``4 / 10^k`` only
+through their integer parts and whether they are integers.  Each is taken as ``c' g 2^-127``
+rounded to odd (the integer part, its last bit set when a fraction was dropped), with
+``c' = 4c, 4c - 2 (4c - 1 at a power of two), 4c + 2`` shifted left by ``h`` (2 to 5) bits and
+``g = floor(10^-k 2^-r) + 1`` a 126-bit over-estimate of ``10^-k`` scaled into ``[2^125, 2^126)``.
+The paper proves that this precision gives every comparison the outcome exact arithmetic would,
+for every double, with the product formed as two 63-bit halves of ``g`` times ``c'`` and exactly
+the low bits dropped that are dropped here.  The 128-bit products come from 32-bit partial
+products (numba has no 128-bit integer); ``g c'`` is formed once and the ends follow by adding or
+subtracting ``g`` shifted.  ``g`` and the exponent tables are computed when this module is imported,
+with Python's exact integers (nothing pasted in).  Two departures from the paper's Java
+(``Double.toString``), which must write at least two digits: the shorter multiple of ``10^(k+1)``
+is looked for at every ``s``, not only for ``s >= 100``, and the subnormals ``c = 1, 2`` are not
+rescaled by ten; ``repr`` writes ``5e-324`` where Java writes ``4.9E-324``.  The tests check the
+text against ``repr`` itself (over a million random bit patterns, every power of ten and its
+neighbours, the exact ties, every power of two, the subnormals).
+
+The text: the digits ``d1 ... dn`` (trailing zeros removed) and the point position ``p``
+(``v = 0.d1...dn 10^p``) are written as ``repr`` does: positional for ``-4 < p <= 16``
+(``0.0001``, ``1234.5``, ``1000000000000000.0``: at least one digit after the point), otherwise
+``d1.d2...dn`` and ``e``, a sign and at least two exponent digits (``1e-05``, ``1e+16``,
+``1.7976931348623157e+308``).
+
+Speed: compiled with numba; the rows are cut into one block per numba thread, formatted in
+parallel (``prange``) into a buffer with room for 25 bytes per value (the longest text,
+``-1.2345678901234567e-308``, is 24 characters, then the separator), each block from its own place;
+the blocks are then moved together and the buffer cut to the text's length.  No allocation per
+value.  With ``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from helidyn._jit import DISABLED, _numba, njit
+
+prange = range if _numba is None else _numba.prange
+
+# ---------------------------------------------------------------------------------------------
+# tables, computed exactly at import time
+# ---------------------------------------------------------------------------------------------
+P = 53  # significand bits of a double, the hidden one included
+Q_MIN = -1074  # exponent of the subnormals (and of the smallest normal binade)
+Q_MAX = 2046 - 1075  # exponent of the largest binade
+C_MIN_INT = 1 << (P - 1)
+
+#: the longest text of one value ("-1.2345678901234567e-308") and a slot with its separator
+MAX_CHARS = 24
+SLOT = MAX_CHARS + 1
+
+
+def _floor_log10(num: int, den: int) -> int:
+    """The largest integer k with 10^k <= num / den (num, den > 0), exactly."""
+    k = (num.bit_length() - den.bit_length()) * 3 // 10 - 2  # below the answer
+
+    def le(j):  # 10^j <= num / den
+        return 10**j * den <= num if j >= 0 else den <= num * 10 ** (-j)
+
+    while not le(k):
+        k -= 1
+    while le(k + 1):
+        k += 1
+    return k
+
+
+def _pow2(q: int) -> tuple[int, int]:
+    """2^q as a fraction (num, den)."""
+    return (1 << q, 1) if q >= 0 else (1, 1 << -q)
+
+
+def _build_tables():
+    qs = range(Q_MIN, Q_MAX + 1)
+    k_reg = [_floor_log10(*_pow2(q)) for q in qs]  # floor(log10(2^q)): width of R is 2^q
+    k_irr = []  # floor(log10(3/4 2^q)): width of R is 3/4 2^q at a power of two
+    for q in qs:
+        num, den = _pow2(q)
+        k_irr.append(_floor_log10(3 * num, 4 * den))
+    k_min, k_max = min(k_reg + k_irr), max(k_reg + k_irr)
+    g1, g0, r_of_k = [], [], []
+    for k in range(k_min, k_max + 1):
+        # 10^-k = beta 2^r with 2^125 <= beta < 2^126, g = floor(beta) + 1
+        if k <= 0:
+            m = 10 ** (-k)
+            r = m.bit_length() - 126
+            fl = m >> r if r >= 0 else m << -r
+        else:
+            m = 10**k
+            r = -(125 + m.bit_length())
+            fl = (1 << -r) // m
+        assert 1 << 125 <= fl < 1 << 126
+        g = fl + 1
+        g1.append(g >> 63)
+        g0.append(g & ((1 << 63) - 1))
+        r_of_k.append(r)
+    # h = q + floor(log2(10^-k)) + 2, and floor(log2(10^-k)) = r + 125
+    h_reg = [q + r_of_k[k - k_min] + 127 for q, k in zip(qs, k_reg, strict=True)]
+    h_irr = [q + r_of_k[k - k_min] + 127 for q, k in zip(qs, k_irr, strict=True)]
+    # the shifted significands (4c + 2 < 2^55) stay below 2^63, as the product needs
+    assert min(h_reg + h_irr) >= 1 and max(h_reg + h_irr) <= 63 - (P + 2)
+    i64 = np.int64
+    return (
+        k_min,
+        np.array(k_reg, i64),
+        np.array(h_reg, i64),
+        np.array(k_irr, i64),
+        np.array(h_irr, i64),
+        np.array(g1, np.uint64),
+        np.array(g0, np.uint64),
+    )
+
+
+K_MIN, K_REG, H_REG, K_IRR, H_IRR, G1, G0 = _build_tables()
+#: "00", "01", ... "99" as 200 ASCII bytes
+DIGIT_PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), np.uint8).copy()
+
+# unsigned constants (numba types a bare integer literal as int64, and uint64 op int64 is not uint64)
+U0 = np.uint64(0)
+U1 = np.uint64(1)
+U2 = np.uint64(2)
+U10 = np.uint64(10)
+U32 = np.uint64(32)
+U52 = np.uint64(52)
+U63 = np.uint64(63)
+U64 = np.uint64(64)
+U100 = np.uint64(100)
+U1E4 = np.uint64(10**4)
+U1E8 = np.uint64(10**8)
+U1E15 = np.uint64(10**15)
+U1E16 = np.uint64(10**16)
+M32 = np.uint64((1 << 32) - 1)
+M63 = np.uint64((1 << 63) - 1)
+EXP_MASK = np.uint64(0x7FF)
+T_MASK = np.uint64((1 << 52) - 1)
+C_MIN = np.uint64(C_MIN_INT)
+
+#: positions are indices as uint64 (numba tests a signed index for a negative one at every access)
+_u = np.uint64
+
+# ASCII
+_MINUS, _DOT, _ZERO, _COMMA, _NL, _E, _PLUS = (ord(ch) for ch in "-.0,\ne+")
+
+
+# ---------------------------------------------------------------------------------------------
+# the compiled core (the helpers are inlined into the row loop: a call per value would cost a third)
+# ---------------------------------------------------------------------------------------------
+@njit(inline="always")
+def _mul128(a, b):
+    """(high, low) 64-bit halves of the 128-bit product of two uint64, from 32-bit partial products."""
+    a0 = a & M32
+    a1 = a >> U32
+    b0 = b & M32
+    b1 = b >> U32
+    p00 = a0 * b0
+    p01 = a0 * b1
+    p10 = a1 * b0
+    p11 = a1 * b1
+    mid = (p00 >> U32) + (p01 & M32) + (p10 & M32)
+    hi = p11 + (p01 >> U32) + (p10 >> U32) + (mid >> U32)
+    lo = (mid << U32) | (p00 & M32)
+    return hi, lo
+
+
+@njit(inline="always")
+def _rop(y1, y0, x1):
+    """``cp g 2^-127`` rounded to odd from ``g1 cp = y1 2^64 + y0`` and ``x1 = floor(g0 cp 2^-64)``,
+    g = g1 2^63 + g0 (dropping the low half of ``g0 cp`` and the last bit of ``y0``, as the paper does)."""
+    z = (y0 >> U1) + x1
+    vbp = y1 + (z >> U63)
+    return vbp | (((z & M63) + M63) >> U63)
+
+
+@njit(inline="always")
+def _to_decimal(q, c):
+    """The shortest decimal ``f 10^k`` (f uint64, maybe with trailing zeros) that rounds to ``c 2^q``
+    (c > 0), the closest such one to it; returns ``(f, k)``.  Integer arithmetic wraps modulo 2^64."""
+    out = c & U1  # an odd c: the ends of R round away from v
+    i = q - Q_MIN
+    if c != C_MIN or q == Q_MIN:  # regular spacing: R = [v - 2^(q-1), v + 2^(q-1)]
+        k = K_REG[_u(i)]
+        h = np.uint64(H_REG[_u(i)])
+        jl = h + U1  # (4c - 2) << h = (4c << h) - 2^(h+1)
+    else:  # a power of two: R = [v - 2^(q-2), v + 2^(q-1)]
+        k = K_IRR[_u(i)]
+        h = np.uint64(H_IRR[_u(i)])
+        jl = h  # (4c - 1) << h
+    jr = h + U1  # (4c + 2) << h
+    g1 = G1[_u(k - K_MIN)]
+    g0 = G0[_u(k - K_MIN)]
+    cp = c << (h + U2)
+    # g0 cp and g1 cp once; those of cp - 2^jl and cp + 2^jr by adding the shifted g0, g1 (128 bits)
+    a1, a0 = _mul128(g0, cp)
+    b1, b0 = _mul128(g1, cp)
+    vb = _rop(b1, b0, a1)
+    lo = g0 << jl
+    x1 = a1 - (g0 >> (U64 - jl)) - np.uint64(a0 < lo)
+    lo = g1 << jl
+    y0 = b0 - lo
+    y1 = b1 - (g1 >> (U64 - jl)) - np.uint64(b0 < lo)
+    vbl = _rop(y1, y0, x1)
+    lo = g0 << jr
+    x1 = a1 + (g0 >> (U64 - jr)) + np.uint64(a0 + lo < lo)
+    lo = g1 << jr
+    y0 = b0 + lo
+    y1 = b1 + (g1 >> (U64 - jr)) + np.uint64(y0 < lo)
+    vbr = _rop(y1, y0, x1)
+    # vb, vbl, vbr: v / 10^k and the ends of R over 10^k, times 4, rounded to odd
+    s = vb >> U2
+    t = s + U1
+    # s or t: the closer one to v (the even one on a tie) unless only one of them is in R; but a
+    # multiple of 10^(k+1) in R (at most one is) is shorter.  Written as selections, not branches.
+    mid = (s << U2) + U2
+    f = t
+    if vb < mid or (vb == mid and (s & U1) == U0):
+        f = s
+    if vbl + out > (s << U2):
+        f = t
+    if (t << U2) + out > vbr:
+        f = s
+    sp10 = U10 * (s // U10)
+    tp10 = sp10 + U10
+    if (tp10 << U2) + out <= vbr:
+        f = tp10
+    if vbl + out <= (sp10 << U2):
+        f = sp10
+    return f, k
+
+
+@njit(inline="always")
+def _put_8digits(buf, j, x):
+    """The 8 decimal digits of ``x`` (uint64 < 10^8, leading zeros written) into ``buf[j:j+8]``."""
+    a = x // U1E4
+    b = x - a * U1E4
+    a1 = a // U100
+    a0 = a - a1 * U100
+    b1 = b // U100
+    b0 = b - b1 * U100
+    buf[_u(j)] = DIGIT_PAIRS[U2 * a1]
+    buf[_u(j + 1)] = DIGIT_PAIRS[U2 * a1 + U1]
+    buf[_u(j + 2)] = DIGIT_PAIRS[U2 * a0]
+    buf[_u(j + 3)] = DIGIT_PAIRS[U2 * a0 + U1]
+    buf[_u(j + 4)] = DIGIT_PAIRS[U2 * b1]
+    buf[_u(j + 5)] = DIGIT_PAIRS[U2 * b1 + U1]
+    buf[_u(j + 6)] = DIGIT_PAIRS[U2 * b0]
+    buf[_u(j + 7)] = DIGIT_PAIRS[U2 * b0 + U1]
+
+
+@njit(inline="always")
+def _put_decimal(buf, p, f, e):
+    """``f 10^e`` (uint64 f > 0) as repr writes it, from ``buf[p]``; returns the position after it."""
+    while f < U1E15:  # subnormals only: make it 16 digits (the added zeros are trailing zeros)
+        f = f * U10
+        e -= 1
+    n = 16 + np.int64(f >= U1E16)  # f < 10^17 always
+    decpt = n + e  # v = 0.d1 d2 ... dn 10^decpt
+    fixed = -4 < decpt <= 16
+    # all 17 characters of f (a leading zero for 16 digits) are written, ending at d: the digits
+    # start one place right of p, or after the "0." and the zeros of 0.000ddd
+    d = p + 1 + n
+    if fixed and decpt <= 0:
+        d += 1 - decpt
+    upper = f // U1E8
+    top = upper // U1E8
+    buf[_u(d - 17)] = _ZERO + top
+    _put_8digits(buf, d - 16, upper - top * U1E8)
+    _put_8digits(buf, d - 8, f - upper * U1E8)
+    while buf[_u(d - 1)] == _ZERO:  # trailing zeros away (d1, the first digit, is not a zero)
+        d -= 1
+    if not fixed:  # d1.d2...dn e+XX
+        buf[_u(p)] = buf[_u(p + 1)]
+        if d > p + 2:
+            buf[_u(p + 1)] = _DOT
+        else:
+            d = p + 1
+        buf[_u(d)] = _E
+        x = decpt - 1
+        if x < 0:
+            buf[_u(d + 1)] = _MINUS
+            x = -x
+        else:
+            buf[_u(d + 1)] = _PLUS
+        d += 2
+        if x >= 100:
+            buf[_u(d)] = _ZERO + x // 100
+            x = x % 100
+            d += 1
+        buf[_u(d)] = DIGIT_PAIRS[_u(2 * x)]
+        buf[_u(d + 1)] = DIGIT_PAIRS[_u(2 * x + 1)]
+        return d + 2
+    if decpt <= 0:  # 0.000ddd
+        buf[_u(p)] = _ZERO
+        buf[_u(p + 1)] = _DOT
+        for j in range(p + 2, p + 2 - decpt):
+            buf[_u(j)] = _ZERO
+        return d
+    # ddd.ddd or ddd000.0: the integer part one place to the left (the zeros of ddd000 are there,
+    # as at least 16 digits were written), then the point
+    for j in range(p, p + decpt):
+        buf[_u(j)] = buf[_u(j + 1)]
+    buf[_u(p + decpt)] = _DOT
+    if d <= p + decpt + 1:
+        buf[_u(p + decpt + 1)] = _ZERO
+        return p + decpt + 2
+    return d
+
+
+@njit(inline="always")
+def _put_value(buf, p, x):
+    """The double with bit pattern ``x`` (uint64) as repr writes it; returns the position after it."""
+    be = np.int64((x >> U52) & EXP_MASK)
+    t = x & T_MASK
+    if be == 0x7FF:
+        if t != U0:  # nan
+            buf[_u(p)] = 110
+            buf[_u(p + 1)] = 97
+            buf[_u(p + 2)] = 110
+            return p + 3
+        buf[_u(p)] = _MINUS
+        p += np.int64(x >> U63)
+        buf[_u(p)] = 105  # inf
+        buf[_u(p + 1)] = 110
+        buf[_u(p + 2)] = 102
+        return p + 3
+    buf[_u(p)] = _MINUS  # kept for a negative number, overwritten otherwise
+    p += np.int64(x >> U63)
+    if be == 0:
+        if t == U0:
+            buf[_u(p)] = _ZERO
+            buf[_u(p + 1)] = _DOT
+            buf[_u(p + 2)] = _ZERO
+            return p + 3
+        f, e = _to_decimal(Q_MIN, t)
+    else:
+        f, e = _to_decimal(be - 1075, t | C_MIN)
+    return _put_decimal(buf, p, f, e)
+
+
+@njit(parallel=True)
+def _encode(bits, out, nblock, ends):
+    """The rows of ``bits`` (the doubles' bit patterns) as CSV lines into ``out``; returns their length.
+
+    The rows are cut into ``nblock`` equal blocks, formatted in parallel, block ``b`` packed from
+    ``r0 cap`` on (its first row times ``cap``, the most a line can take) to ``ends[b]``; then each
+    block is moved down to follow the one before."""
+    rows = bits.shape[0]
+    ncol = bits.shape[1]
+    cap = out.size // rows
+    for b in prange(nblock):
+        r0 = b * rows // nblock
+        r1 = (b + 1) * rows // nblock
+        p = r0 * cap
+        for r in range(r0, r1):
+            for j in range(ncol):
+                p = _put_value(out, p, bits[r, j])
+                out[_u(p)] = _COMMA
+                p += 1
+            if ncol == 0:
+                p += 1
+            out[_u(p - 1)] = _NL
+        ends[b] = p
+    n = ends[0]
+    for b in range(1, nblock):
+        start = b * rows // nblock * cap
+        for j in range(ends[b] - start):  # forwards: the target is never after the source
+            out[_u(n + j)] = out[_u(start + j)]
+        n += ends[b] - start
+    return n
+
+
+# ---------------------------------------------------------------------------------------------
+# the Python entry point
+# ---------------------------------------------------------------------------------------------
+def encode_block(values) -> np.ndarray:
+    """The CSV text of a 2-D array (rows x columns), as a 1-D ``uint8`` array of ASCII bytes: each value
+    as ``repr(float(v))`` writes it, ``,`` between values, ``\\n`` after every row (the last too), no
+    header.  Write it to a binary file as it is (``f.write(text)``) or take ``text.tobytes()``.
+
+    ``values`` is anything NumPy converts to a 2-D array of real numbers (bool, integer or float; it
+    is converted to C-contiguous float64, so a float32 0.1 is written as the double it equals,
+    ``0.10000000149011612``).  No rows give an empty array, a row of no columns ``"\\n"``.
+    ``float()`` of every field gives back the double bit for bit (a NaN as a NaN).
+
+    An array rather than ``bytes``: the text is formatted into a buffer of 25 bytes per value (the
+    most it can take), which is then cut to the text's length in place; ``bytes`` would cost one more
+    copy into memory the operating system hands out in small pages, a third of the formatting time.
+    """
+    a = np.asarray(values)
+    if a.ndim != 2:
+        raise ValueError(f"encode_block takes a 2-D array (rows x columns), not a {a.ndim}-D one of shape {a.shape}")
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"encode_block takes an array of real numbers, not one of dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    rows, cols = a.shape
+    if rows == 0:
+        return np.empty(0, np.uint8)
+    out = np.empty(rows * max(cols * SLOT, 1), np.uint8)
+    nblock = min(rows, 1 if _numba is None or DISABLED else _numba.get_num_threads())
+    ends = np.empty(nblock, np.int64)
+    with np.errstate(over="ignore"):  # the uncompiled core wraps modulo 2^64 like the compiled one
+        n = _encode(a.view(np.uint64), out, nblock, ends)
+    out.resize(n, refcheck=False)  # no view of it exists; gives the unused tail back
+    return out
