@@ -139,6 +139,9 @@ K_MIN, K_REG, H_REG, K_IRR, H_IRR, G1, G0 = _build_tables()
 #: "00", "01", ... "99" as 200 ASCII bytes
 DIGIT_PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), np.uint8).copy()
 
+#: trailing zeros of a two-digit group "00" .. "99" (2: look further)
+TZ2 = np.array([2 if i == 0 else (1 if i % 10 == 0 else 0) for i in range(100)], np.int64)
+
 # unsigned constants (numba types a bare integer literal as int64, and uint64 op int64 is not uint64)
 U0 = np.uint64(0)
 U1 = np.uint64(1)
@@ -167,7 +170,9 @@ _MINUS, _DOT, _ZERO, _COMMA, _NL, _E, _PLUS = (ord(ch) for ch in "-.0,\ne+")
 
 
 # ---------------------------------------------------------------------------------------------
-# the compiled core (the helpers are inlined into the row loop: a call per value would cost a third)
+# the compiled core: the helpers are inlined into the row loop (a call per value would cost a third),
+# and the data-dependent choices are mostly written as selections rather than branches
+# (a mispredicted branch costs about as much as writing the digits)
 # ---------------------------------------------------------------------------------------------
 @njit(inline="always")
 def _mul128(a, b):
@@ -235,9 +240,7 @@ def _to_decimal(q, c):
     # s or t: the closer one to v (the even one on a tie) unless only one of them is in R; but a
     # multiple of 10^(k+1) in R (at most one is) is shorter.  Written as selections, not branches.
     mid = (s << U2) + U2
-    f = t
-    if vb < mid or (vb == mid and (s & U1) == U0):
-        f = s
+    f = s + np.uint64(vb > mid) + np.uint64(vb == mid) * (s & U1)  # t if closer, or tied and s odd
     if vbl + out > (s << U2):
         f = t
     if (t << U2) + out > vbr:
@@ -253,7 +256,8 @@ def _to_decimal(q, c):
 
 @njit(inline="always")
 def _put_8digits(buf, j, x):
-    """The 8 decimal digits of ``x`` (uint64 < 10^8, leading zeros written) into ``buf[j:j+8]``."""
+    """The 8 decimal digits of ``x`` (uint64 < 10^8, leading zeros written) into ``buf[j:j+8]``; returns
+    the last two as a number."""
     a = x // U1E4
     b = x - a * U1E4
     a1 = a // U100
@@ -268,6 +272,7 @@ def _put_8digits(buf, j, x):
     buf[_u(j + 5)] = DIGIT_PAIRS[U2 * b1 + U1]
     buf[_u(j + 6)] = DIGIT_PAIRS[U2 * b0]
     buf[_u(j + 7)] = DIGIT_PAIRS[U2 * b0 + U1]
+    return b0
 
 
 @njit(inline="always")
@@ -288,45 +293,44 @@ def _put_decimal(buf, p, f, e):
     top = upper // U1E8
     buf[_u(d - 17)] = _ZERO + top
     _put_8digits(buf, d - 16, upper - top * U1E8)
-    _put_8digits(buf, d - 8, f - upper * U1E8)
-    while buf[_u(d - 1)] == _ZERO:  # trailing zeros away (d1, the first digit, is not a zero)
-        d -= 1
-    if not fixed:  # d1.d2...dn e+XX
+    last = _put_8digits(buf, d - 8, f - upper * U1E8)
+    tz = TZ2[last]
+    d -= tz
+    if tz == 2:  # more trailing zeros (d1, the first digit, is not a zero)
+        while buf[_u(d - 1)] == _ZERO:
+            d -= 1
+    if not fixed:  # d1.d2...dn e+XX (a single digit: no point)
         buf[_u(p)] = buf[_u(p + 1)]
-        if d > p + 2:
-            buf[_u(p + 1)] = _DOT
-        else:
-            d = p + 1
+        buf[_u(p + 1)] = _DOT
+        d -= np.int64(d == p + 2)
         buf[_u(d)] = _E
         x = decpt - 1
-        if x < 0:
-            buf[_u(d + 1)] = _MINUS
-            x = -x
-        else:
-            buf[_u(d + 1)] = _PLUS
-        d += 2
-        if x >= 100:
-            buf[_u(d)] = _ZERO + x // 100
-            x = x % 100
-            d += 1
+        neg = np.int64(x < 0)
+        buf[_u(d + 1)] = _PLUS + (_MINUS - _PLUS) * neg
+        x = x - 2 * neg * x
+        h = x // 100  # the hundreds (written, then overwritten if zero)
+        x -= 100 * h
+        buf[_u(d + 2)] = _ZERO + h
+        d += 2 + np.int64(h > 0)
         buf[_u(d)] = DIGIT_PAIRS[_u(2 * x)]
         buf[_u(d + 1)] = DIGIT_PAIRS[_u(2 * x + 1)]
         return d + 2
     if decpt <= 0:  # 0.000ddd
         buf[_u(p)] = _ZERO
         buf[_u(p + 1)] = _DOT
-        for j in range(p + 2, p + 2 - decpt):
-            buf[_u(j)] = _ZERO
+        for j in range(3):
+            c = buf[_u(p + 2 + j)]
+            buf[_u(p + 2 + j)] = _ZERO if j < -decpt else c
         return d
     # ddd.ddd or ddd000.0: the integer part one place to the left (the zeros of ddd000 are there,
-    # as at least 16 digits were written), then the point
+    # as at least 16 digits were written), then the point, and a zero after it if nothing else
     for j in range(p, p + decpt):
         buf[_u(j)] = buf[_u(j + 1)]
     buf[_u(p + decpt)] = _DOT
-    if d <= p + decpt + 1:
-        buf[_u(p + decpt + 1)] = _ZERO
-        return p + decpt + 2
-    return d
+    e0 = p + decpt + 1
+    c = buf[_u(e0)]
+    buf[_u(e0)] = _ZERO if d <= e0 else c
+    return max(d, e0 + 1)
 
 
 @njit(inline="always")
