@@ -2,13 +2,13 @@
 """CSV text speed: :func:`helidyn.io.csvtext.encode_block` against the ``repr`` path it replaces.
 
 A benchmark, not a test: nothing here fails.  Run with ``.venv/bin/python bench/csvtext_bench.py``
-(``--rows``, ``--cols``, ``--repeat``, ``--threads``).  The block looks like a simulation history:
-magnitudes 1e-6 .. 1e5, 40 % negative, 5 % exact zeros, a time column of 0.01 s steps.  The
-repetitions of the encoder, of the encoder followed by ``tobytes()``, and of the ``repr`` path
-(``",".join(repr(float(v)) for v in row)`` per row, on a slice of the block as it is about a hundred
-times slower) are interleaved, so a change in the machine's load hits all of them alike; each is
-reported as the median and the best repetition, in values per second.  The load average is printed:
-other jobs on the machine slow every number.
+(``--rows``, ``--cols``, ``--repeat``, ``--threads``, ``--repr-all``).  The block looks like a
+simulation history: magnitudes 1e-6 .. 1e5, 40 % negative, 5 % exact zeros, a time column of
+0.01 s steps.  The repetitions of the encoder, of the encoder followed by ``tobytes()``, and of the
+``repr`` path (``",".join(repr(float(v)) for v in row)`` per row, on the first 1/50 of the block as
+it is some twenty times slower, or on all of it with ``--repr-all``) are interleaved, so a change in
+the machine's load hits all of them alike; each is reported as the median and the best repetition,
+in values per second.  The load average is printed: other jobs on the machine slow every number.
 """
 
 from __future__ import annotations
@@ -46,6 +46,7 @@ def main() -> None:
     ap.add_argument("--cols", type=int, default=132)
     ap.add_argument("--repeat", type=int, default=9)
     ap.add_argument("--threads", type=int, default=0, help="numba threads (0: numba's default)")
+    ap.add_argument("--repr-all", action="store_true", help="time the repr path on the whole block, not 1/50 of it")
     args = ap.parse_args()
     if args.threads:
         import numba
@@ -53,7 +54,7 @@ def main() -> None:
         numba.set_num_threads(args.threads)
     load0 = os.getloadavg()[0]
     x = typical_block(args.rows, args.cols)
-    part = x[: max(1, args.rows // 50)]
+    part = x if args.repr_all else x[: max(1, args.rows // 50)]
     t0 = time.perf_counter()
     first = encode_block(x[:2])
     first_call = time.perf_counter() - t0

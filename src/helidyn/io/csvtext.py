@@ -19,27 +19,28 @@ that is the shortest decimal in ``R``.  Otherwise every decimal in ``R`` has a n
 the ``10^k`` place or below, and the shortest are the multiples of ``10^k`` in ``R``, of which the
 closest to ``v`` is ``s 10^k`` or ``(s+1) 10^k`` (they bracket ``v`` and are ``10^k``, at most the
 width of ``R``, apart, so at least one of them is in ``R``): the one in ``R``, or when both are,
-the closer, the even ``s`` on a tie.  That is the
-shortest digit string that reads back as ``v`` and, among those, the closest to ``v``: the digits
-of ``repr`` (David Gay's ``dtoa``, mode 0).  Any string chosen this way lies in ``R``, so it reads
-back as ``v``: the round trip does not depend on the choice being the shortest.
+the closer, the even ``s`` on a tie.  That is the shortest digit string that reads back as ``v``
+and, among those, the closest to ``v``: the digits of ``repr`` (David Gay's ``dtoa``, mode 0).
+The round trip does not rest on the choice being the shortest: whatever is chosen lies in ``R``,
+so it reads back as ``v``.
 
-The arithmetic: the decision needs ``4 v / 10^k`` and the ends of ``R`` times ``4 / 10^k`` only
+The arithmetic: the choice needs ``4 v / 10^k`` and the ends of ``R`` times ``4 / 10^k`` only
 through their integer parts and whether they are integers.  Each is taken as ``c' g 2^-127``
 rounded to odd (the integer part, its last bit set when a fraction was dropped), with
 ``c' = 4c, 4c - 2 (4c - 1 at a power of two), 4c + 2`` shifted left by ``h`` (2 to 5) bits and
 ``g = floor(10^-k 2^-r) + 1`` a 126-bit over-estimate of ``10^-k`` scaled into ``[2^125, 2^126)``.
-The paper proves that this precision gives every comparison the outcome exact arithmetic would,
-for every double, with the product formed as two 63-bit halves of ``g`` times ``c'`` and exactly
-the low bits dropped that are dropped here.  The 128-bit products come from 32-bit partial
-products (numba has no 128-bit integer); ``g c'`` is formed once and the ends follow by adding or
-subtracting ``g`` shifted.  ``g`` and the exponent tables are computed when this module is imported,
-with Python's exact integers (nothing pasted in).  Two departures from the paper's Java
-(``Double.toString``), which must write at least two digits: the shorter multiple of ``10^(k+1)``
-is looked for at every ``s``, not only for ``s >= 100``, and the subnormals ``c = 1, 2`` are not
-rescaled by ten; ``repr`` writes ``5e-324`` where Java writes ``4.9E-324``.  The tests check the
-text against ``repr`` itself (over a million random bit patterns, every power of ten and its
-neighbours, the exact ties, every power of two, the subnormals).
+The product is formed as in the paper, from the two 63-bit halves of ``g``, dropping the low 64
+bits of ``g0 c'`` and the last bit of ``g1 c'``; the paper proves that, formed so, it gives every
+comparison the outcome exact arithmetic would, for every double.  The 128-bit products come from
+32-bit partial products (numba has no 128-bit integer); ``g c'`` is formed once and the ends follow
+by adding or subtracting ``g`` shifted.  ``g`` and the exponent tables are computed when this
+module is imported, with Python's exact integers (nothing pasted in).  Two departures from the
+paper's Java (``Double.toString``), which must write at least two digits: the shorter multiple of
+``10^(k+1)`` is looked for at every ``s``, not only for ``s >= 100``, and the subnormals
+``c = 1, 2`` are not rescaled by ten; ``repr`` writes ``5e-324`` where Java writes ``4.9E-324``.
+The tests check the text against ``repr`` itself (a million random bit patterns, every power of
+ten and two with their neighbours, the exact ties, the decimals halfway between two doubles, the
+subnormals).
 
 The text: the digits ``d1 ... dn`` (trailing zeros removed) and the point position ``p``
 (``v = 0.d1...dn 10^p``) are written as ``repr`` does: positional for ``-4 < p <= 16``
