@@ -365,7 +365,7 @@ def _put_value(buf, p, x):
     return _put_decimal(buf, p, f, e)
 
 
-@njit(parallel=True)
+@njit(parallel=True, nogil=True)  # nogil: a history's writer thread encodes while the run computes
 def _encode(bits, out, nblock, ends):
     """The rows of ``bits`` (the doubles' bit patterns) as CSV lines into ``out``; returns their length.
 

@@ -47,10 +47,13 @@ class CsvStream:
         return False
 
 
-def encode_rows(values) -> bytes:
-    """CSV lines (no header) of a 2-D float array, each value the shortest text that reads back to
-    the same double (Python's ``repr``)."""
-    return "".join(",".join(map(repr, r)) + "\n" for r in values.tolist()).encode()
+def encode_rows(values):
+    """CSV lines (no header) of a 2-D float array as ASCII bytes, each value the shortest text that
+    reads back to the same double, exactly as Python's ``repr`` writes it (compiled:
+    :func:`helidyn.io.csvtext.encode_block`)."""
+    from helidyn.io.csvtext import encode_block
+
+    return encode_block(values)
 
 
 class BlockCsvWriter:
