@@ -876,6 +876,7 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="fewer repetitions (smoke run, noisier numbers)")
     ap.add_argument("--no-jsbsim", action="store_true", help="skip the JSBSim comparison")
     ap.add_argument("--no-cli", action="store_true", help="skip the subprocess (CLI) timings")
+    ap.add_argument("--no-scaling", action="store_true", help="skip the batch scaling rows (N up to 100,000)")
     ap.add_argument(
         "--no-process", action="store_true", help="skip the whole-process rows (2000 s runs, cold start, 10 h memory)"
     )
@@ -903,12 +904,16 @@ def main(argv=None):
     rows, details = [], {}
     tr100 = bench_model_and_analysis(rows, details, reps)
     helidyn_rtf = bench_simulation(rows, details, reps, tr100)
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    if not args.no_scaling:
+        from batch_scaling import bench_batch_scaling
+
+        bench_batch_scaling(rows, details, reps, tr100, Row, _rate_row, _section, quick=args.quick)
     if not args.no_jsbsim:
         bench_jsbsim(rows, details, reps, helidyn_rtf)
     if not args.no_cli:
         bench_cli(rows, details, reps)
     if not args.no_process:
-        sys.path.insert(0, str(Path(__file__).resolve().parent))
         from process_bench import bench_processes
 
         bench_processes(rows, details, reps, Row, _rate_row, _time_row, _section)
