@@ -269,7 +269,7 @@ from helidyn.model.rigid_body import (
     dcm_elements,
     euler_from_quat,
     gravity_body,
-    rigid_body_derivatives,
+    rigid_body_rates,
 )
 from helidyn.model.rotor.flapping import flap_acceleration_increment
 from helidyn.model.rotor.inflow import solve_inflow, solve_inflow_pair
@@ -384,12 +384,14 @@ def _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h
 
 
 @njit
-def _rigid_accelerations(prm, x, fx, fy, fz, mx, my, mz):
+def _rigid_accelerations(prm, x, diag):
     """Body angular accelerations (App. I, :func:`rigid_body.angular_accelerations`) and the
-    shaft-normal load factor from the total aerodynamic loads."""
-    pd, qd, rd = angular_accelerations(x[X_P], x[X_Q], x[X_R], mx, my, mz, prm, P_MASS)
+    shaft-normal load factor from the total aerodynamic loads ``diag[D_TOTAL:]``."""
+    pd, qd, rd = angular_accelerations(
+        x[X_P], x[X_Q], x[X_R], diag[D_TOTAL + 3], diag[D_TOTAL + 4], diag[D_TOTAL + 5], prm, P_MASS
+    )
     # n_H = -z_H . (F_aero / m) / g  (specific force along the shaft, TM-84281 App. C; equations 2.1)
-    n_h = -(-prm[P_SHAFT_SIN] * fx + prm[P_SHAFT_COS] * fz) / (prm[P_MASS] * prm[P_G])
+    n_h = -(-prm[P_SHAFT_SIN] * diag[D_TOTAL] + prm[P_SHAFT_COS] * diag[D_TOTAL + 2]) / (prm[P_MASS] * prm[P_G])
     return pd, qd, rd, n_h
 
 
@@ -419,7 +421,8 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
             diag[i] = 0.0
     pr, qr, rr = x[X_P], x[X_Q], x[X_R]
     q0, q1, q2, q3 = x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3]
-    nq = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    qn2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
+    nq = math.sqrt(qn2)
     e0, e1, e2, e3 = q0 / nq, q1 / nq, q2 / nq, q3 / nq
     rho, _pa, _ta, _sa = atmosphere(-x[X_ZD], prm[P_DT_ISA])
     if prm[P_RPM_MODE] > 0.5:
@@ -587,34 +590,34 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         skid_contact_loads(x, prm, c00, c01, c02, c10, c11, c12, c20, c21, c22, diag, xdot)
     # --- main rotor pass 2 with the accelerations the pass-1 loads produce
     _add_main_rotor_load(diag, prm)
-    pd, qd, rd, n_h = _rigid_accelerations(
-        prm,
-        x,
-        _load_sum(diag, 0),
-        _load_sum(diag, 1),
-        _load_sum(diag, 2),
-        _load_sum(diag, 3),
-        _load_sum(diag, 4),
-        _load_sum(diag, 5),
-    )
+    for k in range(6):
+        diag[D_TOTAL + k] = _load_sum(diag, k)
+    pd, qd, rd, n_h = _rigid_accelerations(prm, x, diag)
     if prm[P_MR + RP_TEETER] > 0.5:
         # teetering rotor: its loads and inflow do not depend on these accelerations, and the
-        # flapping accelerations depend on them linearly: add the change (the second pass in closed form)
+        # flapping accelerations depend on them linearly: add the change (the second pass in closed form);
+        # the loads, so the accelerations of the rigid body, are those of the first pass
         _da0, da1, db1 = flap_acceleration_increment(prm, pd, qd, rd, n_h - n_h0, ci, si, P_MR)
         diag[D_MRO + MR_A1SDD] += da1
         diag[D_MRO + MR_B1SDD] += db1
     else:
         _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s, diag, ge)
         _add_main_rotor_load(diag, prm)
-    for k in range(6):
-        diag[D_TOTAL + k] = _load_sum(diag, k)
+        for k in range(6):
+            diag[D_TOTAL + k] = _load_sum(diag, k)
+        pd, qd, rd = angular_accelerations(
+            pr, qr, rr, diag[D_TOTAL + 3], diag[D_TOTAL + 4], diag[D_TOTAL + 5], prm, P_MASS
+        )
     fx, fy, fz = diag[D_TOTAL], diag[D_TOTAL + 1], diag[D_TOTAL + 2]
     m = prm[P_MASS]
     diag[D_GRAV] = m * gx
     diag[D_GRAV + 1] = m * gy
     diag[D_GRAV + 2] = m * gz
-    # --- rigid body (TM-84281 App. I; equations 8.1): the one implementation, helidyn.model.rigid_body
-    rigid_body_derivatives(x, fx, fy, fz, diag[D_TOTAL + 3], diag[D_TOTAL + 4], diag[D_TOTAL + 5], prm, P_MASS, xdot)
+    # --- rigid body (TM-84281 App. I; equations 8.1): the one implementation, helidyn.model.rigid_body,
+    # with the attitude terms formed above
+    rigid_body_rates(
+        x, fx, fy, fz, pd, qd, rd, qn2, gx, gy, gz, c00, c01, c02, c10, c11, c12, c20, c21, c22, prm, P_MASS, xdot
+    )
     # --- flapping (App. C): first-order form of the second-order equations
     teeter = prm[P_MR + RP_TEETER] > 0.5
     xdot[X_A0] = 0.0 if teeter else x[X_A0DOT]

@@ -172,25 +172,40 @@ def rigid_body_derivatives(x, fx, fy, fz, mx, my, mz, mb, o, out):
     body-axis external forces (lb) and moments about the c.g. (lb ft), gravity excluded (added here
     from the attitude); ``mb[o:o + NMB]`` the mass-properties block (:func:`mass_properties`; the
     helicopter passes its parameter vector and ``P_MASS``).  This is the one implementation: the
-    helicopter's derivative calls it, and the analytic cases of the tests check it.
+    helicopter's derivative calls its second half :func:`rigid_body_rates` with the attitude terms
+    and angular accelerations it has formed already (the same expressions, so the same bits), and
+    the analytic cases of the tests check it.
     """
-    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
     q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
     n2 = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
     nrm = math.sqrt(n2)
     e0, e1, e2, e3 = q0 / nrm, q1 / nrm, q2 / nrm, q3 / nrm
-    mass = mb[o + MB_MASS]
     gx, gy, gz = gravity_body(e0, e1, e2, e3, mb[o + MB_G])
+    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_elements(e0, e1, e2, e3)
+    pd, qd, rd = angular_accelerations(x[3], x[4], x[5], mx, my, mz, mb, o)
+    rigid_body_rates(x, fx, fy, fz, pd, qd, rd, n2, gx, gy, gz, c00, c01, c02, c10, c11, c12, c20, c21, c22, mb, o, out)
+
+
+@njit(inline="always")
+def rigid_body_rates(
+    x, fx, fy, fz, pd, qd, rd, n2, gx, gy, gz, c00, c01, c02, c10, c11, c12, c20, c21, c22, mb, o, out
+):
+    """The second half of :func:`rigid_body_derivatives` (TM-84281 App. I; equations 8.1): ``out[0:13]`` from
+    the forces, the angular accelerations ``pd, qd, rd`` (:func:`angular_accelerations`), the squared
+    quaternion norm ``n2``, gravity in body axes ``gx, gy, gz`` (:func:`gravity_body`) and the
+    body-to-NED direction cosines (:func:`dcm_elements`), both of the normalised quaternion."""
+    u, v, w, p, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
+    q0, q1, q2, q3 = x[6], x[7], x[8], x[9]
+    mass = mb[o + MB_MASS]
     out[0] = fx / mass + gx - (q * w - r * v)
     out[1] = fy / mass + gy - (r * u - p * w)
     out[2] = fz / mass + gz - (p * v - q * u)
-    out[3], out[4], out[5] = angular_accelerations(p, q, r, mx, my, mz, mb, o)
+    out[3], out[4], out[5] = pd, qd, rd
     k = QUAT_NORM_GAIN * (1.0 - n2)
     out[6] = 0.5 * (-q1 * p - q2 * q - q3 * r) + k * q0
     out[7] = 0.5 * (q0 * p + q2 * r - q3 * q) + k * q1
     out[8] = 0.5 * (q0 * q - q1 * r + q3 * p) + k * q2
     out[9] = 0.5 * (q0 * r + q1 * q - q2 * p) + k * q3
-    c00, c01, c02, c10, c11, c12, c20, c21, c22 = dcm_elements(e0, e1, e2, e3)
     out[10] = c00 * u + c01 * v + c02 * w
     out[11] = c10 * u + c11 * v + c12 * w
     out[12] = c20 * u + c21 * v + c22 * w
