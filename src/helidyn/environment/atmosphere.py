@@ -46,6 +46,11 @@ def _base_pressures():
 
 
 _PB = tuple(_base_pressures())
+# the pressure law's constants per layer, formed once: the exponent -g0/(R L) of the gradient layers and
+# the coefficient -g0/(R T_b) of the isothermal one
+_EXP0 = -G0 / (R_AIR * _LB[0])
+_EXP2 = -G0 / (R_AIR * _LB[2])
+_ISO1 = -G0 / (R_AIR * _TB[1])
 
 
 @njit
@@ -55,26 +60,25 @@ def atmosphere(h, dT):
     Parameters: ``h`` geometric altitude, ft (clipped to [H_MIN, H_MAX]);
     ``dT`` temperature deviation from standard, deg R.
     Returns ``(rho [slug/ft^3], p [lb/ft^2], T [deg R], a [ft/s])``.
+
+    Each layer is written out with its constants (no division by a tabulated value per call):
+    ``p = p_b (T / T_b)^(-g0/(R L))`` with ``T = T_b + L (H - H_b)`` in the gradient layers,
+    ``p = p_b exp(-g0 (H - H_b) / (R T_b))`` in the isothermal one.
     """
     if h < H_MIN:
         h = H_MIN
     elif h > H_MAX:
         h = H_MAX
     hg = R0_EARTH * h / (R0_EARTH + h)
-    i = 0
     if hg >= _HB[2]:
-        i = 2
+        t_std = _TB[2] + _LB[2] * (hg - _HB[2])
+        p = _PB[2] * (t_std / _TB[2]) ** _EXP2
     elif hg >= _HB[1]:
-        i = 1
-    tb = _TB[i]
-    lb = _LB[i]
-    pb = _PB[i]
-    dh = hg - _HB[i]
-    t_std = tb + lb * dh
-    if lb == 0.0:
-        p = pb * math.exp(-G0 * dh / (R_AIR * tb))
+        t_std = _TB[1]
+        p = _PB[1] * math.exp(_ISO1 * (hg - _HB[1]))
     else:
-        p = pb * (t_std / tb) ** (-G0 / (R_AIR * lb))
+        t_std = _TB[0] + _LB[0] * hg
+        p = _PB[0] * (t_std / _TB[0]) ** _EXP0
     t = t_std + dT
     rho = p / (R_AIR * t)
     a = math.sqrt(GAMMA_AIR * R_AIR * t)
