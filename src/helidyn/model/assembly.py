@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 from helidyn.constants import FTLBS_PER_HP
 from helidyn.environment.atmosphere import atmosphere
 from helidyn.model.controls import blade_angles
-from helidyn.model.empennage import horizontal_stabilizer, vertical_fin
+from helidyn.model.empennage import horizontal_stabilizer, vertical_fin_swept
 from helidyn.model.engine import engine_derivatives, engine_power
 from helidyn.model.fuselage import fuselage_loads
 from helidyn.model.ground import ground_effect_factor, skid_contact_loads
@@ -207,10 +207,11 @@ from helidyn.model.indices import (
     P_VF_AR,
     P_VF_AREA,
     P_VF_CLMAX,
+    P_VF_COS_SWEEP,
     P_VF_ETA,
     P_VF_INC,
     P_VF_KTR,
-    P_VF_SWEEP,
+    P_VF_SIN_SWEEP,
     P_WIND_D,
     P_WIND_E,
     P_WIND_N,
@@ -540,14 +541,15 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
     # --- vertical fin (T7/T8): main-rotor downwash and tail-rotor sidewash
     kd = downwash_ratio(chi, cbw, sbw, prm, K_VF0, K_VF90, K_VF180, pw) * vi
     uf, vf, wf = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
-    fx, fy, fz = vertical_fin(
+    fx, fy, fz = vertical_fin_swept(
         uf + kd * si,
         vf + prm[P_VF_KTR] * diag[D_TRO + TR_VI],
         wf - kd * ci,
         rho,
         prm[P_VF_AREA],
         prm[P_VF_AR],
-        prm[P_VF_SWEEP],
+        prm[P_VF_COS_SWEEP],
+        prm[P_VF_SIN_SWEEP],
         prm[P_VF_CLMAX],
         prm[P_VF_ETA],
         prm[P_VF_INC],

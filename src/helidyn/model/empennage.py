@@ -344,10 +344,23 @@ def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta, incidence
     resists the sideslip.  A positive i_F (leading edge left) in forward
     flight also gives lift toward -y.  The caller adds r_VF x F.
     """
+    return vertical_fin_swept(
+        u, v, w, rho, area, aspect_ratio, math.cos(sweep), math.sin(sweep), cl_max, eta, incidence, smooth_drag
+    )
+
+
+@njit(inline="always")
+def vertical_fin_swept(u, v, w, rho, area, aspect_ratio, cos_sweep, sin_sweep, cl_max, eta, incidence, smooth_drag):
+    """:func:`vertical_fin` with the cosine and sine of the sweep given (the model has them in its parameters).
+
+    The slope's ``cos(Lambda_F + beta_F)`` is formed as ``cos Lambda_F cos beta_F - sin Lambda_F sin beta_F``
+    from the flow angles' sine and cosine (``cos beta_F >= 0`` for ``beta_F = asin(w / V)``), so no
+    trigonometric call is needed.
+    """
     vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, v, w)
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
-    a_s = lift_curve_slope(aspect_ratio, sweep + math.asin(sb))
+    a_s = _slope_from_cos(aspect_ratio, cos_sweep * cb - sin_sweep * sb)  # lift_curve_slope(AR, sweep + beta_F)
     cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max, aspect_ratio, smooth_drag)
     qs = 0.5 * rho * vsq * area * eta
     x = qs * (cl * sa - cd * ca * cb)

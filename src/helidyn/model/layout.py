@@ -142,6 +142,8 @@ PARAMETERS = (
     ("P_VF_AREA", 1, "ft^2", "S_VF", "Table J-1, App. E", "fin area"),
     ("P_VF_AR", 1, "-", "A_VF", "Table J-1, App. E", "fin aspect ratio"),
     ("P_VF_SWEEP", 1, "rad", "Lambda_VF", "Table J-1, App. E", "fin sweep"),
+    ("P_VF_COS_SWEEP", 1, "-", "cos Lambda_VF", "App. E (T7)", "cosine of the fin sweep"),
+    ("P_VF_SIN_SWEEP", 1, "-", "sin Lambda_VF", "App. E (T7)", "sine of the fin sweep"),
     ("P_VF_CLMAX", 1, "-", "C_Lmax,VF", "Table J-1, App. E", "fin maximum lift coefficient"),
     ("P_VF_ETA", 1, "-", "eta_VF", "Table J-1, App. E", "fin dynamic-pressure ratio"),
     ("P_VF_INC", 1, "rad", "i_VF", "Table J-1, App. E", "fin incidence"),

@@ -113,9 +113,11 @@ from helidyn.model.indices import (
     P_VF_AR,
     P_VF_AREA,
     P_VF_CLMAX,
+    P_VF_COS_SWEEP,
     P_VF_ETA,
     P_VF_INC,
     P_VF_KTR,
+    P_VF_SIN_SWEEP,
     P_VF_SWEEP,
     P_WIND_D,
     P_WIND_N,
@@ -231,6 +233,8 @@ def build_parameters(
     prm[P_VF_AREA] = vf.area
     prm[P_VF_AR] = vf.aspect_ratio
     prm[P_VF_SWEEP] = vf.sweep
+    prm[P_VF_COS_SWEEP] = math.cos(vf.sweep)  # used by the core (no trigonometry per call)
+    prm[P_VF_SIN_SWEEP] = math.sin(vf.sweep)
     prm[P_VF_CLMAX] = vf.cl_max
     prm[P_VF_ETA] = vf.eta
     prm[P_VF_INC] = vf.incidence
