@@ -339,7 +339,7 @@ def _point_velocity(ua, va, wa, pa, qa, ra, rx, ry, rz):
     return ua + qa * rz - ra * ry, va + ra * rx - pa * rz, wa + pa * ry - qa * rx
 
 
-@njit
+@njit(inline="always")
 def _main_rotor_problem(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s):
     """The main rotor's inflow problem at its hub (rotor.main_rotor_inflow_problem)."""
     pr, qr, rr = x[X_P], x[X_Q], x[X_R]

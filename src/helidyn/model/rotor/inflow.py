@@ -203,7 +203,7 @@ def solve_inflow(mu, mu_z, ct0, ctl, ge=0.0):
     return _inflow_finish(lam, ok, mu, mu_z, ct0, ctl, ge)
 
 
-@njit
+@njit(inline="always")
 def solve_inflow_pair(mu1, mu_z1, ct01, ctl1, mu2, mu_z2, ct02, ctl2):
     """Two independent inflow problems out of ground effect (the main and the tail rotor) at once.
 
@@ -245,7 +245,7 @@ def _inflow_start(mu, mu_z, ct0, ctl):
     return mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh_est * lh_est)
 
 
-@njit
+@njit(inline="always")
 def _inflow_finish(lam, ok, mu, mu_z, ct0, ctl, ge):
     """After the momentum-theory iteration: bisection if it failed, the vortex-ring blend, the outputs."""
     flag = 0

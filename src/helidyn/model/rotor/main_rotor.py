@@ -162,7 +162,7 @@ def main_rotor(
     main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o, oo)
 
 
-@njit
+@njit(inline="always")
 def main_rotor_inflow_problem(
     rp,
     rho,
@@ -288,7 +288,7 @@ def main_rotor_inflow_problem(
     )
 
 
-@njit
+@njit(inline="always")
 def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o=0, oo=0):
     """Second half of :func:`main_rotor`: flapping accelerations, loads (T2) and outputs from the inflow.
 
