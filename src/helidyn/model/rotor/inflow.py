@@ -113,13 +113,15 @@ def _iteration_step(lam, g, dg, d2g, exact):
     -1 not finite, 0 go on.  See :func:`_newton_inflow`."""
     den = 2.0 * dg * dg - g * d2g
     if exact and den > 0.0 and dg > 0.0:
-        step = 2.0 * g * dg / den
+        num = 2.0 * g * dg
         tol = 1e-6
     else:
         if abs(dg) < 1e-6:
             dg = 1e-6 if dg >= 0.0 else -1e-6
-        step = g / dg
+        num = g
+        den = dg
         tol = 1e-10
+    step = num / den  # one division for either step (the compiler would otherwise compute both)
     if step > 0.05:
         step = 0.05
     elif step < -0.05:
@@ -237,12 +239,14 @@ def solve_inflow_pair(mu1, mu_z1, ct01, ctl1, mu2, mu_z2, ct02, ctl2):
 def _inflow_start(mu, mu_z, ct0, ctl):
     """Starting value of the inflow iteration."""
     ct_est = ct0 + ctl * mu_z
-    lh_est = math.sqrt(0.5 * abs(ct_est) + 1e-14)
+    lh2_est = 0.5 * abs(ct_est) + 1e-14
+    lh_est = math.sqrt(lh2_est)
     if ct_est > 0.0 and mu_z >= 2.0 * lh_est and mu < lh_est:
         return mu_z  # windmill-brake side
     # helicopter branch: momentum theory with the hover inflow in the root, which is the
     # hover answer at mu = 0 and tends to Glauert's C_T/(2 mu) in fast forward flight
-    return mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh_est * lh_est)
+    # (lh_est^2 is used as formed, so this root does not wait for the one above)
+    return mu_z - 0.5 * ct_est / math.sqrt(mu * mu + lh2_est)
 
 
 @njit(inline="always")
@@ -253,7 +257,10 @@ def _inflow_finish(lam, ok, mu, mu_z, ct0, ctl, ge):
         lam = _bisect_inflow(mu, mu_z, ct0, ctl, 0.0, ge)
         flag = 2
     ct = ct0 + ctl * lam
-    if ct > 0.0:
+    # the vortex-ring region below needs vz = mu_z / lh > 0 and vx = mu / lh < 1, so mu_z > 0 and
+    # mu^2 < lh^2 = ct / 2: tested first with a margin (the decision is the exact test's), which spares
+    # the square root and the division everywhere else, forward flight and climb included
+    if ct > 0.0 and mu_z > 0.0 and (mu < 0.0 or mu * mu < 0.5 * ct * (1.0 + 1e-9)):
         lh = math.sqrt(0.5 * ct)
         vz = mu_z / lh
         vx = mu / lh
