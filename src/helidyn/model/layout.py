@@ -24,7 +24,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-NRP = 16  # fields of one rotor block (ROTOR_BLOCK below)
+NRP = 24  # fields of one rotor block (ROTOR_BLOCK below)
 SCAS_MAX_BREAKPOINTS = 8  # gain-schedule breakpoints the parameter vector holds
 
 # ---------------------------------------------------------------------------------------------- states
@@ -97,6 +97,15 @@ ROTOR_BLOCK = (
     ("RP_MBLADE", 1, "slug", "m_b", "equations 2.5", "blade mass (Coriolis hub moments only)"),
     ("RP_CORIOLIS", 1, "flag", "-", "equations 2.5", "1: include the hub moments of the Coriolis terms"),
     ("RP_G", 1, "ft/s^2", "g", "-", "gravity (for the weight moment)"),
+    # derived from the fields above by rotor_parameters, once (the core reads them instead of forming them per call)
+    ("RP_LOCK", 1, "ft^3/slug", "a c R^4 / I_beta", "App. C (equations 2.2)", "Lock number per unit density"),
+    ("RP_AREA", 1, "ft^2", "pi R^2", "App. C", "disk area"),
+    ("RP_NB_SB", 1, "slug ft", "b M_beta / g", "App. C (equations 2.3)", "blades times the blade's first mass moment"),
+    ("RP_KE", 1, "-", "k_e", "App. C eq. (1)", "1 + eps R M_beta / (g I_beta)"),
+    ("RP_MB_IB", 1, "1/s^2", "M_beta / I_beta", "App. C eq. (1)", "weight moment over flapping inertia"),
+    ("RP_KB_IB", 1, "1/(s^2 rad)", "K_beta / I_beta", "App. C (equations 2.2)", "flap spring over flapping inertia"),
+    ("RP_INV_SA", 1, "rad", "1 / (sigma a)", "App. C (equations 2.7)", "reciprocal of solidity times lift slope"),
+    ("RP_INV_A", 1, "rad", "1 / a", "App. C (equations 2.5)", "reciprocal of the lift slope"),
 )
 
 # ------------------------------------------------------------------------------------ parameter vector

@@ -9,6 +9,8 @@ and the loads.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from helidyn._jit import njit
@@ -16,16 +18,24 @@ from helidyn.constants import G0
 from helidyn.model.indices import (
     NRP,
     RP_A,
+    RP_AREA,
     RP_CHORD,
     RP_CORIOLIS,
     RP_EPS,
     RP_G,
     RP_IBETA,
+    RP_INV_A,
+    RP_INV_SA,
     RP_K1,
+    RP_KB_IB,
     RP_KBETA,
+    RP_KE,
+    RP_LOCK,
+    RP_MB_IB,
     RP_MBETA,
     RP_MBLADE,
     RP_NB,
+    RP_NB_SB,
     RP_PRECONE,
     RP_R,
     RP_SIGMA,
@@ -70,25 +80,31 @@ def rotor_parameters(
     rp[RP_MBLADE] = blade_mass
     rp[RP_CORIOLIS] = 1.0 if coriolis else 0.0
     rp[RP_G] = g
+    # derived constants, formed once here (docs/equations 2.2, 2.3, 2.7)
+    rp[RP_LOCK] = lift_slope * chord * radius**4 / flap_inertia
+    rp[RP_AREA] = math.pi * radius * radius
+    rp[RP_NB_SB] = blades * weight_moment / g
+    rp[RP_KE] = 1.0 + hinge_offset * radius * weight_moment / (g * flap_inertia)
+    rp[RP_MB_IB] = weight_moment / flap_inertia
+    rp[RP_KB_IB] = flap_spring / flap_inertia
+    rp[RP_INV_SA] = 1.0 / (solidity * lift_slope)
+    rp[RP_INV_A] = 1.0 / lift_slope
     return rp
 
 
 @njit(inline="always")
 def lock_number(rp, rho, o=0):
     """gamma = rho a c R^4 / I_beta at the current density (TM-84281 App. C; docs/equations 2.2)."""
-    r2 = rp[o + RP_R] * rp[o + RP_R]
-    return rho * rp[o + RP_A] * rp[o + RP_CHORD] * (r2 * r2) / rp[o + RP_IBETA]
+    return rho * rp[o + RP_LOCK]
 
 
 @njit(inline="always")
 def flap_frequency_sq(rp, gamma, omega, o=0):
     """Squared flapping frequency ratio (TM-84281 App. C; docs/equations 2.2):
     p^2 = 1 + K_beta/(I_beta Omega^2) + eps R M_beta/(g I_beta) + gamma K1/8 (1 - 4 eps/3)."""
-    eps = rp[o + RP_EPS]
-    ib = rp[o + RP_IBETA]
+    # 1 + eps R M_beta/(g I_beta) is k_e of the flapping equation (RP_KE)
     return (
-        1.0
-        + rp[o + RP_KBETA] / (ib * omega * omega)
-        + eps * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * ib)
-        + gamma * rp[o + RP_K1] / 8.0 * (1.0 - 4.0 / 3.0 * eps)
+        rp[o + RP_KE]
+        + rp[o + RP_KB_IB] / (omega * omega)
+        + gamma * rp[o + RP_K1] / 8.0 * (1.0 - 4.0 / 3.0 * rp[o + RP_EPS])
     )

@@ -10,7 +10,7 @@ load factor.
 from __future__ import annotations
 
 from helidyn._jit import njit
-from helidyn.model.indices import RP_EPS, RP_G, RP_IBETA, RP_K1, RP_MBETA, RP_R, RP_TEETER, RP_THETA_T
+from helidyn.model.indices import RP_EPS, RP_K1, RP_KE, RP_MB_IB, RP_TEETER, RP_THETA_T
 from helidyn.model.rotor.blade_constants import flap_frequency_sq
 
 
@@ -28,7 +28,7 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
     k1 = rp[o + RP_K1]
     tt = rp[o + RP_THETA_T]
     p2 = flap_frequency_sq(rp, gamma, omega, o)
-    ke = 1.0 + eps * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * rp[o + RP_IBETA])
+    ke = rp[o + RP_KE]  # 1 + eps R M_beta / (g I_beta)
     c4 = 0.25 - 2.0 / 3.0 * eps + 0.5 * eps * eps
     c3 = 1.0 / 3.0 - eps + eps * eps
     h = 0.5 * (1.0 - eps) ** 2
@@ -62,7 +62,7 @@ def flap_system(rp, gamma, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n
         - g2 * mu * e3 * b1c
         + gamma * mu / 8.0 * (2.0 / 3.0 - eps) * pb
         + g2 * e3 * lam
-        - rp[o + RP_MBETA] / (rp[o + RP_IBETA] * w2) * n_h
+        - rp[o + RP_MB_IB] / w2 * n_h
     )
     f2 = g2 * (e4 + 0.25 * mu2 * h) * a1c - 2.0 * ke * pb - g2 * e4 * qb - ke * qdw / w2
     f3 = (
@@ -134,6 +134,6 @@ def flap_acceleration_increment(rp, dpd, dqd, drd, dn_h, ci, si, o=0):
     inputs (teetering rotor: eps = 0, no coning freedom) or n_H is unchanged,
     this equals a re-evaluation of :func:`main_rotor` (tests/unit/test_rotor.py).
     """
-    ke = 1.0 + rp[o + RP_EPS] * rp[o + RP_R] * rp[o + RP_MBETA] / (rp[o + RP_G] * rp[o + RP_IBETA])
-    da0 = 0.0 if rp[o + RP_TEETER] > 0.5 else -rp[o + RP_MBETA] / rp[o + RP_IBETA] * dn_h
+    ke = rp[o + RP_KE]
+    da0 = 0.0 if rp[o + RP_TEETER] > 0.5 else -rp[o + RP_MB_IB] * dn_h
     return da0, -ke * dqd, -ke * (dpd * ci + drd * si)

@@ -15,6 +15,7 @@ from helidyn.model.indices import (
     RP_CORIOLIS,
     RP_EPS,
     RP_G,
+    RP_INV_A,
     RP_K1,
     RP_KBETA,
     RP_MBETA,
@@ -49,7 +50,13 @@ def thrust_coefficient_over_f0(rp, mu, lam, pb, theta0, b1c, a0, a1, b1, a0p, b1
 @njit
 def profile_drag_coefficient(ct, sigma, a):
     """delta = 0.009 + 0.3 (6 C_T/(sigma a))^2  (TM-84281 App. C, profile drag coefficient; docs/equations 2.7)."""
-    x = 6.0 * ct / (sigma * a)
+    return profile_drag_from(ct, 1.0 / (sigma * a))
+
+
+@njit(inline="always")
+def profile_drag_from(ct, inv_sigma_a):
+    """:func:`profile_drag_coefficient` with ``1/(sigma a)`` given (the rotor block's ``RP_INV_SA``)."""
+    x = 6.0 * ct * inv_sigma_a
     return 0.009 + 0.3 * x * x
 
 
@@ -59,7 +66,7 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
     eps = rp[o + RP_EPS]
     k1 = rp[o + RP_K1]
     tt = rp[o + RP_THETA_T]
-    a = rp[o + RP_A]
+    inv_a = rp[o + RP_INV_A]  # 1 / a
     e2 = 1.0 - eps * eps
     em2 = (1.0 - eps) ** 2
     e1 = 1.0 - eps
@@ -75,7 +82,7 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
     mu2 = mu * mu
 
     h = (
-        delta * mu / (2.0 * a) * e2
+        0.5 * delta * inv_a * mu * e2
         - big_t / 4.0 * (2.0 * lam * mu * e1 - mu * em2 * a0p + tw * x1 - 2.0 / 3.0 * a1 + 2.0 / 3.0 * pb)
         - tt / 4.0 * (mu * lam * e2 - mu * tw * a0p + (0.5 - 2.0 / 3.0 * eps) * x1 - 0.5 * a1 + 0.5 * pb)
         + aa / 4.0 * (-mu / 4.0 * e2 * b1 + mu / 4.0 * em2 * x2 + 2.0 / 3.0 * a0 + mu / 4.0 * e2 * qb)
@@ -128,7 +135,7 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
 
     e4 = 0.25 - eps / 3.0
     q = (
-        delta / (4.0 * a) * (1.0 + e2 * mu2)
+        0.25 * delta * inv_a * (1.0 + e2 * mu2)
         - big_t * (lam / 3.0 - e4 * a0p + mu / 6.0 * b1p - mu * eps / 4.0 * x1 + mu / 6.0 * pb)
         + aa * ((0.125 - eps / 6.0) * x2 - mu / 6.0 * a0 + mu2 / 16.0 * e2 * b1 + 0.125 * qb)
         + bb

@@ -41,11 +41,11 @@ from helidyn.model.indices import (
     MR_YW,
     MR_Z,
     RP_A,
+    RP_AREA,
     RP_EPS,
-    RP_G,
+    RP_INV_SA,
     RP_KBETA,
-    RP_MBETA,
-    RP_NB,
+    RP_NB_SB,
     RP_PRECONE,
     RP_R,
     RP_SIGMA,
@@ -56,7 +56,7 @@ from helidyn.model.rotor.flapping import flap_accelerations
 from helidyn.model.rotor.hub_loads import (
     hub_wind_forces,
     hub_wind_moments,
-    profile_drag_coefficient,
+    profile_drag_from,
     thrust_coefficient_over_f0,
 )
 from helidyn.model.rotor.inflow import solve_inflow
@@ -235,26 +235,30 @@ def main_rotor_inflow_problem(
     pb, qb = pw / omega, qw / omega
     a0p, a1p, b1p = a0d / omega, a1d / omega, b1d / omega
     gam = lock_number(rp, rho, o)
-    area = math.pi * R * R
+    area = rp[o + RP_AREA]  # pi R^2
     f0 = rho * area * vr * vr * rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5
-    nb_sb = rp[o + RP_NB] * rp[o + RP_MBETA] / rp[o + RP_G]
+    nb_sb = rp[o + RP_NB_SB]  # n_b M_beta / g
     # Thrust is linear in lam, including the coning-acceleration term -n_b S_beta a0dd
     # (a0dd is itself linear in lam): value at lam = 0 and the lam coefficients, which are
     # (1 - eps^2)/2 for T/F0 and Omega^2 gamma/2 (1/3 - eps/2) for a0dd (docs/equations 2.3, 2.5).
+    # C_T = T / (rho A (Omega R)^2) and F0 / (rho A (Omega R)^2) = sigma a / 2, so the blade-element part
+    # needs no division and does not wait for the density.
     eps = rp[o + RP_EPS]
     tc0 = thrust_coefficient_over_f0(rp, mu, 0.0, pb, theta0, b1c, a0, a1, b1, a0p, b1p, o)
     tc1 = 0.5 * (1.0 - eps * eps)
+    rho_a = rho * area * vr * vr
+    f0_rho_a = 0.5 * rp[o + RP_SIGMA] * rp[o + RP_A]
     if rp[o + RP_TEETER] > 0.5:
-        dd0 = 0.0  # the teetering rotor has no coning degree of freedom
-        dd1 = 0.0
+        # the teetering rotor has no coning degree of freedom (no coning-acceleration term)
+        ct0 = f0_rho_a * tc0
+        ctl = f0_rho_a * tc1
     else:
         dd0 = flap_accelerations(
             rp, gam, omega, mu, 0.0, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, a0, a1, b1, a0d, a1d, b1d, o
         )[0]
         dd1 = omega * omega * 0.5 * gam * (1.0 / 3.0 - 0.5 * eps)
-    rho_a = rho * area * vr * vr
-    ct0 = (f0 * tc0 - nb_sb * dd0) / rho_a
-    ctl = (f0 * tc1 - nb_sb * dd1) / rho_a
+        ct0 = f0_rho_a * tc0 - nb_sb * dd0 / rho_a
+        ctl = f0_rho_a * tc1 - nb_sb * dd1 / rho_a
     return (
         mu,
         mu_z,
@@ -331,7 +335,7 @@ def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag,
         rp, gam, omega, mu, lam, pb, qb, pdw, qdw, theta0, a1c, b1c, n_h, a0, a1, b1, a0d, a1d, b1d, o
     )
     thrust = ct * rho_a
-    delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
+    delta = profile_drag_from(ct, rp[o + RP_INV_SA])
     hh, yy, qq = hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o)
     h_w = f0 * hh
     y_w = f0 * yy

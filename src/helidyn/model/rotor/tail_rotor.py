@@ -10,11 +10,12 @@ and back to body axes by T4 (docs/equations 3.5).  :func:`tail_rotor` does it in
 
 from __future__ import annotations
 
-import math
-
 from helidyn._jit import njit
 from helidyn.model.indices import (
     RP_A,
+    RP_AREA,
+    RP_INV_A,
+    RP_INV_SA,
     RP_K1,
     RP_PRECONE,
     RP_R,
@@ -35,7 +36,7 @@ from helidyn.model.indices import (
     TR_Z,
 )
 from helidyn.model.rotor.blade_constants import lock_number
-from helidyn.model.rotor.hub_loads import profile_drag_coefficient
+from helidyn.model.rotor.hub_loads import profile_drag_from
 from helidyn.model.rotor.inflow import solve_inflow
 from helidyn.model.rotor.main_rotor import hub_wind_direction
 
@@ -178,9 +179,10 @@ def tail_rotor_inflow_problem(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0,
     k1 = rp[o + RP_K1]
     tt = rp[o + RP_THETA_T]
     a0 = rp[o + RP_PRECONE]
-    area = math.pi * R * R
+    area = rp[o + RP_AREA]  # pi R^2
     rho_a = rho * area * vr * vr
-    f0 = rho_a * rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5
+    f0_rho_a = rp[o + RP_SIGMA] * rp[o + RP_A] * 0.5  # F0 / (rho A (Omega R)^2): C_T = f0_rho_a T/F0
+    f0 = rho_a * f0_rho_a
     # a1, b1 are linear in lam; thrust is linear in lam directly (1/2) and through b1 (K1 mu/2)
     a1_0, b1_0, da1, db1 = tail_rotor_flapping_in_lambda(gam, k1, mu, a0, theta0, tt, pb, qb)
     tc0 = tail_rotor_forces(mu, 0.0, pb, qb, theta0, tt, k1, a0, a1_0, b1_0, 0.0)[0]
@@ -188,8 +190,8 @@ def tail_rotor_inflow_problem(rp, rho, omega_tr, u_tr, v_tr, w_tr, p, r, theta0,
     return (
         mu,
         mu_z,
-        f0 * tc0 / rho_a,
-        f0 * tc1 / rho_a,
+        f0_rho_a * tc0,
+        f0_rho_a * tc1,
         sgn,
         cb,
         sb,
@@ -216,8 +218,8 @@ def tail_rotor_loads(rp, theta0, st, lam, nu, ct, flag, out, o=0, oo=0):
     a1 = a1_0 + lam * da1
     b1 = b1_0 + lam * db1
     thrust = ct * rho_a
-    delta = profile_drag_coefficient(ct, rp[o + RP_SIGMA], rp[o + RP_A])
-    _tc, hh, yy, qq = tail_rotor_forces(mu, lam, pb, qb, theta0, tt, k1, a0, a1, b1, delta / rp[o + RP_A])
+    delta = profile_drag_from(ct, rp[o + RP_INV_SA])
+    _tc, hh, yy, qq = tail_rotor_forces(mu, lam, pb, qb, theta0, tt, k1, a0, a1, b1, delta * rp[o + RP_INV_A])
     h_w = f0 * hh
     y_w = f0 * yy
     torque = f0 * R * qq
