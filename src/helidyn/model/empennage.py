@@ -69,6 +69,7 @@ from __future__ import annotations
 import math
 
 from helidyn._jit import njit
+from helidyn.model.arctan import atan2
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -273,7 +274,7 @@ def _flow_angles(u, v_normal, w_span):
         sb = 1.0
     elif sb < -1.0:
         sb = -1.0
-    alpha_w = math.atan2(v_normal, u)
+    alpha_w = atan2(v_normal, u)
     h = math.sqrt(u * u + v_normal * v_normal)
     if h > 0.0:
         sa = v_normal / h

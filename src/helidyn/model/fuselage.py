@@ -66,6 +66,7 @@ from __future__ import annotations
 import math
 
 from helidyn._jit import njit
+from helidyn.model.arctan import atan2
 
 V_MIN = 1.0e-6  # ft/s; below this all loads are zero
 BLEND_START = 15.0 * math.pi / 180.0  # psi_f where the high-angle share starts
@@ -234,7 +235,7 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2,
             sb = 1.0
         elif sb < -1.0:
             sb = -1.0
-        alpha = math.atan2(w, u)
+        alpha = atan2(w, u)
         beta = math.asin(sb)
         # u > 0 here, so h > 0: the angles' sines and cosines from the velocity components
         h = math.sqrt(u * u + w * w)

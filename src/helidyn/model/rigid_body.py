@@ -20,6 +20,7 @@ import numpy as np
 
 from helidyn._jit import njit
 from helidyn.constants import G0
+from helidyn.model.arctan import atan2
 
 NRB = 13
 # Gain of the constraint term that pulls |q| back to 1 (1/s).  It leaves exact
@@ -55,8 +56,8 @@ def euler_from_quat(q0, q1, q2, q3):
     elif s < -1.0:
         s = -1.0
     theta = math.asin(s)
-    phi = math.atan2(2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2))
-    psi = math.atan2(2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3))
+    phi = atan2(2.0 * (q0 * q1 + q2 * q3), 1.0 - 2.0 * (q1 * q1 + q2 * q2))
+    psi = atan2(2.0 * (q0 * q3 + q1 * q2), 1.0 - 2.0 * (q2 * q2 + q3 * q3))
     return phi, theta, psi
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 from helidyn._jit import njit
+from helidyn.model.arctan import atan2
 from helidyn.model.indices import (
     MR_A0DD,
     MR_A1SDD,
@@ -397,5 +398,5 @@ def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag,
     out[oo + MR_B1W] = sgn * b1
     out[oo + MR_WH] = w_h
     # wake angle in hub-body axes: chi = atan2(mu, -lam), 0 in hover, 90 deg edgewise
-    out[oo + MR_CHI] = math.atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
+    out[oo + MR_CHI] = atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
     out[oo + MR_DELTA] = delta
