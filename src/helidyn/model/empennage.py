@@ -69,6 +69,7 @@ from __future__ import annotations
 import math
 
 from helidyn._jit import njit
+from helidyn.model.arctan import atan2
 
 PI = math.pi
 TWO_PI = 2.0 * math.pi
@@ -273,7 +274,7 @@ def _flow_angles(u, v_normal, w_span):
         sb = 1.0
     elif sb < -1.0:
         sb = -1.0
-    alpha_w = math.atan2(v_normal, u)
+    alpha_w = atan2(v_normal, u)
     h = math.sqrt(u * u + v_normal * v_normal)
     if h > 0.0:
         sa = v_normal / h
@@ -344,10 +345,23 @@ def vertical_fin(u, v, w, rho, area, aspect_ratio, sweep, cl_max, eta, incidence
     resists the sideslip.  A positive i_F (leading edge left) in forward
     flight also gives lift toward -y.  The caller adds r_VF x F.
     """
+    return vertical_fin_swept(
+        u, v, w, rho, area, aspect_ratio, math.cos(sweep), math.sin(sweep), cl_max, eta, incidence, smooth_drag
+    )
+
+
+@njit(inline="always")
+def vertical_fin_swept(u, v, w, rho, area, aspect_ratio, cos_sweep, sin_sweep, cl_max, eta, incidence, smooth_drag):
+    """:func:`vertical_fin` with the cosine and sine of the sweep given (the model has them in its parameters).
+
+    The slope's ``cos(Lambda_F + beta_F)`` is formed as ``cos Lambda_F cos beta_F - sin Lambda_F sin beta_F``
+    from the flow angles' sine and cosine (``cos beta_F >= 0`` for ``beta_F = asin(w / V)``), so no
+    trigonometric call is needed.
+    """
     vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, v, w)
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
-    a_s = lift_curve_slope(aspect_ratio, sweep + math.asin(sb))
+    a_s = _slope_from_cos(aspect_ratio, cos_sweep * cb - sin_sweep * sb)  # lift_curve_slope(AR, sweep + beta_F)
     cl, cd = _faded_coefficients(alpha_w + incidence, cb, a_s, cl_max, aspect_ratio, smooth_drag)
     qs = 0.5 * rho * vsq * area * eta
     x = qs * (cl * sa - cd * ca * cb)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-NRP = 16  # fields of one rotor block (ROTOR_BLOCK below)
+NRP = 24  # fields of one rotor block (ROTOR_BLOCK below)
 SCAS_MAX_BREAKPOINTS = 8  # gain-schedule breakpoints the parameter vector holds
 
 # ---------------------------------------------------------------------------------------------- states
@@ -97,6 +97,15 @@ ROTOR_BLOCK = (
     ("RP_MBLADE", 1, "slug", "m_b", "equations 2.5", "blade mass (Coriolis hub moments only)"),
     ("RP_CORIOLIS", 1, "flag", "-", "equations 2.5", "1: include the hub moments of the Coriolis terms"),
     ("RP_G", 1, "ft/s^2", "g", "-", "gravity (for the weight moment)"),
+    # derived from the fields above by rotor_parameters, once (the core reads them instead of forming them per call)
+    ("RP_LOCK", 1, "ft^3/slug", "a c R^4 / I_beta", "App. C (equations 2.2)", "Lock number per unit density"),
+    ("RP_AREA", 1, "ft^2", "pi R^2", "App. C", "disk area"),
+    ("RP_NB_SB", 1, "slug ft", "b M_beta / g", "App. C (equations 2.3)", "blades times the blade's first mass moment"),
+    ("RP_KE", 1, "-", "k_e", "App. C eq. (1)", "1 + eps R M_beta / (g I_beta)"),
+    ("RP_MB_IB", 1, "1/s^2", "M_beta / I_beta", "App. C eq. (1)", "weight moment over flapping inertia"),
+    ("RP_KB_IB", 1, "1/(s^2 rad)", "K_beta / I_beta", "App. C (equations 2.2)", "flap spring over flapping inertia"),
+    ("RP_INV_SA", 1, "rad", "1 / (sigma a)", "App. C (equations 2.7)", "reciprocal of solidity times lift slope"),
+    ("RP_INV_A", 1, "rad", "1 / a", "App. C (equations 2.5)", "reciprocal of the lift slope"),
 )
 
 # ------------------------------------------------------------------------------------ parameter vector
@@ -142,6 +151,8 @@ PARAMETERS = (
     ("P_VF_AREA", 1, "ft^2", "S_VF", "Table J-1, App. E", "fin area"),
     ("P_VF_AR", 1, "-", "A_VF", "Table J-1, App. E", "fin aspect ratio"),
     ("P_VF_SWEEP", 1, "rad", "Lambda_VF", "Table J-1, App. E", "fin sweep"),
+    ("P_VF_COS_SWEEP", 1, "-", "cos Lambda_VF", "App. E (T7)", "cosine of the fin sweep"),
+    ("P_VF_SIN_SWEEP", 1, "-", "sin Lambda_VF", "App. E (T7)", "sine of the fin sweep"),
     ("P_VF_CLMAX", 1, "-", "C_Lmax,VF", "Table J-1, App. E", "fin maximum lift coefficient"),
     ("P_VF_ETA", 1, "-", "eta_VF", "Table J-1, App. E", "fin dynamic-pressure ratio"),
     ("P_VF_INC", 1, "rad", "i_VF", "Table J-1, App. E", "fin incidence"),
