@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from helidyn._jit import njit
 from helidyn.constants import G0
 
@@ -32,20 +30,23 @@ _TB = (518.67, 389.97, 389.97)
 _LB = (-0.00356616, 0.0, 0.00054864)
 
 
-@njit(nrt=True)
 def _base_pressures():
-    pb = np.empty(3)
-    pb[0] = P0
+    """Pressure at each layer base (lb/ft^2), from the sea-level value up through the layers.
+
+    Plain Python, run once at import: a compiled function called here would load numba's machinery
+    (and, after an install, compile) in every process that merely imports the atmosphere.
+    """
+    pb = [P0]
     for i in range(2):
         dh = _HB[i + 1] - _HB[i]
         if _LB[i] == 0.0:
-            pb[i + 1] = pb[i] * math.exp(-G0 * dh / (R_AIR * _TB[i]))
+            pb.append(pb[i] * math.exp(-G0 * dh / (R_AIR * _TB[i])))
         else:
-            pb[i + 1] = pb[i] * (_TB[i + 1] / _TB[i]) ** (-G0 / (R_AIR * _LB[i]))
-    return pb
+            pb.append(pb[i] * (_TB[i + 1] / _TB[i]) ** (-G0 / (R_AIR * _LB[i])))
+    return tuple(pb)
 
 
-_PB = tuple(_base_pressures())
+_PB = _base_pressures()
 
 
 @njit
