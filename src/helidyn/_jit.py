@@ -88,6 +88,16 @@ def cache_is_cold() -> bool:
     return not any(Path(CACHE_DIR).rglob("*.nbi"))
 
 
+def python(func):
+    """The plain-Python function behind a compiled one (``func`` itself when the compiler is off).
+
+    For the odd call from Python to a small core function (a parameter computed once): the Python
+    function gives the same number to round-off without loading compiled code, which costs a few
+    milliseconds per function from the cache and its compilation after an install.
+    """
+    return getattr(func, "py_func", func)
+
+
 def njit(func=None, *, nrt=False, **kwargs):
     """``numba.njit(cache=True, error_model="numpy", fastmath={"contract", "arcp"}, **kwargs)``.
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 
-from helidyn._jit import njit
+from helidyn._jit import njit, python
 from helidyn.constants import RHO_SL
 from helidyn.model.layout import COCKPIT_CONTROLS
 from helidyn.model.rotor.blade_constants import flap_frequency_sq, rotor_parameters
@@ -69,7 +69,7 @@ def cyclic_phasing(ac, rho=RHO_SL):
             mr.type == "teetering",
         )
         gamma = mr.lock_number  # the table's Lock number belongs to the reference density
-        p2 = flap_frequency_sq(rp, gamma, mr.omega)
+        p2 = python(flap_frequency_sq)(rp, gamma, mr.omega)  # once per aircraft: not worth loading compiled
         kappa = (1.0 - 8.0 / 3.0 * eps + 2.0 * eps * eps) / (1.0 - 4.0 / 3.0 * eps)
         nu = 8.0 * (p2 - 1.0) / (gamma * (1.0 - 4.0 / 3.0 * eps))
         c1 = kappa * ck2

@@ -27,9 +27,12 @@ NRB = 13
 QUAT_NORM_GAIN = 1.0
 
 
-@njit(nrt=True)
 def quat_from_euler(phi, theta, psi):
-    """Unit quaternion (body-to-NED) from roll, pitch, yaw (rad), 3-2-1 sequence."""
+    """Unit quaternion (body-to-NED) from roll, pitch, yaw (rad), 3-2-1 sequence.
+
+    Plain Python (not compiled): it builds initial states and trims, and the compiled core never
+    calls it, so compiling it would only add an entry point to load (docs/internals.md).
+    """
     cph, sph = math.cos(0.5 * phi), math.sin(0.5 * phi)
     cth, sth = math.cos(0.5 * theta), math.sin(0.5 * theta)
     cps, sps = math.cos(0.5 * psi), math.sin(0.5 * psi)
@@ -76,9 +79,11 @@ def dcm_elements(q0, q1, q2, q3):
     )
 
 
-@njit(nrt=True)
 def dcm_body_to_ned(q0, q1, q2, q3):
-    """Direction-cosine matrix C with v_ned = C @ v_body (unit quaternion assumed)."""
+    """Direction-cosine matrix C with v_ned = C @ v_body (unit quaternion assumed).
+
+    Plain Python, as :func:`quat_from_euler`; the compiled core uses :func:`dcm_elements`.
+    """
     c = np.empty((3, 3))
     c[0, 0] = q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3
     c[0, 1] = 2.0 * (q1 * q2 - q0 * q3)
