@@ -182,3 +182,77 @@ def test_trim_refuses_altitudes_the_atmosphere_cannot_represent():
         with pytest.raises(TrimError, match=r"outside the standard atmosphere's range \[-16404, 104987\] ft"):
             trim(HELI, airspeed=0.0, altitude=alt)
     assert trim(HELI, airspeed=60 * KT, altitude=-16000.0).success  # just inside: a dense-air trim
+
+
+# ----------------------------------------------------------------------------- the solver
+def test_quasi_newton_solves_classic_nonlinear_systems_to_round_off():
+    """MINPACK's test problems (More, Garbow & Hillstrom 1981) from their standard starts, and a system
+    on which Newton's method diverges (|z0| > 1.39 for atan): each root to round-off."""
+    from helidyn.analysis.trim import _newton
+
+    def rosenbrock(z):
+        return np.array([10.0 * (z[1] - z[0] ** 2), 1.0 - z[0]])
+
+    def powell_badly_scaled(z):
+        return np.array([1e4 * z[0] * z[1] - 1.0, math.exp(-z[0]) + math.exp(-z[1]) - 1.0001])
+
+    def helical_valley(z):
+        th = math.atan2(z[1], z[0]) / (2.0 * math.pi)
+        return np.array([10.0 * (z[2] - 10.0 * th), 10.0 * (math.hypot(z[0], z[1]) - 1.0), z[2]])
+
+    def broyden_tridiagonal(z):
+        return (3.0 - 2.0 * z) * z - np.r_[0.0, z[:-1]] - 2.0 * np.r_[z[1:], 0.0] + 1.0
+
+    def arctan(z):
+        return np.array([math.atan(z[0]), z[1] ** 3 - 8.0])
+
+    for fun, z0, root in (
+        (rosenbrock, [-1.2, 1.0], [1.0, 1.0]),
+        (powell_badly_scaled, [0.0, 1.0], [1.098159329699759e-05, 9.106146739867318]),
+        (helical_valley, [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        (broyden_tridiagonal, -np.ones(10), None),
+        (arctan, [3.0, 0.5], [0.0, 2.0]),
+    ):
+        z, r = _newton(fun, z0, maxfev=1000)
+        assert np.all(np.abs(r) < 1e-13), fun.__name__
+        if root is not None:
+            assert np.allclose(z, root, rtol=1e-10, atol=1e-12), fun.__name__
+
+
+@pytest.mark.parametrize(
+    "aircraft, cond",
+    [
+        ("ah1g", dict(airspeed=0.0)),
+        ("ah1g", dict(airspeed=140 * KT, altitude=5000.0)),
+        ("ah1g", dict(airspeed=30 * KT, sideslip=math.pi)),
+        ("ah1g", dict(airspeed=60 * KT, climb_rate=-1000 / 60)),
+        ("ah1g", dict(airspeed=80 * KT, bank=math.radians(45))),
+        ("ah1g", dict(airspeed=80 * KT, lateral="ball_centred", turn_rate=math.radians(3))),
+        ("bo105", dict(airspeed=100 * KT)),
+    ],
+)
+def test_trim_solver_finds_the_root_minpack_finds(aircraft, cond, monkeypatch):
+    """The solver of its own and MINPACK's hybrid method (SciPy, kept as the fallback) give one root
+    to round-off (over 900 conditions when written: at most 3e-14 of each vector's scale)."""
+    import helidyn.analysis.trim as T
+
+    h = HELI if aircraft == "ah1g" else load_helicopter(aircraft)
+    a = trim(h, **cond)
+    monkeypatch.setattr(T, "_solve", T._solve_minpack)
+    b = trim(h, **cond)
+    assert a.success and b.success, (a.message, b.message)
+    for va, vb in ((a.x, b.x), (a.u, b.u)):
+        assert np.abs(va - vb).max() <= 1e-12 * np.abs(vb).max()
+
+
+def test_minpack_takes_over_where_the_solver_finds_no_root(monkeypatch):
+    import helidyn.analysis.trim as T
+
+    monkeypatch.setattr(T, "_newton", lambda fun, z0: (np.asarray(z0, dtype=float), fun(z0)))
+    r = trim(HELI, airspeed=60 * KT)
+    assert r.success and r.max_residual < 1.0
+    assert r.x == pytest.approx(trim_60kt_x(), rel=0, abs=1e-10)
+
+
+def trim_60kt_x():
+    return trim(HELI, airspeed=60 * KT).x

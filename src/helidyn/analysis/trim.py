@@ -14,11 +14,14 @@ the track), ``"wings_level"`` (bank 0, sideslip free) or ``"ball_centred"``
 
 Unknowns: the four cockpit controls, pitch and roll attitude, the steady
 flapping (a1s, b1s, and a0 for an articulated rotor) and, where the condition
-asks, the sideslip or the turn rate.  Equations are solved by MINPACK's
-hybrid Powell method (``scipy.optimize.root``) on scaled residuals; a trim is
-reported as successful only if every residual is below the stated tolerance
-*and* every control is within its travel *and* the power required does not
-exceed the power available.
+asks, the sideslip or the turn rate.  The scaled residuals are solved by a
+quasi-Newton method of its own (:func:`_newton`: difference Jacobian, Broyden
+updates, Levenberg-Marquardt steps where a Newton step fails) to round-off;
+only where it finds no root does MINPACK (``scipy.optimize.root``, hybrid
+Powell then Levenberg-Marquardt) try from the same guess, so SciPy is imported
+only then.  A trim is reported as successful only if every residual is below
+the stated tolerance *and* every control is within its travel *and* the power
+required does not exceed the power available.
 """
 
 from __future__ import annotations
@@ -29,7 +32,6 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import root
 
 from helidyn.config.loader import load_aircraft
 from helidyn.environment.atmosphere import H_MAX, H_MIN
@@ -86,7 +88,7 @@ from helidyn.model.indices import (
     X_WO0,
     X_ZD,
 )
-from helidyn.model.rigid_body import quat_from_euler
+from helidyn.model.rigid_body import dcm_body_to_ned, quat_from_euler
 from helidyn.units import DEG_PER_RAD, FPS_PER_KT
 
 # Convergence tolerances on the residuals (internal units).  Chosen far below
@@ -224,17 +226,15 @@ class TrimResult:
 
 
 def _kinematics(cond, theta, phi, beta_f, psidot):
-    """Body air-relative velocity and body rates for the steady condition."""
+    """Body air-relative velocity, body rates and the heading-frame velocity of the steady condition."""
     gam = cond.gamma
     V = cond.airspeed
-    vh = np.array([V * math.cos(gam) * math.cos(beta_f), V * math.cos(gam) * math.sin(beta_f), -V * math.sin(gam)])
-    from helidyn.model.rigid_body import dcm_body_to_ned
-
-    # heading frame -> body: the transpose of the body-to-heading rotation (roll and pitch only)
-    vb = dcm_body_to_ned(*quat_from_euler(phi, theta, 0.0)).T @ vh
+    vx, vy, vz = V * math.cos(gam) * math.cos(beta_f), V * math.cos(gam) * math.sin(beta_f), -V * math.sin(gam)
     st, ct, sp, cp = math.sin(theta), math.cos(theta), math.sin(phi), math.cos(phi)
-    rates = psidot * np.array([-st, sp * ct, cp * ct])
-    return vb, rates, vh
+    # heading frame -> body: the transpose of the body-to-heading rotation (pitch, then roll)
+    vb = (ct * vx - st * vz, sp * st * vx + cp * vy + sp * ct * vz, cp * st * vx - sp * vy + cp * ct * vz)
+    rates = (-psidot * st, psidot * sp * ct, psidot * cp * ct)
+    return vb, rates, (vx, vy, vz)
 
 
 class _Problem:
@@ -289,13 +289,11 @@ class _Problem:
         d, theta, phi, beta_f, psidot = self.unpack(z)
         vb, rates, _ = _kinematics(self.cond, theta, phi, beta_f, psidot)
         x = np.zeros(NX)
-        # Earth-relative body velocity = air-relative + wind (resolved in body axes)
-        from helidyn.model.rigid_body import dcm_body_to_ned
-
         q = quat_from_euler(phi, theta, self.cond.heading)
-        c = dcm_body_to_ned(*q)
+        x[X_U : X_W + 1] = vb
         wind = heli.prm[[P_WIND_N, P_WIND_E, P_WIND_D]]
-        x[X_U : X_W + 1] = vb + c.T @ wind
+        if wind.any():  # Earth-relative body velocity = air-relative + wind (resolved in body axes)
+            x[X_U : X_W + 1] += dcm_body_to_ned(*q).T @ wind
         x[X_P : X_R + 1] = rates
         x[X_Q0 : X_Q3 + 1] = q
         x[X_ZD] = -self.cond.altitude
@@ -359,7 +357,96 @@ def _tolerances(prob):
     return np.array(tol)
 
 
+def _newton(fun, z0, maxfev=200, xtol=1e-13):
+    """A quasi-Newton solver for the square trim system: ``(z, r)`` at the lowest residual norm found.
+
+    ``fun`` maps the unknowns to the scaled residuals.  The Jacobian is built by forward differences
+    (:func:`_difference_jacobian`) and then kept current by Broyden's rank-one updates, as in
+    MINPACK's hybrid method.  A step is kept only if it lowers the residual norm.  Where a step fails
+    with an updated Jacobian, the Jacobian is rebuilt by differences; where it fails with a fresh one,
+    Levenberg-Marquardt steps ``(J'J + mu diag(J'J)) dz = -J'r`` take over (``mu`` ten times larger
+    after each failure, ten times smaller after each success, back to Newton steps below 1e-6).  Stops
+    when a step is below ``xtol`` relative to the unknowns (the root to round-off, MINPACK's
+    ``xtol``), when no step lowers the residual, or after about ``maxfev`` evaluations.
+    """
+    z = np.array(z0, dtype=float)
+    r = fun(z)
+    nfev = 1
+    if not np.all(np.isfinite(r)):
+        return z, r
+    rn = float(np.linalg.norm(r))
+    n = z.size
+    J = _difference_jacobian(fun, z, r)
+    nfev += n
+    fresh = True  # J is the difference Jacobian at z, not yet updated
+    mu = 0.0  # Levenberg-Marquardt parameter: 0 for Newton steps
+    while nfev < maxfev and rn > 0.0 and np.all(np.isfinite(J)):
+        if mu == 0.0:
+            step = _try_step(fun, z, rn, J, -r)
+        else:
+            jtj = J.T @ J
+            step = _try_step(fun, z, rn, jtj + mu * np.diag(np.maximum(np.diag(jtj), 1e-300)), -J.T @ r)
+        nfev += 1
+        if step is None:
+            if not fresh:  # rebuild the Jacobian by differences and try again
+                J = _difference_jacobian(fun, z, r)
+                nfev += n
+                fresh = True
+            else:  # shorter steps, turned towards steepest descent
+                mu = 10.0 * mu if mu else 1e-3
+                if mu > 1e8:
+                    break
+            continue
+        mu = 0.1 * mu if mu > 1e-6 else 0.0
+        dz, r1, rn1 = step
+        # Broyden's update: the Jacobian that maps this step to the change of the residuals
+        J += np.outer((r1 - r) - J @ dz, dz / (dz @ dz))
+        fresh = False
+        z, r, rn = z + dz, r1, rn1
+        if np.linalg.norm(dz) <= xtol * max(float(np.linalg.norm(z)), xtol):
+            break
+    return z, r
+
+
+def _difference_jacobian(fun, z, r):
+    """Forward differences as MINPACK's ``fdjac1``: step ``sqrt(eps) |z_j|``, or ``sqrt(eps)`` for a zero unknown."""
+    sq = math.sqrt(np.finfo(float).eps)
+    J = np.empty((r.size, z.size))
+    for j in range(z.size):
+        h = sq * abs(z[j]) or sq
+        zj = z.copy()
+        zj[j] += h
+        J[:, j] = (fun(zj) - r) / h
+    return J
+
+
+def _try_step(fun, z, rn, a, b):
+    """``(dz, r, |r|)`` for the step ``dz = a^-1 b`` if it lowers the residual norm below ``rn``, else None."""
+    try:
+        dz = np.linalg.solve(a, b)
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(dz)):
+        return None
+    r1 = fun(z + dz)
+    rn1 = float(np.linalg.norm(r1))
+    return (dz, r1, rn1) if rn1 < rn else None
+
+
 def _solve(prob, z0):
+    """``(z, unscaled residuals, converged)``: :func:`_newton`, and MINPACK from ``z0`` where it fails."""
+    z, r = _newton(prob.residual, z0)
+    r = prob.residual(z, scaled=False)
+    ok = bool(np.all(np.isfinite(r)) and np.all(np.abs(r) <= _tolerances(prob)))
+    if not ok:
+        z, r, ok = _solve_minpack(prob, z0)
+    return z, r, ok
+
+
+def _solve_minpack(prob, z0):
+    """MINPACK's hybrid Powell method, then Levenberg-Marquardt (SciPy): the fallback of :func:`_solve`."""
+    from scipy.optimize import root
+
     sol = root(prob.residual, z0, method="hybr", options={"xtol": 1e-13, "maxfev": 2000})
     z = sol.x
     r = prob.residual(z, scaled=False)
