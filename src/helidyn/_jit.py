@@ -6,6 +6,10 @@ NumPy arrays, and decorated with :func:`njit`.  With numba available and
 ``HELIDYN_NO_JIT=1`` they run as ordinary Python, which is slower but lets a
 debugger step through the equations and gives the same results to round-off
 (the compiled code may fuse a multiply and an add, see :func:`njit`).
+numba is imported only when the first core function is decorated, so a process
+that never imports the model, or that chose the Python model with
+:func:`interpret` (``helidyn trim``), never pays for it (about 0.5 s to import
+and 0.4 s more for the first compiled call, even from the cache).
 
 Compiled functions bake in module-level constants of *other* modules (the
 state and parameter layouts), while numba checks a cache entry only against
@@ -16,6 +20,7 @@ change there gets a fresh cache, never a stale one, while an edit of the CLI,
 the studies or the docs keeps the compiled model (tests/unit/test_architecture.py
 checks that compiled code lives in CORE and imports only from it).
 ``HELIDYN_CACHE_DIR`` overrides the parent directory (default: ``$XDG_CACHE_HOME/helidyn`` or ``~/.cache/helidyn``).
+A compilation (a cache miss) can be announced: :func:`announce_compilation`.
 """
 
 from __future__ import annotations
@@ -51,41 +56,157 @@ def _cache_dir() -> str:
     return os.path.join(base, "numba-" + _source_hash())
 
 
-CACHE_DIR = None
-if not DISABLED:
-    CACHE_DIR = _cache_dir()
-    try:
-        os.makedirs(CACHE_DIR, exist_ok=True)
-    except OSError:  # pragma: no cover - read-only home: numba falls back to its own locations
-        CACHE_DIR = None
-    if CACHE_DIR is not None:
-        os.environ.setdefault("NUMBA_CACHE_DIR", CACHE_DIR)
+# numba's cache directory for this version of the core: the module attribute ``CACHE_DIR`` (None when
+# the compiler is off), named on first use (hashing the core's source takes a few milliseconds that
+# a command without the compiled model need not spend); created, and the caches of older versions
+# removed, when numba is loaded
+_cache = ...
+
+_nb = None  # numba, once loaded (see _load_numba)
+_compiled = 0  # functions handed to numba so far
+_on_compile = None  # announce_compilation's callback
+_announcer = None  # its numba event listener, once registered
+
+
+def _cache_dir_now():
+    global _cache
+    if _cache is ...:
+        _cache = None if DISABLED else _cache_dir()
+    return _cache
+
+
+def _load_numba():
+    """numba, imported on first use (with the cache directory set up), or None without it."""
+    global _nb, DISABLED, _cache, _announcer
+    if _nb is not None or DISABLED:
+        return _nb
+    cache = _cache_dir_now()
+    if cache is not None:
+        try:
+            os.makedirs(cache, exist_ok=True)
+        except OSError:  # pragma: no cover - read-only home: numba falls back to its own locations
+            cache = _cache = None
+    # numba colours the message of every overload it tries and rejects while typing (thousands for
+    # the model, none ever shown): about 8 % of the compile time
+    os.environ.setdefault("NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING", "1")
+    if cache is not None:
+        os.environ.setdefault("NUMBA_CACHE_DIR", cache)
         # keep the caches of the four most recent source versions
         try:
-            old = sorted(Path(CACHE_DIR).parent.glob("numba-*"), key=lambda d: d.stat().st_mtime)[:-4]
+            old = sorted(Path(cache).parent.glob("numba-*"), key=lambda d: d.stat().st_mtime)[:-4]
             import shutil
 
             for d in old:
-                if str(d) != CACHE_DIR:
+                if str(d) != cache:
                     shutil.rmtree(d, ignore_errors=True)
         except OSError:  # pragma: no cover
             pass
+    try:  # pragma: no cover - depends on the environment
+        import numba
+    except ImportError:  # pragma: no cover
+        DISABLED = True
+        return None
+    if cache is not None:
+        numba.config.CACHE_DIR = cache
+    _skip_blas_probe()
+    _nb = numba
+    if _on_compile is not None:
+        _announcer = _register_announcer()
+    return _nb
 
-try:  # pragma: no cover - depends on the environment
-    import numba as _numba
 
-    if CACHE_DIR is not None:
-        _numba.config.CACHE_DIR = CACHE_DIR
-except ImportError:  # pragma: no cover
-    _numba = None
-    DISABLED = True
+def _skip_blas_probe():
+    """Import ``numba.np.arraymath`` without its BLAS probe importing all of ``scipy.linalg``.
+
+    numba's first compiled call (even one loaded from the cache) imports ``numba.np.arraymath``, whose
+    module-level probe ``import scipy.linalg.cython_blas`` runs the whole ``scipy.linalg`` package
+    (0.3-0.45 s here) only to learn whether ``np.dot``-like functions can be compiled.  The model
+    core calls no BLAS, so the probe gets a placeholder module while ``arraymath`` imports, and the
+    placeholder is removed at once: a later real use of BLAS (numba compiling ``np.dot``, or
+    anything importing SciPy) imports the real module.
+    """
+    import sys
+    import types
+
+    name = "scipy.linalg.cython_blas"
+    if name in sys.modules or "numba.np.arraymath" in sys.modules:
+        return
+    placeholder = sys.modules[name] = types.ModuleType(name)
+    try:
+        import numba.np.arraymath  # noqa: F401
+    except ImportError:  # pragma: no cover - numba rearranged: it imports it when it needs it
+        pass
+    finally:
+        if sys.modules.get(name) is placeholder:
+            del sys.modules[name]
 
 
-def cache_is_cold() -> bool:
-    """True when the compiled model is not yet in the cache (the first run compiles it)."""
-    if DISABLED or CACHE_DIR is None:
+def __getattr__(name):
+    if name == "_numba":  # ``from helidyn._jit import _numba``: numba, loaded now (None when the compiler is off)
+        return _load_numba()
+    if name == "CACHE_DIR":
+        return _cache_dir_now()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def interpret() -> bool:
+    """Run the model core as plain Python in this process, without loading numba; True if it will.
+
+    Only before the first core module is imported (afterwards its functions are compiled already,
+    and the call returns False).  For programs whose whole work is a few hundred model evaluations
+    (the ``helidyn trim`` command): numba's import and the first call of compiled code cost about
+    0.9 s, and the compilation after an install about a minute, while the interpreted model takes
+    about 0.3 ms per evaluation.
+    """
+    global DISABLED
+    if not DISABLED and (_nb is not None or _compiled):
         return False
-    return not any(Path(CACHE_DIR).rglob("*.nbi"))
+    DISABLED = True
+    return True
+
+
+def announce_compilation(callback):
+    """Have ``callback(name, seconds)`` called around every compilation numba does in this process.
+
+    ``callback(name, None)`` as a compiled entry point (a function called from Python) starts to
+    compile after a cache miss, ``callback(name, seconds)`` when it is compiled, with everything it
+    calls.  A load from the cache calls nothing, so the callback speaks exactly when a user waits for
+    the compiler.  ``None`` stops it.  Returns the callback it replaces (None at first).
+    """
+    global _on_compile, _announcer
+    previous, _on_compile = _on_compile, callback
+    if callback is not None and _nb is not None and _announcer is None:
+        _announcer = _register_announcer()
+    return previous
+
+
+def _register_announcer():
+    import time
+
+    from numba.core import event
+
+    class Announcer(event.Listener):
+        depth = 0
+        name = ""
+        t0 = 0.0
+
+        def on_start(self, ev):
+            if self.depth == 0:
+                f = ev.data["dispatcher"].py_func
+                self.name = f"{f.__module__.removeprefix('helidyn.')}.{f.__qualname__}"
+                self.t0 = time.perf_counter()
+                if _on_compile is not None:
+                    _on_compile(self.name, None)
+            self.depth += 1
+
+        def on_end(self, ev):
+            self.depth -= 1
+            if self.depth == 0 and _on_compile is not None:
+                _on_compile(self.name, time.perf_counter() - self.t0)
+
+    listener = Announcer()
+    event.register("numba:compile", listener)
+    return listener
 
 
 def python(func):
@@ -117,12 +238,14 @@ def njit(func=None, *, nrt=False, **kwargs):
     """
 
     def wrap(f):
-        if DISABLED:
+        global _compiled
+        if DISABLED or _load_numba() is None:
             return f
         opts = {"cache": True, "error_model": "numpy", "fastmath": {"contract", "arcp"}}
         if not nrt:
             opts["_nrt"] = False
         opts.update(kwargs)
-        return _numba.njit(**opts)(f)
+        _compiled += 1
+        return _nb.njit(**opts)(f)
 
     return wrap(func) if func is not None else wrap

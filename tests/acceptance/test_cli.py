@@ -259,3 +259,91 @@ def test_python_m_helidyn_cli_error_is_one_line():
 def test_python_m_helidyn_version():
     r = subprocess_run(sys.executable, "-m", "helidyn", "--version")
     assert r.returncode == 0 and r.stdout.startswith("helidyn ")
+
+
+# ----------------------------------------------------------------------------- what a command loads
+_PROGRAM = (
+    "import json, sys\n"
+    "from helidyn.cli.main import program\n"
+    "sys.argv = ['helidyn', *json.loads(sys.argv[1])]\n"
+    "code = program()\n"
+    "print('\\nMODULES ' + json.dumps(sorted(sys.modules)))\n"
+    "sys.exit(code)\n"
+)
+HEAVY = ("scipy", "matplotlib", "pandas", "dask")
+
+
+def _program_modules(cwd, *args, env=None):
+    """The modules ``helidyn *args`` (the program, as the installed script runs it) has loaded at its end."""
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k != "HELIDYN_NO_JIT"} | (env or {})
+    r = subprocess.run(
+        [sys.executable, "-c", _PROGRAM, json.dumps(args)],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        stdin=subprocess.DEVNULL,
+    )
+    assert r.returncode == 0, r.stderr
+    return set(json.loads(r.stdout.rpartition("MODULES ")[2]))
+
+
+def _top(modules, names):
+    return sorted(m for m in modules if m.split(".")[0] in names)
+
+
+@pytest.mark.subprocess
+def test_info_and_trim_load_neither_numba_nor_scipy_matplotlib_pandas_dask(tmp_path):
+    """``helidyn info`` needs no model, and a trim runs the model interpreted (faster than loading numba)."""
+    for args in (("info",), ("trim", "--speed", "60kt"), ("trim", "--speed", "80kt", "--bank", "30deg")):
+        assert not _top(_program_modules(tmp_path, *args), HEAVY + ("numba",)), args
+    # HELIDYN_NO_JIT=0 asks for the compiled model
+    assert "numba" in _program_modules(tmp_path, "trim", "--speed", "60kt", env={"HELIDYN_NO_JIT": "0"})
+
+
+@pytest.mark.subprocess
+def test_simulate_loads_no_scipy_matplotlib_pandas_dask_beyond_what_numba_imports(tmp_path):
+    """numba itself imports the top-level ``scipy`` package (a version check); nothing more of SciPy
+    (numba's BLAS probe would import all of scipy.linalg: helidyn._jit._skip_blas_probe), and no plots."""
+    r = subprocess.run(
+        [sys.executable, "-c", "import json, sys, numba; print(json.dumps(sorted(sys.modules)))"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    numba_alone = set(json.loads(r.stdout))
+    mods = _program_modules(tmp_path, "simulate", "--speed", "60kt", "--duration", "0.2s", "--quiet")
+    assert "numba" in mods
+    assert not _top(mods - numba_alone, HEAVY)
+
+
+@pytest.mark.subprocess
+def test_a_compilation_is_announced_with_its_time_and_a_cache_load_is_not(tmp_path):
+    """The first run after an install compiles, and says so on stderr, with the time it took.
+
+    Rather than compiling the whole model (a minute), the test copies the warm cache and removes the
+    compiled simulation loop from it, so that ``helidyn simulate`` compiles just that entry point."""
+    from helidyn import _jit
+
+    if _jit.DISABLED or _jit.CACHE_DIR is None:
+        pytest.skip("the compiled model is off")
+    cache = tmp_path / "cache"
+    shutil.copytree(_jit.CACHE_DIR, cache / Path(_jit.CACHE_DIR).name)
+    loops = list(cache.rglob("batch._rk4_loop-*.nbi"))
+    assert loops, "the warm cache has no compiled loop"
+    for f in loops:
+        f.unlink()
+    env = dict(__import__("os").environ, HELIDYN_CACHE_DIR=str(cache))
+    env.pop("HELIDYN_NO_JIT", None)
+    cmd = [sys.executable, "-m", "helidyn.cli", "simulate", "--speed", "60kt", "--duration", "0.2s", "--quiet"]
+    first = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr
+    lines = first.stderr.strip().splitlines()
+    assert lines[0].startswith("helidyn: compiling the model for this machine"), first.stderr
+    assert re.fullmatch(r"helidyn: compiling integrate\.batch\._rk4_loop took \d+\.\d s", lines[1]), first.stderr
+    assert "model.assembly" not in first.stderr  # the model itself came from the cache
+    second = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+    assert second.returncode == 0 and "compiling" not in second.stderr, second.stderr

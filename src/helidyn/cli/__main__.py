@@ -2,7 +2,7 @@
 
 import sys
 
-from helidyn.cli.main import main
+from helidyn.cli.main import program
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(program())

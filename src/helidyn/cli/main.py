@@ -15,6 +15,7 @@ returns the exit code (never calls ``sys.exit``) and leaves the signal handlers 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from helidyn.cli.commands import fly, info, linearize, modes, replay, report, simulate, study, sweep, trim, validate
@@ -36,7 +37,7 @@ EPILOG = """examples:
 # the verbs of the main parser, in the order of ``helidyn --help``; ``study`` has its own parser
 COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, validate, replay)
 
-__all__ = ["CliError", "COMMANDS", "EPILOG", "build_parser", "main"]
+__all__ = ["CliError", "COMMANDS", "EPILOG", "announcer", "build_parser", "main", "program"]
 
 
 def build_parser():
@@ -77,35 +78,82 @@ def _join_negative_values(argv):
     return out
 
 
-def main(argv=None) -> int:
+def main(argv=None, *, program=False) -> int:
     """Run one ``helidyn`` command line (default ``sys.argv[1:]``); returns the exit code.
 
     0 success; 1 a simulation, flight or replay that did not complete cleanly, or a failed validation;
     2 a usage error or a one-line error; 3 an internal error; 130 interrupted.  ``--help`` and
-    ``--version`` return 0.
+    ``--version`` return 0.  A compilation by numba (the first run after an install or an upgrade)
+    is announced on stderr, with the time it took.
+
+    ``program=True`` (from :func:`program` only): this process is the ``helidyn`` program and will
+    end with the command, so the command may choose how the model runs in it: a command whose work
+    is a few hundred model evaluations (``interpreted(args)`` of its module true: trim, linearize,
+    modes, a short sweep) runs the model as plain Python, without loading numba, unless
+    ``HELIDYN_NO_JIT`` is set (``0``: compiled, ``1``: plain Python, for every command).
     """
     argv = list(sys.argv[1:] if argv is None else argv)
-    with _SignalsRestored():
-        try:
-            return _run(argv)
-        except SystemExit as exc:  # argparse: usage errors (2), --help and --version (0)
-            return _exit_code(exc)
+    from helidyn import _jit
+
+    announcing = _jit.announce_compilation(announcer())
+    try:
+        with _SignalsRestored():
+            try:
+                return _run(argv, program)
+            except SystemExit as exc:  # argparse: usage errors (2), --help and --version (0)
+                return _exit_code(exc)
+    finally:
+        _jit.announce_compilation(announcing)
 
 
-def _run(argv):
+def program() -> int:
+    """The ``helidyn`` program: the installed script, ``python -m helidyn`` and ``python -m helidyn.cli``.
+
+    :func:`main` with ``program=True`` on ``sys.argv[1:]``.  At the end the objects left are frozen
+    out of the garbage collector (``gc.freeze``): the process is about to exit, and collecting the
+    compiler's hundreds of thousands of objects at exit took about 0.2 s.
+    """
+    code = main(program=True)
+    import gc
+
+    gc.freeze()
+    return code
+
+
+def announcer(stream=None):
+    """A callback for :func:`helidyn._jit.announce_compilation` that prints to stderr: one line as the
+    first compilation starts, then one per compiled entry point with the time it took, so the wait
+    after an install is never silent (a load from the cache prints nothing)."""
+    started = False
+
+    def announce(name, seconds):
+        nonlocal started
+        out = stream or sys.stderr
+        if seconds is None and not started:
+            started = True
+            print(
+                "helidyn: compiling the model for this machine (the first run after an install or an upgrade, "
+                "about a minute; cached afterwards) ...",
+                file=out,
+                flush=True,
+            )
+        elif seconds is not None:
+            print(f"helidyn: compiling {name} took {seconds:.1f} s", file=out, flush=True)
+
+    return announce
+
+
+def _run(argv, program=False):
     if argv[:1] == [study.NAME]:
         # large studies on Dask: helidyn study run FILE | resume DIR | summary DIR (helidyn.study)
         return study.run(argv)
     args = build_parser().parse_args(_join_negative_values(argv))
-    if args.command != "info" and not getattr(args, "quiet", False):
-        from helidyn._jit import cache_is_cold
+    if program and "HELIDYN_NO_JIT" not in os.environ:
+        interpreted = getattr(sys.modules[args.func.__module__], "interpreted", None)
+        if interpreted is not None and interpreted(args):
+            from helidyn import _jit
 
-        if cache_is_cold():
-            print(
-                "helidyn: compiling the model (first run after install or upgrade; about 20 s, then cached)...",
-                file=sys.stderr,
-                flush=True,
-            )
+            _jit.interpret()
     from helidyn.config.loader import ConfigError
 
     try:
@@ -117,8 +165,6 @@ def _run(argv):
         print("helidyn: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:  # an internal error: one line, the traceback on request
-        import os
-
         if os.environ.get("HELIDYN_DEBUG"):
             raise
         print(
@@ -162,4 +208,4 @@ class _SignalsRestored:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(program())

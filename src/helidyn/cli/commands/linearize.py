@@ -19,6 +19,11 @@ def add_parser(subparsers):
     return p
 
 
+def interpreted(args) -> bool:
+    """A trim and difference Jacobians, a few hundred model evaluations: faster in plain Python than loading numba."""
+    return True
+
+
 def run(args) -> int:
     import numpy as np
 

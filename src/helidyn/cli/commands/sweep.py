@@ -42,20 +42,19 @@ def add_parser(subparsers):
     return p
 
 
-def run(args) -> int:
-    import numpy as np
+#: a sweep of at most this many points runs the model in plain Python (helidyn.cli.main.main's ``program``):
+#: about 10 ms a trim, against 0.9 s for loading numba and about 3 ms a trim compiled
+MAX_INTERPRETED = 100
 
-    from helidyn.analysis.sweep import AIRCRAFT_VARIABLES, COLUMNS, sweep
-    from helidyn.io.plots import plot_sweep
-    from helidyn.io.tables import SweepWriter
 
-    heli = helicopter(args)
+def _range(args):
+    """``(first, last, step, points)`` of ``--from``/``--to``/``--step`` in internal units (model not loaded)."""
     var = args.variable
     if var not in KINDS:
         raise CliError(f"--variable {var!r}: allowed {', '.join(KINDS)}")
     kind, unit = KINDS[var]
     lo, hi, st = (quantity(getattr(args, n), kind, unit, f"--{n}") for n in ("from_", "to", "step"))
-    if var in AIRCRAFT_VARIABLES and kind == "length":  # stations are in inches
+    if var in ("cg_station", "cg_waterline"):  # stations are in inches
         lo, hi, st = lo * 12.0, hi * 12.0, st * 12.0
     if st is None or st <= 0:
         raise CliError("--step must be > 0")
@@ -64,6 +63,26 @@ def run(args) -> int:
         raise CliError(
             f"--step {args.step}: {npts} points from {args.from_} to {args.to}; at most {MAX_POINTS} allowed"
         )
+    return lo, hi, st, npts
+
+
+def interpreted(args) -> bool:
+    try:
+        return _range(args)[3] <= MAX_INTERPRETED
+    except CliError:
+        return False  # run reports it
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from helidyn.analysis.sweep import COLUMNS, sweep
+    from helidyn.io.plots import plot_sweep
+    from helidyn.io.tables import SweepWriter
+
+    var = args.variable
+    lo, hi, st, _ = _range(args)
+    heli = helicopter(args)
     # a sweep may run either way (continuation from the neighbour works both ways)
     values = np.arange(lo, hi + 0.5 * st, st) if hi >= lo else np.arange(lo, hi - 0.5 * st, -st)
     base = condition(args)

@@ -15,6 +15,11 @@ def add_parser(subparsers):
     return p
 
 
+def interpreted(args) -> bool:
+    """A trim, a few dozen model evaluations: faster in plain Python (10 ms) than loading numba (0.9 s)."""
+    return True
+
+
 def run(args) -> int:
     from helidyn.units import DEG_PER_RAD
 
