@@ -29,11 +29,15 @@ $(DSTAMP): pyproject.toml | $(PY)
 
 venv: $(STAMP)
 
+# both compile the model into numba's cache first (a minute after an install or a change of the
+# core, a second or two when it is cached), so that the user's next command starts warm
 run: $(STAMP)
+	$(PY) -m helidyn.warm
 	$(VENV)/bin/helidyn report --output out/report
 
 # every test, on all cores (pytest-xdist; files stay together, so module fixtures are built once)
 test: $(TSTAMP)
+	$(PY) -m helidyn.warm
 	$(PY) -m pytest -q -n auto --dist loadfile
 
 lint: $(DSTAMP)

@@ -75,23 +75,12 @@ def trim_100kt(heli):
 
 
 @pytest.fixture(scope="session")
-def warm_cache(trim_60kt):
-    """Compile every entry point of the model core once in this process, so the processes the tests
-    start (CLI runs, Dask workers, interrupted runs) load them from numba's cache instead of each
-    compiling them again: a fresh clone has no cache."""
-    import numpy as np
+def warm_cache():
+    """Compile every entry point of the model core once in this process (:func:`helidyn.warm.warm`), so
+    the processes the tests start (CLI runs, Dask workers, interrupted runs) load them from numba's
+    cache instead of each compiling them again: a fresh clone has no cache (``make test`` runs
+    ``python -m helidyn.warm`` first)."""
+    from helidyn.warm import warm
 
-    from helidyn.environment.turbulence import DrydenTurbulence
-    from helidyn.integrate.batch import batch_simulate
-    from helidyn.integrate.rk4 import rk4_step
-    from helidyn.sim.run import simulate
-
-    tr = trim_60kt
-    simulate(tr, 0.05)  # the compiled single-vehicle loop
-    turb = DrydenTurbulence.for_aircraft(tr.helicopter.aircraft, 0.01, seed=1, severity="light")
-    simulate(tr, 0.05, turbulence=turb)  # Dryden filters, Python RK4 path
-    ctl = np.repeat(tr.u[None, None, :], 3, axis=1)
-    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01)  # batch with outputs
-    batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01, outputs=False)  # states only
-    rk4_step(tr.helicopter.derivatives, 0.0, tr.x, tr.u, 0.01)  # the real-time loop's step
+    warm()
     return True
