@@ -763,10 +763,31 @@ def bench_cli(rows, details, reps):
         )
     details["cli_has_trim"] = has_trim
 
+    # the reference for a start: JSBSim's whole process loading the AH-1S to its initial condition
+    jsb_code = "import jsbsim; fdm = jsbsim.FGFDMExec(None); fdm.load_model('ah1s'); fdm.run_ic()"
+    jsb_cmd = [sys.executable, "-c", jsb_code]
+    jsb_ok = _run_cli(jsb_cmd)[1] == 0
+    jsb_median = None
+    if jsb_ok:
+        jsb = [_run_cli(jsb_cmd)[0] for _ in range(reps["cli"])]
+        jsb_median = statistics.median(jsb)
+        rows.append(
+            _time_row(
+                "cli_jsbsim_process",
+                "JSBSim process: import, FGFDMExec, load_model('ah1s'), run_ic()",
+                jsb,
+                unit="s",
+                scale=1.0,
+                note="the reference for helidyn trim's start (target: within 4x)",
+            )
+        )
+
     for name, cmd in commands:
         t1, rc1, err1 = _run_cli(cmd)
         t2, rc2, err2 = _run_cli(cmd)
         warm = [t2] + [_run_cli(cmd)[0] for _ in range(reps["cli"] - 1)]
+        if name == "trim" and jsb_median is not None:
+            details["cli_trim_over_jsbsim_process"] = statistics.median(warm) / jsb_median
         status = "ok" if rc1 == rc2 == 0 else f"exit codes {rc1}, {rc2}: {err2 or err1}"
         shown = " ".join(cmd[len(base) :])
         rows.append(
@@ -779,7 +800,7 @@ def bench_cli(rows, details, reps):
                 note="caches as found (not a forced cold start); " + status,
             )
         )
-        limit = 2.0 if name == "trim" else None
+        limit = (4.0 * jsb_median if jsb_median is not None else 2.0) if name == "trim" else None
         rows.append(
             _time_row(
                 f"cli_{name}_warm",
@@ -787,7 +808,7 @@ def bench_cli(rows, details, reps):
                 warm,
                 unit="s",
                 scale=1.0,
-                target="<= 2 s" if name == "trim" else "",
+                target=(f"<= {limit:.2f} s (4x JSBSim's process)" if jsb_median else "<= 2 s") if limit else "",
                 limit=limit,
                 note=status,
             )
