@@ -5,9 +5,10 @@ it (about a minute for the model on the project's 2-core machine).  ``make run``
 run this module first, so that the user's first command, and every process the tests start, loads
 the compiled model instead.  :func:`warm` calls each compiled entry point the commands use once, in
 this process: the derivative (trims and linear models through the Python API), the compiled
-single-vehicle loop (``helidyn simulate``, the report), the Dryden filters and the Python RK4 path
-(turbulence), the batch with and without outputs (studies), and the RK4 step of the real-time loop
-(``helidyn fly``).  What is cached already is loaded, not compiled again (a second or two).
+simulation loop (``helidyn simulate``, the report, with and without turbulence), the CSV encoder of
+the history files, the Dryden generator's own step (the real-time loop), the batch with and without
+outputs (studies), and the RK4 step of the real-time loop (``helidyn fly``).  What is cached
+already is loaded, not compiled again (a second or two).
 """
 
 from __future__ import annotations
@@ -33,15 +34,18 @@ def warm(announce=None) -> float:
         from helidyn.environment.turbulence import DrydenTurbulence
         from helidyn.integrate.batch import batch_simulate
         from helidyn.integrate.rk4 import rk4_step
+        from helidyn.io.csvtext import encode_block
         from helidyn.sim.run import simulate
         from helidyn.units import FPS_PER_KT
 
         tr = trim(load_helicopter(), airspeed=60 * FPS_PER_KT)  # the derivative
         if not tr.success:  # pragma: no cover - the built-in aircraft trims at 60 kt
             raise RuntimeError(tr.message)
-        simulate(tr, 0.05)  # the compiled single-vehicle loop
+        simulate(tr, 0.05)  # the compiled simulation loop
         turb = DrydenTurbulence.for_aircraft(tr.helicopter.aircraft, 0.01, seed=1, severity="light")
-        simulate(tr, 0.05, turbulence=turb)  # Dryden filters, Python RK4 path
+        simulate(tr, 0.05, turbulence=turb)  # the same loop with the Dryden filters
+        turb.step(100.0, 100.0)  # the generator's own step (real time, the reference loop)
+        encode_block(np.zeros((2, 2)))  # the history files' CSV text
         ctl = np.repeat(tr.u[None, None, :], 3, axis=1)
         batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01)  # batch with outputs
         batch_simulate(tr.helicopter.prm, tr.x[None, :], ctl, 0.01, outputs=False)  # states only

@@ -366,7 +366,7 @@ def test_a_compilation_is_announced_with_its_time_and_a_cache_load_is_not(tmp_pa
         pytest.skip("the compiled model is off")
     cache = tmp_path / "cache"
     shutil.copytree(_jit.CACHE_DIR, cache / Path(_jit.CACHE_DIR).name)
-    loops = list(cache.rglob("batch._rk4_loop-*.nbi"))
+    loops = list(cache.rglob("loop.run_chunk-*.nbi"))
     assert loops, "the warm cache has no compiled loop"
     for f in loops:
         f.unlink()
@@ -377,7 +377,7 @@ def test_a_compilation_is_announced_with_its_time_and_a_cache_load_is_not(tmp_pa
     assert first.returncode == 0, first.stderr
     lines = first.stderr.strip().splitlines()
     assert lines[0].startswith("helidyn: compiling the model for this machine"), first.stderr
-    assert re.fullmatch(r"helidyn: compiling integrate\.batch\._rk4_loop took \d+\.\d s", lines[1]), first.stderr
+    assert re.fullmatch(r"helidyn: compiling integrate\.loop\.run_chunk took \d+\.\d s", lines[1]), first.stderr
     assert "model.assembly" not in first.stderr  # the model itself came from the cache
     second = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0 and "compiling" not in second.stderr, second.stderr

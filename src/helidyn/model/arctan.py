@@ -4,49 +4,75 @@ The state derivative takes four of them per evaluation (the rotor wake angle, Ap
 attack of the stabilizer and the fin, App. E; the fuselage angle of attack, App. F).  As a call into
 the C library each costs a tenth of an evaluation: the call itself, and every floating-point value
 live across it saved and restored (the calling convention keeps none in registers).  :func:`atan2`
-is the classic algorithm of fdlibm (``s_atan.c``, ``e_atan2.c``: argument reduction to
-``|t| < 7/16`` with tabulated ``atan`` of 1/2, 1, 3/2 and infinity in two parts, an odd polynomial of
-degree 23), inlined into its caller.  Its error is below 1.5 units in the last place (the C library's
-below 0.52; tests/unit/test_arctan.py), a round-off difference.  Zeros, infinities and NaN take
-the library function, so every special case is the C99 one.
+follows the classic scheme of the portable math libraries: the ratio is reduced by the addition
+formula atan(q) = atan(c) + atan((q - c)/(1 + c q)) to ``|t| < 7/16`` about c = 0, 1/2, 1, 3/2 or
+infinity (atan(c) held in two parts), then an odd polynomial of degree 23 in t.  The constants are
+this module's own, computed at import (:func:`_tables`, exact decimal arithmetic and a least-squares
+fit), not copied from a library.  It is inlined into its caller.  Its error is below 1.5 units in
+the last place (the C library's below 0.52; tests/unit/test_arctan.py), a round-off difference.
+Zeros, infinities and NaN take the library function, so every special case is the C99 one.
 """
 
 from __future__ import annotations
 
 import math
+from decimal import Decimal, localcontext
+
+import numpy as np
 
 from helidyn._jit import njit
 
 _INF = math.inf
-# atan(1/2), atan(1), atan(3/2), atan(inf): leading parts and the rest (fdlibm s_atan.c)
-_ATAN_HI = (
-    4.63647609000806093515e-01,
-    7.85398163397448278999e-01,
-    9.82793723247329054082e-01,
-    1.57079632679489655800e00,
-)
-_ATAN_LO = (
-    2.26987774529616870924e-17,
-    3.06161699786838301793e-17,
-    1.39033110312309984516e-17,
-    6.12323399573676603587e-17,
-)
-# the polynomial: atan(t) = t - t (z (A0 + A2 w + ...) + w (A1 + A3 w + ...)), z = t^2, w = z^2
-_A = (
-    3.33333333333329318027e-01,
-    -1.99999999998764832476e-01,
-    1.42857142725034663711e-01,
-    -1.11111104054623557880e-01,
-    9.09088713343650656196e-02,
-    -7.69187620504482999495e-02,
-    6.66107313738753120669e-02,
-    -5.83357013379057348645e-02,
-    4.97687799461593236017e-02,
-    -3.65315727442169155270e-02,
-    1.62858201153657823623e-02,
-)
-_PI = 3.14159265358979311600e00
-_PI_LO = 1.2246467991473531772e-16  # pi - _PI
+_TINY = 2.0**-28  # below it atan(q) = q to the last bit
+_HIGH = 2.0**66  # above it atan(q) = pi/2 to the last bit
+
+
+def _atan_decimal(x: Decimal) -> Decimal:
+    """atan(x) for |x| <= 1 to about 45 digits: two half-angle steps, atan(y) = 2 atan(y / (1 +
+    sqrt(1 + y^2))), bring |x| below 0.2, where the Taylor series converges fast."""
+    y = x
+    for _ in range(2):
+        y = y / (1 + (1 + y * y).sqrt())
+    total, term, k, y2 = Decimal(0), y, 0, y * y
+    while abs(term) > Decimal(10) ** -49:
+        total += term / (2 * k + 1) if k % 2 == 0 else -term / (2 * k + 1)
+        term *= y2
+        k += 1
+    return 4 * total
+
+
+def _tables(ncoef=11, nodes=48):
+    """The constants of :func:`atan_positive`, computed here at import in 50-digit decimal arithmetic.
+
+    * ``atan(1/2)``, ``atan(1)``, ``atan(3/2)`` and ``atan(inf) = pi/2`` and ``pi``, each as the nearest
+      double and the rest (the second part keeps the sum exact to about 2^-106).
+    * The polynomial of the reduced argument: atan(t) = t - t * sum_k A_k z^(k+1), z = t^2, on
+      |t| <= 7/16, a least-squares fit of degree 10 in z at 48 Chebyshev points of exact values of
+      (t - atan t) / (t z).  Its error is about 1e-16 of a term that is at most 6 % of atan(t):
+      below a unit in the last place of the result (tests/unit/test_arctan.py).
+    """
+    with localcontext() as ctx:
+        ctx.prec = 50
+        one = Decimal(1)
+        quarter_pi = _atan_decimal(one)
+        values = (_atan_decimal(one / 2), quarter_pi, 2 * quarter_pi - _atan_decimal(Decimal(2) / 3), 2 * quarter_pi)
+        hi = tuple(float(v) for v in values)
+        lo = tuple(float(v - Decimal(h)) for v, h in zip(values, hi, strict=True))
+        pi_hi = float(4 * quarter_pi)
+        pi_lo = float(4 * quarter_pi - Decimal(pi_hi))
+        zmax = (7.0 / 16.0) ** 2
+        s = 0.5 * (1.0 - np.cos(np.pi * (np.arange(nodes) + 0.5) / nodes))  # Chebyshev points on [0, 1]
+        g = []
+        for si in s:
+            z = Decimal(float(si * zmax))
+            t = z.sqrt()
+            g.append(float((t - _atan_decimal(t)) / (t * z)))
+    coef = np.linalg.lstsq(np.vander(s, ncoef, increasing=True), np.array(g), rcond=None)[0]
+    return hi, lo, pi_hi, pi_lo, tuple(float(c / zmax**k) for k, c in enumerate(coef))
+
+
+# atan(1/2), atan(1), atan(3/2), atan(inf): leading parts and the rest; the polynomial's coefficients
+_ATAN_HI, _ATAN_LO, _PI, _PI_LO, _A = _tables()
 
 
 @njit(inline="always")
@@ -61,9 +87,10 @@ def _poly(t):
 
 @njit(inline="always")
 def atan_positive(q):
-    """``atan(q)`` for ``q >= 0`` (inf included), fdlibm's reduction and polynomial."""
+    """``atan(q)`` for ``q >= 0`` (inf included): reduced by the addition formula to |t| < 7/16 about
+    0, 1/2, 1, 3/2 or infinity, then the polynomial."""
     if q < 0.4375:
-        if q < 3.725290298461914e-09:  # 2^-28: atan(q) = q to the last bit
+        if q < _TINY:
             return q
         return q - _poly(q)
     if q < 1.1875:
@@ -76,7 +103,7 @@ def atan_positive(q):
     elif q < 2.4375:  # 19/16 <= q < 39/16: about atan(3/2)
         i = 2
         t = (q - 1.5) / (1.0 + 1.5 * q)
-    elif q < 7.378697629483821e19:  # 39/16 <= q < 2^66: about atan(inf)
+    elif q < _HIGH:  # 39/16 <= q < 2^66: about atan(inf)
         i = 3
         t = -1.0 / q
     else:
