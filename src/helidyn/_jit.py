@@ -87,7 +87,7 @@ def _load_numba():
         except OSError:  # pragma: no cover - read-only home: numba falls back to its own locations
             cache = _cache = None
     # numba colours the message of every overload it tries and rejects while typing (thousands for
-    # the model, none ever shown): about 8 % of the compile time
+    # the model, none ever shown): about 5-8 % of the compile time
     os.environ.setdefault("NUMBA_DISABLE_ERROR_MESSAGE_HIGHLIGHTING", "1")
     if cache is not None:
         os.environ.setdefault("NUMBA_CACHE_DIR", cache)

@@ -148,7 +148,7 @@ def _run(argv, program=False):
         # large studies on Dask: helidyn study run FILE | resume DIR | summary DIR (helidyn.study)
         return study.run(argv)
     args = build_parser().parse_args(_join_negative_values(argv))
-    if program and "HELIDYN_NO_JIT" not in os.environ:
+    if program and not os.environ.get("HELIDYN_NO_JIT"):  # unset or empty: the command chooses
         interpreted = getattr(sys.modules[args.func.__module__], "interpreted", None)
         if interpreted is not None and interpreted(args):
             from helidyn import _jit
