@@ -157,10 +157,11 @@ def bench_processes(rows, details, reps, Row, rate_row, time_row, section):
                 )
             )
 
-        # first trim after an install: an empty compile cache
+        # first commands after an install: an empty compile cache
         cold_dir = work / "cold-cache"
         env = dict(os.environ, HELIDYN_CACHE_DIR=str(cold_dir))
         t, rc, _, err = _timed(helidyn + ["trim", "--speed", "60kt"], work, env)
+        compiled = any(cold_dir.rglob("*.nbi"))
         announced = "compiling" in err
         rows.append(
             time_row(
@@ -169,13 +170,31 @@ def bench_processes(rows, details, reps, Row, rate_row, time_row, section):
                 [t],
                 unit="s",
                 scale=1.0,
-                target="<= 15 s, announced",
+                target="<= 15 s; a compile announced",
                 limit=15.0,
+                note=f"exit {rc}; "
+                + (
+                    ("compiled, " + ("announced" if announced else "NOT announced")) if compiled else "nothing compiled"
+                ),
+            )
+        )
+        rows[-1].met = rows[-1].met and (announced or not compiled)
+        info["cold_trim_stderr"] = err[-500:]
+        t, rc, _, err = _timed(helidyn + ["simulate", "--speed", "60kt", "--duration", "1s", "--quiet"], work, env)
+        announced = "compiling" in err
+        rows.append(
+            time_row(
+                "proc_simulate_cold",
+                "  first `helidyn simulate` with that cache (compiles the model)",
+                [t],
+                unit="s",
+                scale=1.0,
+                target="announced",
                 note=f"exit {rc}; {'announced on stderr' if announced else 'NOT announced'}",
             )
         )
-        rows[-1].met = rows[-1].met and announced
-        info["cold_trim_stderr"] = err[-500:]
+        rows[-1].met = announced
+        info["cold_simulate_stderr"] = err[-500:]
 
         # memory: a 10-hour run streamed to disk against a 10-second run
         mem = {}
