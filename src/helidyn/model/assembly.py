@@ -274,7 +274,7 @@ from helidyn.model.rigid_body import (
 )
 from helidyn.model.rotor.flapping import flap_acceleration_increment
 from helidyn.model.rotor.inflow import solve_inflow, solve_inflow_pair
-from helidyn.model.rotor.main_rotor import main_rotor_inflow_problem, main_rotor_loads
+from helidyn.model.rotor.main_rotor import main_rotor_inflow_problem, main_rotor_loads, main_rotor_wake
 from helidyn.model.rotor.tail_rotor import tail_rotor, tail_rotor_inflow_problem, tail_rotor_loads
 from helidyn.model.scas import scas_controls
 
@@ -379,6 +379,7 @@ def _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h
     """One evaluation of the main rotor (rotor.main_rotor) into diag[D_MRO:]."""
     st = _main_rotor_problem(x, prm, rho, omega, ua, va, wa, pa, qa, ra, pd, qd, rd, n_h, theta0, a1s, b1s)
     lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
+    main_rotor_wake(st, lam, nu, diag, D_MRO)
     main_rotor_loads(
         prm, rho, omega, prm[P_SHAFT_COS], prm[P_SHAFT_SIN], theta0, n_h, st, lam, nu, ct, flag, diag, P_MR, D_MRO
     )
@@ -492,14 +493,16 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         l1, n1, c1, f1, l2, n2, c2, f2 = solve_inflow_pair(
             st_mr[0], st_mr[1], st_mr[2], st_mr[3], st_tr[0], st_tr[1], st_tr[2], st_tr[3]
         )
-        main_rotor_loads(prm, rho, omega, ci, si, theta0, n_h0, st_mr, l1, n1, c1, f1, diag, P_MR, D_MRO)
-        tail_rotor_loads(prm, theta0_tr, st_tr, l2, n2, c2, f2, diag, P_TR, D_TRO)
+        # the wake first, then the components downstream of it, then the two rotors' forces: the processor
+        # works on the stabilizer, fin and fuselage while the rotors' long sums are still in flight
+        chi, vi, cbw, sbw = main_rotor_wake(st_mr, l1, n1, diag, D_MRO)
+        tr_vi = n2 * st_tr[15]  # the tail rotor's induced velocity (its loads store it as TR_VI)
     else:
         _main_rotor_pass(x, prm, rho, omega, ua, va, wa, pa, qa, ra, 0.0, 0.0, 0.0, n_h0, theta0, a1s, b1s, diag, ge)
-    vi = diag[D_MRO + MR_VI]
-    chi = diag[D_MRO + MR_CHI]
-    cbw = diag[D_MRO + MR_COS_BW]  # hub sideslip beta_w (mirrored for a clockwise rotor)
-    sbw = diag[D_MRO + MR_SIN_BW]
+        vi = diag[D_MRO + MR_VI]
+        chi = diag[D_MRO + MR_CHI]
+        cbw = diag[D_MRO + MR_COS_BW]  # hub sideslip beta_w (mirrored for a clockwise rotor)
+        sbw = diag[D_MRO + MR_SIN_BW]
     pw = prm[P_PRINTED_WEIGHTS] > 0.5
     # downwash moves the air down along the shaft: velocity relative to the air gains -v along z_H
     # --- tail rotor (T3 with the main-rotor downwash, T4), unless solved above
@@ -509,19 +512,7 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         ut += kd * si
         wt -= kd * ci
         tail_rotor(prm, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, prm[P_TR_TOP_FWD] > 0.5, diag, P_TR, D_TRO)
-    _add_load(
-        diag,
-        D_TR,
-        diag[D_TRO + TR_X],
-        diag[D_TRO + TR_Y],
-        diag[D_TRO + TR_Z],
-        diag[D_TRO + TR_L],
-        diag[D_TRO + TR_M],
-        diag[D_TRO + TR_N],
-        prm[P_RTR_X],
-        prm[P_RTR_Y],
-        prm[P_RTR_Z],
-    )
+        tr_vi = diag[D_TRO + TR_VI]
     # --- horizontal stabilizer (T5/T6)
     kd = prm[P_HS_KMR] * downwash_ratio(chi, cbw, sbw, prm, K_HS0, K_HS90, K_HS180, pw) * vi
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RHS_X], prm[P_RHS_Y], prm[P_RHS_Z])
@@ -543,7 +534,7 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
     uf, vf, wf = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
     fx, fy, fz = vertical_fin_swept(
         uf + kd * si,
-        vf + prm[P_VF_KTR] * diag[D_TRO + TR_VI],
+        vf + prm[P_VF_KTR] * tr_vi,
         wf - kd * ci,
         rho,
         prm[P_VF_AREA],
@@ -583,6 +574,23 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         prm[P_LAT_SIGN],
     )
     _add_load(diag, D_FUS, fl[0], fl[1], fl[2], fl[3], fl[4], fl[5], prm[P_RF_X], prm[P_RF_Y], prm[P_RF_Z])
+    # --- the two rotors' loads when solved together above
+    if tr_done:
+        main_rotor_loads(prm, rho, omega, ci, si, theta0, n_h0, st_mr, l1, n1, c1, f1, diag, P_MR, D_MRO)
+        tail_rotor_loads(prm, theta0_tr, st_tr, l2, n2, c2, f2, diag, P_TR, D_TRO)
+    _add_load(
+        diag,
+        D_TR,
+        diag[D_TRO + TR_X],
+        diag[D_TRO + TR_Y],
+        diag[D_TRO + TR_Z],
+        diag[D_TRO + TR_L],
+        diag[D_TRO + TR_M],
+        diag[D_TRO + TR_N],
+        prm[P_RTR_X],
+        prm[P_RTR_Y],
+        prm[P_RTR_Z],
+    )
     # --- ground contact (extension): spring-damper skid points with regularized Coulomb friction
     for k in range(6):
         diag[D_GND + k] = 0.0

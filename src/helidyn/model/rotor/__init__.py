@@ -58,7 +58,13 @@ from helidyn.model.rotor.inflow import (
     solve_inflow,
     solve_inflow_pair,
 )
-from helidyn.model.rotor.main_rotor import hub_wind_direction, main_rotor, main_rotor_inflow_problem, main_rotor_loads
+from helidyn.model.rotor.main_rotor import (
+    hub_wind_direction,
+    main_rotor,
+    main_rotor_inflow_problem,
+    main_rotor_loads,
+    main_rotor_wake,
+)
 from helidyn.model.rotor.tail_rotor import (
     tail_rotor,
     tail_rotor_flapping,
@@ -80,6 +86,7 @@ __all__ = [
     "main_rotor",
     "main_rotor_inflow_problem",
     "main_rotor_loads",
+    "main_rotor_wake",
     "profile_drag_coefficient",
     "rotor_parameters",
     "solve_inflow",

@@ -160,6 +160,7 @@ def main_rotor(
         o,
     )
     lam, nu, ct, flag = solve_inflow(st[0], st[1], st[2], st[3], ge)
+    main_rotor_wake(st, lam, nu, out, oo)
     main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag, out, o, oo)
 
 
@@ -298,7 +299,8 @@ def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag,
     """Second half of :func:`main_rotor`: flapping accelerations, loads (T2) and outputs from the inflow.
 
     ``st`` is the tuple of :func:`main_rotor_inflow_problem`; ``lam, nu, ct,
-    flag`` the solution of its inflow problem.
+    flag`` the solution of its inflow problem.  The wake outputs (lam, v_i, mu, sideslip, w_H, chi) are
+    :func:`main_rotor_wake`'s.
     """
     (
         mu,
@@ -387,16 +389,33 @@ def main_rotor_loads(rp, rho, omega, ci, si, theta0, n_h, st, lam, nu, ct, flag,
     out[oo + MR_H] = h_w
     out[oo + MR_YW] = sgn * y_w
     out[oo + MR_Q] = torque
-    out[oo + MR_LAM] = lam
-    out[oo + MR_VI] = nu * vr
-    out[oo + MR_MU] = mu
-    out[oo + MR_COS_BW] = cb
-    out[oo + MR_SIN_BW] = sgn * sb
     out[oo + MR_CT] = ct
     out[oo + MR_FLAG] = flag
     out[oo + MR_A1W] = a1
     out[oo + MR_B1W] = sgn * b1
-    out[oo + MR_WH] = w_h
-    # wake angle in hub-body axes: chi = atan2(mu, -lam), 0 in hover, 90 deg edgewise
-    out[oo + MR_CHI] = atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
     out[oo + MR_DELTA] = delta
+
+
+@njit(inline="always")
+def main_rotor_wake(st, lam, nu, out, oo=0):
+    """The main rotor's wake from its inflow solution, the part of its outputs the rotor-wake interference
+    needs (docs/equations 3.4): writes lam, v_i, mu, the hub sideslip, w_H and the wake angle chi into
+    ``out`` (as :func:`main_rotor_loads` does the loads) and returns ``(chi, v_i, cos beta_w, sin beta_w)``.
+
+    Separate from the loads so that the assembly can start the components downstream of the wake
+    while the processor still works on the rotor's forces.
+    """
+    mu = st[0]
+    sgn, w_h, cb, sb = st[4], st[5], st[6], st[7]
+    vr = st[28]
+    vi = nu * vr
+    # wake angle in hub-body axes: chi = atan2(mu, -lam), 0 in hover, 90 deg edgewise
+    chi = atan2(mu, -lam) if (mu > 0.0 or lam != 0.0) else 0.0
+    out[oo + MR_LAM] = lam
+    out[oo + MR_VI] = vi
+    out[oo + MR_MU] = mu
+    out[oo + MR_COS_BW] = cb
+    out[oo + MR_SIN_BW] = sgn * sb
+    out[oo + MR_WH] = w_h
+    out[oo + MR_CHI] = chi
+    return chi, vi, cb, sgn * sb
