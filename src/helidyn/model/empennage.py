@@ -205,7 +205,8 @@ def induced_drag(cl, aspect_ratio):
     """
     if aspect_ratio <= 0.0:
         return 0.0
-    return cl * cl / (INDUCED_EFFICIENCY * PI * aspect_ratio)
+    # the reciprocal depends on the aspect ratio only, so it is formed before the lift is known
+    return cl * cl * (1.0 / (INDUCED_EFFICIENCY * PI * aspect_ratio))
 
 
 @njit(inline="always")
@@ -221,8 +222,13 @@ def lift_and_profile_drag(alpha, a_s, cl_max, smooth_drag):
     ai = abs(a)
     if ai > HALF_PI:
         ai = PI - ai
-    alpha_s, cl_max_eff = stall_angle(a_s, cl_max)
-    cl0 = lift_coefficient_folded(ai, a_s, alpha_s, cl_max_eff)
+    if (a_s if a_s > 0.0 else 0.0) * ai < cl_max and ai < QUARTER_PI:
+        # below the stall angle in either case of stall_angle (a_i < CLmax / a_s, a_i < pi/4) without its
+        # division; the lift is continuous at the stall, so the decision there matters to round-off only
+        cl0 = a_s * ai
+    else:
+        alpha_s, cl_max_eff = stall_angle(a_s, cl_max)
+        cl0 = lift_coefficient_folded(ai, a_s, alpha_s, cl_max_eff)
     if a >= 0.0:
         cl = cl0 if a < HALF_PI else -REARWARD_LIFT * cl0
     else:

@@ -235,10 +235,11 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2,
             sb = 1.0
         elif sb < -1.0:
             sb = -1.0
-        alpha = atan2(w, u)
-        beta = math.asin(sb)
-        # u > 0 here, so h > 0: the angles' sines and cosines from the velocity components
+        # u > 0 here, so h > 0: the angles' sines and cosines from the velocity components, and
+        # beta = asin(v / V) as atan2(v, h) (cos beta = h / V >= 0), which the compiler inlines
         h = math.sqrt(u * u + w * w)
+        alpha = atan2(w, u)
+        beta = atan2(v, h)
         xl, yl, zl, ll, ml, nl = _low_angle_loads(
             alpha, beta, w / h, u / h, sb, h / speed, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign
         )
