@@ -31,6 +31,21 @@ from helidyn.model.indices import NDIAG, NDIAG_PUBLIC, NX
 prange = range if _numba is None else _numba.prange
 
 
+@njit(inline="always", fastmath=False)
+def model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, out):
+    """One RK4 step of the compiled model from ``x`` with ``u`` held, stage 1 ``k1`` given (the caller
+    evaluated it, with or without outputs): stages 2-4 by :func:`derivatives_state`, the state at
+    ``t + dt`` into ``out`` (may be ``x``).  The step of every compiled loop (this module's and
+    :mod:`helidyn.integrate.loop`), built from the kernels of :mod:`helidyn.integrate.rk4`."""
+    rk4_stage(x, k1, 0.5 * dt, xt)
+    derivatives_state(t + 0.5 * dt, xt, u, prm, k2, diag)
+    rk4_stage(x, k2, 0.5 * dt, xt)
+    derivatives_state(t + 0.5 * dt, xt, u, prm, k3, diag)
+    rk4_stage(x, k3, dt, xt)
+    derivatives_state(t + dt, xt, u, prm, k4, diag)
+    rk4_combine(x, k1, k2, k3, k4, dt, out)
+
+
 @njit(fastmath=False)  # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
 def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
     """Integrate n steps; returns the number of steps completed (n, or the step that failed).
@@ -58,13 +73,7 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
                 diags[k, i] = diag[i]
         else:  # no outputs wanted: the first stage needs only xdot too
             derivatives_state(t, x, u, prm, k1, diag)
-        rk4_stage(x, k1, 0.5 * dt, xt)
-        derivatives_state(t + 0.5 * dt, xt, u, prm, k2, diag)
-        rk4_stage(x, k2, 0.5 * dt, xt)
-        derivatives_state(t + 0.5 * dt, xt, u, prm, k3, diag)
-        rk4_stage(x, k3, dt, xt)
-        derivatives_state(t + dt, xt, u, prm, k4, diag)
-        rk4_combine(x, k1, k2, k3, k4, dt, x)  # the new state is current (x[i] is read before it is written)
+        model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, x)  # in place: x[i] is read before it is written
         bad = False
         for i in range(nx):
             v = x[i]

@@ -31,7 +31,7 @@ from helidyn.environment.dryden_filter import (
 )
 from helidyn.environment.dryden_spec import dryden_parameters_core
 from helidyn.environment.wind import log_profile_speed, wind_ned
-from helidyn.integrate.rk4 import rk4_combine, rk4_stage
+from helidyn.integrate.batch import model_rk4
 from helidyn.model.assembly import derivatives_core, derivatives_state, mean_air_speed
 from helidyn.model.indices import NU, P_WIND_D, P_WIND_E, P_WIND_N, X_ZD
 
@@ -47,6 +47,18 @@ TS_NEED_INIT, TS_ENABLED, TS_STEPS, TS_X = 0, 1, 2, 3
 TC_B, TC_DT, TC_VMIN, TC_W20, TC_L, TC_SIGMA = 0, 1, 2, 3, 4, 7
 # status returned by run_chunk
 OK, DIVERGED = 0, 1
+
+
+@njit(inline="always")
+def _store_row(r, x, u, diag, k, xs, us_out, diags, rows_k):
+    """Row ``r`` of the output blocks: state, controls with gusts, model outputs, step number."""
+    for i in range(x.size):
+        xs[r, i] = x[i]
+    for i in range(u.size):
+        us_out[r, i] = u[i]
+    for i in range(diags.shape[1]):
+        diags[r, i] = diag[i]
+    rows_k[r] = k
 
 
 @njit(nrt=True)
@@ -129,7 +141,6 @@ def run_chunk(
     tx = ts[TS_X:]
     tn = np.empty(tx.size)
     gust = u[NU:]
-    nd = diags.shape[1]
     has_turb = env[ENV_TURBULENCE] > 0.5
     wind_log = env[ENV_WIND_LOG] > 0.5
     nev = ev_k.size
@@ -161,25 +172,13 @@ def run_chunk(
         store = k % every == 0 or k == n_total
         if store:
             derivatives_core(t, x, u, prm, k1, diag)
-            for i in range(nx):
-                xs[r, i] = x[i]
-            for i in range(u.size):
-                us_out[r, i] = u[i]
-            for i in range(nd):
-                diags[r, i] = diag[i]
-            rows_k[r] = k
+            _store_row(r, x, u, diag, k, xs, us_out, diags, rows_k)
             r += 1
         else:
             derivatives_state(t, x, u, prm, k1, diag)
         if k == n_total:
             return OK, k + 1, r, npos
-        rk4_stage(x, k1, 0.5 * dt, xt)
-        derivatives_state(t + 0.5 * dt, xt, u, prm, k2, diag)
-        rk4_stage(x, k2, 0.5 * dt, xt)
-        derivatives_state(t + 0.5 * dt, xt, u, prm, k3, diag)
-        rk4_stage(x, k3, dt, xt)
-        derivatives_state(t + dt, xt, u, prm, k4, diag)
-        rk4_combine(x, k1, k2, k3, k4, dt, xn)
+        model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, xn)
         bad = False
         for i in range(nx):
             v = xn[i]
@@ -188,13 +187,7 @@ def run_chunk(
         if bad:
             if not store:  # keep the last good state as the history's last row
                 derivatives_core(t, x, u, prm, k1, diag)
-                for i in range(nx):
-                    xs[r, i] = x[i]
-                for i in range(u.size):
-                    us_out[r, i] = u[i]
-                for i in range(nd):
-                    diags[r, i] = diag[i]
-                rows_k[r] = k
+                _store_row(r, x, u, diag, k, xs, us_out, diags, rows_k)
                 r += 1
             return DIVERGED, k, r, npos
         for i in range(nx):
