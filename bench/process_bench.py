@@ -42,15 +42,43 @@ JSB_TRIM = (
 )
 
 
+def _hwm_mb(pid):
+    """The child's resident high-water mark since its exec (VmHWM), MB; None once it is gone.
+
+    Not ``ru_maxrss``: Linux carries a forked child's high-water mark over its exec, so a child of
+    this (large) benchmark process would report this process's memory."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
+
+
 def _timed(cmd, cwd, env=None):
     """(wall seconds, exit code, peak resident MB, stderr) of one process."""
+    import threading
+
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    peak = [0.0]
+
+    def watch():
+        while p.poll() is None:
+            m = _hwm_mb(p.pid)
+            if m is not None:
+                peak[0] = max(peak[0], m)
+            time.sleep(0.02)
+
+    w = threading.Thread(target=watch, daemon=True)
+    w.start()
     err = p.stderr.read()
-    _, status, usage = os.wait4(p.pid, 0)
-    p.returncode = os.waitstatus_to_exitcode(status)
+    p.wait()
+    w.join()
     p.stderr.close()
-    return time.perf_counter() - t0, p.returncode, usage.ru_maxrss / 1024.0, err.strip()
+    return time.perf_counter() - t0, p.returncode, peak[0], err.strip()
 
 
 def _repeat(cmd, cwd, n, env=None):
