@@ -1,8 +1,8 @@
 """Whole-process benchmarks, side by side with JSBSim: what a user waits for at the shell.
 
 Each row starts a fresh process (interpreter start, imports, cache loads, the work, the files,
-exit) and times it from outside; memory rows read the child's peak resident set from
-``os.wait4``.  Called by bench/run.py (section "whole processes"); see bench/README.md.
+exit) and times it from outside; memory rows poll the child's resident high-water mark
+(``VmHWM``).  Called by bench/run.py (section "whole processes"); see bench/README.md.
 """
 
 from __future__ import annotations
