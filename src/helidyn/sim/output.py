@@ -99,13 +99,25 @@ class HistorySink:
         self._queue: queue.Queue | None = None
         self._thread = None
         self._error: BaseException | None = None
+        self._done = False
         if self._writer is not None:
             self._queue = queue.Queue(maxsize=2)
             self._thread = threading.Thread(target=self._write_blocks, name="helidyn-history-writer", daemon=True)
             self._thread.start()
 
     def _write_blocks(self):
+        # one encoder thread while the run computes on the other core (numba's thread count is per
+        # thread); the blocks left when the run has ended get every core
+        try:
+            from helidyn._jit import _numba
+
+            if _numba is not None:
+                _numba.set_num_threads(1)
+        except Exception:  # pragma: no cover - the thread count is an optimisation only
+            _numba = None
         while True:
+            if self._done and _numba is not None:
+                _numba.set_num_threads(_numba.config.NUMBA_NUM_THREADS)
             rows = self._queue.get()
             if rows is None:
                 return
@@ -138,6 +150,7 @@ class HistorySink:
     def close(self):
         """Write what is queued, close the file; raises what the writer met (e.g. a full disk)."""
         if self._thread is not None:
+            self._done = True
             self._queue.put(None)
             self._thread.join()
             self._thread = None
