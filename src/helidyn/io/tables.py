@@ -1,10 +1,9 @@
 """Tables to files: streaming CSV (every value exactly: it reads back to the same double), Parquet
 blocks and JSON metadata.
 
-Long runs write as they go: :class:`CsvStream` appends rows, :class:`BlockCsvWriter` and
-:class:`ParquetBlockWriter` whole blocks of a simulation history, so an interrupted run leaves a
-valid file up to its last block.  :func:`write_json` replaces a file atomically (a reader never
-sees half a document).
+Long runs write as they go: :class:`BlockCsvWriter` and :class:`ParquetBlockWriter` write whole
+blocks of a simulation history, so an interrupted run leaves a valid file up to its last block.
+:func:`write_json` replaces a file atomically (a reader never sees half a document).
 """
 
 from __future__ import annotations
@@ -12,39 +11,8 @@ from __future__ import annotations
 import csv
 import json
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from typing import Any
-
-
-def _text(v: Any) -> str:
-    return repr(float(v))
-
-
-class CsvStream:
-    """A CSV file written row by row: ``write(values)``, ``flush()``, ``close()`` (also a context manager)."""
-
-    def __init__(self, path: str, columns: Sequence[str]) -> None:
-        self.path = str(path)
-        self._f = open(self.path, "w", newline="")
-        self._w = csv.writer(self._f)
-        self._w.writerow(list(columns))
-
-    def write(self, values: Iterable[Any]) -> None:
-        self._w.writerow([_text(v) for v in values])
-
-    def flush(self) -> None:
-        self._f.flush()
-
-    def close(self) -> None:
-        if not self._f.closed:
-            self._f.close()
-
-    def __enter__(self) -> CsvStream:
-        return self
-
-    def __exit__(self, *exc: object) -> bool:
-        self.close()
-        return False
 
 
 def encode_rows(values):
@@ -106,14 +74,6 @@ class ParquetBlockWriter:
         if self._w is not None:
             self._w.close()
             self._w = None
-
-
-def write_rows_csv(path: str, columns: Sequence[str], rows: Iterable[Iterable[Any]]) -> str:
-    """Write numeric rows under a header; returns ``path``."""
-    with CsvStream(path, columns) as s:
-        for r in rows:
-            s.write(r)
-    return str(path)
 
 
 class DictCsvStream:

@@ -23,10 +23,8 @@ from helidyn.model.indices import (
     X_B1S,
     X_OMEGA,
     X_Q0,
-    X_Q3,
     X_ZD,
 )
-from helidyn.model.rigid_body import euler_from_quat
 from helidyn.units import DEG_PER_RAD, KT_PER_FPS
 
 OUTPUTS = (
@@ -159,53 +157,11 @@ def columns():
     )
 
 
-def row(t, x, u, dg):
-    phi, theta, psi = euler_from_quat(*x[X_Q0 : X_Q3 + 1])
-    d = dict(zip(OUTPUT_NAMES, dg, strict=False))
-    out = [
-        t,
-        *x,
-        *u[:NU],
-        *(u[NU:NU_GUST] if u.size >= NU_GUST else (0.0,) * 6),
-        d["vair"] * KT_PER_FPS,
-        d["alpha"] * DEG_PER_RAD,
-        d["beta"] * DEG_PER_RAD,
-        d["nz"],
-        phi * DEG_PER_RAD,
-        theta * DEG_PER_RAD,
-        psi * DEG_PER_RAD,
-        -x[X_ZD],
-        d["p_req"],
-        d["p_mr"],
-        d["q"],
-        d["t"],
-        d["tr_t"],
-        x[X_OMEGA] * 60 / (2 * math.pi),
-        d["a1w"] * DEG_PER_RAD,
-        d["b1w"] * DEG_PER_RAD,
-        x[X_A1S] * DEG_PER_RAD,
-        x[X_B1S] * DEG_PER_RAD,
-        d["theta0"] * DEG_PER_RAD,
-        d["a1s"] * DEG_PER_RAD,
-        d["b1s"] * DEG_PER_RAD,
-        d["theta0_tr"] * DEG_PER_RAD,
-        d["lam"],
-        d["mu"],
-        d["flag"],
-        d["d_lon"],
-        d["d_col"],
-        d["d_lat"],
-        d["d_ped"],
-    ]
-    out += [d[n] for n in COMPONENT_COLUMNS]
-    return out
-
-
 _DIAG_INDEX = {n: i for i, n in enumerate(OUTPUT_NAMES)}
 
 
 def block(ts, xs, us, dgs):
-    """Rows for many samples at once (the vectorized twin of :func:`_row`, same values)."""
+    """Rows of the history columns for many samples at once (states, controls with gusts, model outputs)."""
     q0, q1, q2, q3 = (xs[:, X_Q0 + i] for i in range(4))
     nrm = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     q0, q1, q2, q3 = q0 / nrm, q1 / nrm, q2 / nrm, q3 / nrm
