@@ -21,6 +21,7 @@ _API = {
     "modes": ("helidyn.analysis.modes", "modes"),
     "simulate": ("helidyn.sim.run", "simulate"),
     "batch_simulate": ("helidyn.integrate.batch", "batch_simulate"),
+    "Envelope": ("helidyn.integrate.envelope", "Envelope"),
     "ControlInputs": ("helidyn.sim.inputs", "ControlInputs"),
     "DrydenTurbulence": ("helidyn.environment.turbulence", "DrydenTurbulence"),
 }

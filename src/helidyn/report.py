@@ -32,6 +32,7 @@ from helidyn.analysis.modes import modes
 from helidyn.analysis.sweep import COLUMNS, sweep
 from helidyn.analysis.trim import TrimCondition, trim
 from helidyn.config.loader import load_aircraft
+from helidyn.integrate.envelope import Envelope
 from helidyn.io.plots import plot_comparison, plot_root_locus, plot_sweep
 from helidyn.io.tables import SweepWriter
 from helidyn.model.helicopter import Helicopter
@@ -113,8 +114,14 @@ def make_report(output_dir, heli: Helicopter | None = None, speeds_kt=None, dura
         lf = linearize_full(tr)
         for ctl, amp in STANDARD_INPUTS.items():
             inp = ControlInputs(**{ctl: Doublet(start=1.0, amplitude=amp, width=1.0)})
-            hist = simulate(
-                tr, duration, inputs=inp, dt=0.01, output_dir=out / "runs", name=f"{ctl}_doublet_{int(kt)}kt"
+            hist = simulate(  # at sea level far from any ground, as the paper's responses
+                tr,
+                duration,
+                inputs=inp,
+                dt=0.01,
+                output_dir=out / "runs",
+                name=f"{ctl}_doublet_{int(kt)}kt",
+                envelope=Envelope(ground=False),
             )
             lin = linear_response(lf, hist, inp)
             fig = out / f"response_{ctl}_{int(kt)}kt.png"

@@ -38,7 +38,7 @@ def warm(announce=None) -> float:
         from helidyn.sim.run import simulate
         from helidyn.units import FPS_PER_KT
 
-        tr = trim(load_helicopter(), airspeed=60 * FPS_PER_KT)  # the derivative
+        tr = trim(load_helicopter(), airspeed=60 * FPS_PER_KT, altitude=500.0)  # the derivative (above the ground)
         if not tr.success:  # pragma: no cover - the built-in aircraft trims at 60 kt
             raise RuntimeError(tr.message)
         simulate(tr, 0.05)  # the compiled simulation loop

@@ -1,15 +1,22 @@
 """Every run through the compiled loop (helidyn.integrate.loop): the same numbers as the reference
 loop in Python, with turbulence, wind profiles and events; output rate, columns, files and memory."""
 
+import functools
+
 import numpy as np
 import pytest
 
 from helidyn.environment.turbulence import DrydenTurbulence
 from helidyn.environment.wind import WindProfile
+from helidyn.integrate.envelope import Envelope
 from helidyn.sim.events import scas_switch, turbulence_switch
 from helidyn.sim.inputs import ControlInputs, Doublet, Sweep
 from helidyn.sim.output import read_history_file, select_columns
-from helidyn.sim.run import simulate
+from helidyn.sim.run import simulate as _simulate
+
+# These runs start from the sea-level trims of the paper: they fly far from any ground (the
+# flight envelope with its ground is tested in test_envelope.py).
+simulate = functools.partial(_simulate, envelope=Envelope(ground=False))
 
 
 def _turbulence(heli, seed=7, **kw):
@@ -135,10 +142,17 @@ def test_gust_statistics_on_the_compiled_path(trim_60kt, heli):
     estimate has a relative standard deviation of about sqrt(2/400) = 7 %; the bound is 4.5 of
     those (tests/unit/test_turbulence.py sizes its checks the same way; the seed is fixed).
     """
+    from helidyn import load_helicopter
+    from helidyn.analysis.trim import trim
+
+    # with the example SCAS the aircraft holds its flight for the 400 s (the bare AH-1G drifts off
+    # until its rotor overspeeds after about 280 s, which the flight envelope stops)
+    stabilized = load_helicopter(scas="ah1g_example")
+    tr = trim(stabilized, airspeed=trim_60kt.condition.airspeed)
     sig = (3.0, 4.0, 2.0)
     turb = _turbulence(heli, 5, sigmas=sig, scale_lengths=(100.0, 80.0, 60.0))
-    h = simulate(trim_60kt, 400.0, turbulence=turb, columns="gusts,airspeed_kt", output_every=2)
-    assert h.meta["loop"] == "compiled" and h.success
+    h = simulate(tr, 400.0, turbulence=turb, columns="gusts,airspeed_kt", output_every=2)
+    assert h.meta["loop"] == "compiled" and h.outcome == "completed"
     for name, s in zip(("u_g", "v_g", "w_g"), sig, strict=True):
         var = np.mean(h[name] ** 2)
         assert abs(var / s**2 - 1.0) < 4.5 * np.sqrt(2 / 400), name

@@ -1,5 +1,7 @@
 """Turbulence and wind wired into the model: local air velocity at every component, runs, linear E."""
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -8,10 +10,15 @@ from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
 from helidyn.environment.turbulence import DrydenTurbulence
 from helidyn.environment.wind import mean_wind_ned
+from helidyn.integrate.envelope import Envelope
 from helidyn.model.indices import COMPONENTS, GUST_NAMES, NU, NU_GUST, U_GUST, X_Q, X_Q0, X_U, X_W
 from helidyn.sim.events import turbulence_switch
-from helidyn.sim.run import simulate
+from helidyn.sim.run import simulate as _simulate
 from helidyn.units import FPS_PER_KT
+
+# These runs start from the sea-level trims of the paper: they fly far from any ground (the
+# flight envelope with its ground is tested in test_envelope.py).
+simulate = functools.partial(_simulate, envelope=Envelope(ground=False))
 
 KT = FPS_PER_KT
 

@@ -1,7 +1,9 @@
 """Simulation runs: typed history, outputs, incremental files, interruption."""
 
 import csv
+import functools
 import json
+import math
 import os
 import signal
 import subprocess
@@ -15,10 +17,16 @@ import pytest
 from helidyn import load_helicopter
 from helidyn.analysis.linearize import linearize_full
 from helidyn.analysis.trim import trim
+from helidyn.integrate.envelope import Envelope
 from helidyn.io.plots import plot_comparison
 from helidyn.sim.inputs import ControlInputs, Doublet, Step
-from helidyn.sim.run import linear_response, simulate
+from helidyn.sim.run import linear_response
+from helidyn.sim.run import simulate as _simulate
 from helidyn.units import FPS_PER_KT
+
+# These runs start from the sea-level trims of the paper: they fly far from any ground (the
+# flight envelope with its ground is tested in test_envelope.py).
+simulate = functools.partial(_simulate, envelope=Envelope(ground=False))
 
 
 @pytest.fixture(scope="module")
@@ -56,12 +64,26 @@ def test_controls_clipped_to_travel(tr60):
 
 
 def test_divergence_keeps_history_and_says_why(tr60):
-    # a huge lateral step at high speed makes the aircraft roll over and the run leave the valid range
-    h = simulate(tr60, 60.0, inputs=ControlInputs(lat=Step(start=0.1, amplitude=5.0)), dt=0.01, clamp_to_travel=False)
-    if h.success:
-        pytest.skip("did not diverge")
-    assert "diverged" in h.message and "kept" in h.message
-    assert np.all(np.isfinite(h.states()))
+    """A huge lateral step beyond the travel makes the aircraft roll over: the flight envelope stops
+    it first (the rotor overspeeds); with the envelope opened wide the run goes on until the
+    numbers run away, and says so.  Either way the history up to the end is kept, all finite."""
+    inp = ControlInputs(lat=Step(start=0.1, amplitude=5.0))
+    h = simulate(tr60, 60.0, inputs=inp, dt=0.01, clamp_to_travel=False)
+    assert h.outcome == "envelope exceeded" and "rotor speed" in h.message
+    wide = Envelope(
+        ground=False,
+        rotor_speed_min=0.0,
+        rotor_speed_max=math.inf,
+        airspeed_max_fps=math.inf,
+        load_factor_min=-math.inf,
+        load_factor_max=math.inf,
+        angular_rate_max=math.inf,
+    )
+    d = _simulate(tr60, 60.0, inputs=inp, dt=0.01, clamp_to_travel=False, envelope=wide)
+    assert d.outcome == "diverged" and "diverged" in d.message and "kept" in d.message
+    assert d.t[-1] > h.t[-1]
+    for r in (h, d):
+        assert np.all(np.isfinite(r.states()))
 
 
 def test_bad_arguments(tr60):
@@ -89,7 +111,7 @@ def test_interrupting_a_long_run_leaves_a_valid_partial_csv(tmp_path):
         from helidyn.analysis.trim import trim
         from helidyn import load_helicopter
         from helidyn.sim.run import simulate
-        tr = trim(load_helicopter(), airspeed=100.0)
+        tr = trim(load_helicopter(), airspeed=100.0, altitude=500.0)
         print("started", flush=True)
         h = simulate(tr, 3000.0, dt=0.01, output_dir={str(tmp_path)!r}, name="long", flush_every=10)
         print(h.message, flush=True)
@@ -107,7 +129,7 @@ def test_interrupting_a_long_run_leaves_a_valid_partial_csv(tmp_path):
     t = np.array([float(r[0]) for r in rows[1:]])
     assert np.all(np.diff(t) > 0) and t[-1] < 3000.0
     meta = json.load(open(tmp_path / "long.json"))
-    assert meta["success"] is False and "interrupted" in meta["message"]
+    assert meta["success"] is False and meta["outcome"] == "interrupted" and "interrupted" in meta["message"]
 
 
 def test_compiled_and_python_run_paths_agree(tr60):

@@ -1,5 +1,7 @@
 """Generalized SCAS (Fig. 4): closed loop = F + G K, schedules, authority, filters, bare aircraft, errors."""
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -7,12 +9,17 @@ from helidyn import load_helicopter
 from helidyn.analysis.linearize import LinearizationError, linearize_6dof, linearize_full, residualize
 from helidyn.analysis.trim import trim
 from helidyn.config.scas import ScasError, load_scas, scas_from_dict
+from helidyn.integrate.envelope import Envelope
 from helidyn.integrate.rk4 import rk4
 from helidyn.model.indices import NX, P_SCAS_XREF, X_ACT0, X_P, X_Q, X_U, X_V
 from helidyn.sim.events import scas_switch
 from helidyn.sim.inputs import ControlInputs, Doublet
-from helidyn.sim.run import simulate
+from helidyn.sim.run import simulate as _simulate
 from helidyn.units import FPS_PER_KT
+
+# These runs start from the sea-level trims of the paper: they fly far from any ground (the
+# flight envelope with its ground is tested in test_envelope.py).
+simulate = functools.partial(_simulate, envelope=Envelope(ground=False))
 
 KT = FPS_PER_KT
 # a full-state feedback (no filters) touching every state column and every control row, plus a cross-feed

@@ -108,7 +108,8 @@ class TrimCondition:
     """A steady flight condition (internal units: ft/s, rad, ft).
 
     ``airspeed`` true airspeed; ``climb_rate`` (ft/s, up positive) or
-    ``flight_path_angle`` (rad) — give one; ``sideslip`` angle from the
+    ``flight_path_angle`` (rad) — give one (airspeed 0 with a climb rate: a vertical climb or
+    descent at that rate; :meth:`validate` returns it as airspeed = |climb rate|, +-90 deg); ``sideslip`` angle from the
     heading to the air-relative horizontal track (rad); ``turn_rate``
     (rad/s, right positive) or ``bank`` (rad) for a steady turn; ``lateral``
     one of "sideslip", "wings_level", "ball_centred".
@@ -139,10 +140,19 @@ class TrimCondition:
             )
         if self.climb_rate is not None and self.flight_path_angle is not None:
             raise TrimError("give either climb_rate or flight_path_angle, not both")
+        if self.climb_rate is not None and self.airspeed == 0.0 and self.climb_rate != 0.0:
+            # a vertical climb or descent: no horizontal speed, the airspeed is the climb rate
+            return dataclasses.replace(
+                self,
+                airspeed=abs(float(self.climb_rate)),
+                climb_rate=None,
+                flight_path_angle=math.copysign(math.pi / 2, self.climb_rate),
+            ).validate()
         if self.climb_rate is not None and abs(self.climb_rate) > self.airspeed + 1e-12:
             raise TrimError(
                 f"climb rate {self.climb_rate:.4g} ft/s exceeds the airspeed "
-                f"{self.airspeed:.4g} ft/s: the airspeed includes the vertical component"
+                f"{self.airspeed:.4g} ft/s: the airspeed includes the vertical component "
+                "(a vertical climb or descent: airspeed 0 with the climb rate)"
             )
         if self.turn_rate is not None and self.bank is not None:
             raise TrimError("give either turn_rate or bank, not both")
@@ -166,8 +176,12 @@ class TrimCondition:
         return 0.0
 
     def describe(self):
-        parts = [f"{self.airspeed / FPS_PER_KT:.1f} kt"]
-        if self.gamma:
+        vertical = abs(abs(self.gamma) - math.pi / 2) < 1e-12
+        if vertical:
+            parts = [f"vertical {'climb' if self.gamma > 0 else 'descent'} {self.airspeed * 60:.0f} ft/min"]
+        else:
+            parts = [f"{self.airspeed / FPS_PER_KT:.1f} kt"]
+        if self.gamma and not vertical:
             parts.append(f"climb {self.airspeed * math.sin(self.gamma) * 60:.0f} ft/min")
         if self.sideslip:
             parts.append(f"track {self.sideslip * DEG_PER_RAD:.1f} deg from heading")

@@ -4,7 +4,8 @@
 (built from the same kernels, rk4_stage and rk4_combine, so identical bits) compiled with
 numba together with the model, over a precomputed control history; it
 stores the state and the model outputs (``diag``) of every step and stops a
-vehicle at the first non-finite or runaway state.  :func:`batch_simulate`
+vehicle at the first state outside the flight envelope (:mod:`helidyn.integrate.envelope`) or
+the first non-finite or runaway one.  :func:`batch_simulate`
 runs N helicopters at once (each its own parameter vector, initial state and
 control history: different trims, inputs, gust histories) with ``prange``;
 every vehicle gets exactly the numbers of the single-vehicle path.  Arrays
@@ -23,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from helidyn._jit import _numba, njit
+from helidyn.integrate.envelope import INSIDE, Envelope, envelope_check
 from helidyn.integrate.rk4 import rk4_combine, rk4_stage
 from helidyn.model import state
 from helidyn.model.assembly import as_core_array, derivatives_core, derivatives_state
@@ -47,8 +49,11 @@ def model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, out):
 
 
 @njit(fastmath=False)  # the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4)
-def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
-    """Integrate n steps; returns the number of steps completed (n, or the step that failed).
+def _rk4_loop(x0, us, prm, dt, n, limits, envlim, xs, diags, k1, k2, k3, k4, xt, diag, x, u):
+    """Integrate n steps; returns ``(steps completed, envelope code)``: ``(n, 0)``, or the step k
+    whose state left the envelope ``envlim`` (:func:`helidyn.integrate.envelope.envelope_check`,
+    rows up to k valid, row k the state outside) with its code, or the step whose result diverged
+    (code 0, rows up to k valid).
 
     The intermediate stages use :func:`derivatives_state` (the same ``xdot``
     without the outputs), and so does the first when ``diags`` has no
@@ -73,6 +78,9 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
                 diags[k, i] = diag[i]
         else:  # no outputs wanted: the first stage needs only xdot too
             derivatives_state(t, x, u, prm, k1, diag)
+        code = envelope_check(x, diag, prm, envlim)
+        if code != INSIDE:
+            return k, code
         model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, x)  # in place: x[i] is read before it is written
         bad = False
         for i in range(nx):
@@ -81,14 +89,16 @@ def _rk4_loop(x0, us, prm, dt, n, limits, xs, diags, k1, k2, k3, k4, xt, diag, x
                 bad = True
             xs[k + 1, i] = v
         if bad:
-            return k
-    if nd > 0:  # outputs at the last state (x holds it already)
-        for i in range(nu):
-            u[i] = us[n, i]
+            return k, INSIDE
+    for i in range(nu):  # the last state: its outputs, and the envelope (x holds it already)
+        u[i] = us[n, i]
+    if nd > 0:
         derivatives_core(n * dt, x, u, prm, k1, diag)
         for i in range(nd):
             diags[n, i] = diag[i]
-    return n
+    else:
+        derivatives_state(n * dt, x, u, prm, k1, diag)
+    return n, envelope_check(x, diag, prm, envlim)
 
 
 def _work(nx, nu):
@@ -105,48 +115,61 @@ def _work(nx, nu):
     )
 
 
-def run_compiled(prm, x0, controls, dt, limits=None):
+def run_compiled(prm, x0, controls, dt, limits=None, envelope=None):
     """One vehicle: ``controls`` is (n+1, NU) or (n+1, NU_GUST) (held over each step).
 
-    Returns ``(xs, diags, n_done)``: states (n+1, NX), model outputs
-    (n+1, NDIAG_PUBLIC, the names of helidyn.model.indices.OUTPUT_NAMES) and the number of completed
-    steps (n unless the run diverged,
-    then rows after ``n_done`` are not valid).
+    Returns ``(xs, diags, n_done, code)``: states (n+1, NX), model outputs
+    (n+1, NDIAG_PUBLIC, the names of helidyn.model.indices.OUTPUT_NAMES), the number of completed
+    steps (n unless the run diverged or left the envelope, then rows after ``n_done`` are not
+    valid) and the envelope code (0 inside; else the limit that ended the run at row ``n_done``,
+    :mod:`helidyn.integrate.envelope`).  ``envelope``: an
+    :class:`~helidyn.integrate.envelope.Envelope` (default: the default one, the terrain at the
+    parameter vector's ground elevation).
     """
     us = as_core_array(controls)
     n = us.shape[0] - 1
     xs = np.zeros((n + 1, NX))
     diags = np.zeros((n + 1, NDIAG_PUBLIC))
     lim = state.RUNAWAY_LIMITS if limits is None else as_core_array(limits)
-    done = _rk4_loop(
+    done, code = _rk4_loop(
         as_core_array(x0),
         us,
         as_core_array(prm),
         float(dt),
         n,
         lim,
+        _envelope_array(envelope),
         xs,
         diags,
         *_work(NX, us.shape[1]),
     )
-    return xs, diags, int(done)
+    return xs, diags, int(done), int(code)
+
+
+def _envelope_array(envelope):
+    if envelope is None:
+        envelope = Envelope()
+    if not isinstance(envelope, Envelope):
+        raise ValueError(f"envelope must be a helidyn.integrate.envelope.Envelope; got {envelope!r}")
+    return envelope.array()
 
 
 @njit(parallel=True, nrt=True, fastmath=False)
-def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
+def _batch(x0s, us, prms, dt, n, limits, envlim, xs, diags, done, codes):
     """Each vehicle through :func:`_rk4_loop` (the single-vehicle loop, so every vehicle gets exactly its
     numbers), on all cores with ``prange``; ``diags`` of zero width stores no outputs."""
     nveh = x0s.shape[0]
     nx = x0s.shape[1]
     for j in prange(nveh):
         nu = us.shape[2]
-        done[j] = _rk4_loop(
+        done[j], codes[j] = _rk4_loop(
             x0s[j],
             us[j],
             prms[j],
             dt,
             n,
             limits,
+            envlim,
             xs[j],
             diags[j],
             np.empty(nx),
@@ -160,14 +183,17 @@ def _batch(x0s, us, prms, dt, n, limits, xs, diags, done):
         )
 
 
-def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None):
+def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None, envelope=None):
     """N vehicles in parallel.
 
     ``prms`` (N, NP) parameter vectors (or one, broadcast), ``x0s`` (N, NX),
     ``controls`` (N, n+1, NU) or (N, n+1, NU_GUST).  Returns ``(xs, diags,
-    done)`` with states (N, n+1, NX), outputs (N, n+1, NDIAG) (None if
-    ``outputs`` is false, which saves memory for large N) and completed steps
-    per vehicle.
+    done, codes)`` with states (N, n+1, NX), outputs (N, n+1, NDIAG) (None if
+    ``outputs`` is false, which saves memory for large N), completed steps
+    per vehicle and the envelope code of each (0: inside to the end or diverged; else the limit
+    that ended it at row ``done``: :data:`helidyn.integrate.envelope.CODE_NAMES`).  ``envelope``:
+    an :class:`~helidyn.integrate.envelope.Envelope` for all (default: the default one, with the
+    terrain at each parameter vector's ground elevation).
 
     ``out``: an optional float64 C-contiguous array of shape (N, n+1, NX) for
     the states, returned as ``xs``.  A study that runs batch after batch can
@@ -200,6 +226,7 @@ def batch_simulate(prms, x0s, controls, dt, outputs=True, limits=None, out=None)
             )
         xs = out
     done = np.zeros(nveh, dtype=np.int64)
+    codes = np.zeros(nveh, dtype=np.int64)
     diags = np.zeros((nveh, n1, NDIAG_PUBLIC)) if outputs else np.empty((nveh, n1, 0))  # zero width: no outputs
-    _batch(x0s, us, prms, float(dt), n1 - 1, lim, xs, diags, done)
-    return xs, (diags if outputs else None), done
+    _batch(x0s, us, prms, float(dt), n1 - 1, lim, _envelope_array(envelope), xs, diags, done, codes)
+    return xs, (diags if outputs else None), done, codes

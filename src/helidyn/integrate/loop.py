@@ -8,8 +8,9 @@
 3. steps the Dryden filters at the speed relative to the mean air mass and that height
    (:mod:`helidyn.environment.dryden_filter`, :mod:`helidyn.environment.dryden_spec`, from the
    pre-drawn noise rows of the run's :class:`~helidyn.environment.turbulence.DrydenTurbulence`),
-4. evaluates the model (with its outputs on output steps only, every ``every`` steps) and takes the
-   RK4 step (:mod:`helidyn.integrate.rk4` kernels, controls and gusts held over the step).
+4. evaluates the model (with its outputs on output steps only, every ``every`` steps), checks the
+   state against the flight envelope (:func:`helidyn.integrate.envelope.envelope_check`) and takes
+   the RK4 step (:mod:`helidyn.integrate.rk4` kernels, controls and gusts held over the step).
 
 This is exactly what the reference loop of :func:`helidyn.sim.run.simulate` (``_force_python``)
 does in Python with the same compiled pieces; tests/integration/test_compiled_run.py checks the two
@@ -32,6 +33,7 @@ from helidyn.environment.dryden_filter import (
 from helidyn.environment.dryden_spec import dryden_parameters_core
 from helidyn.environment.wind import log_profile_speed, wind_ned
 from helidyn.integrate.batch import model_rk4
+from helidyn.integrate.envelope import INSIDE, envelope_check
 from helidyn.model.assembly import derivatives_core, derivatives_state, mean_air_speed
 from helidyn.model.indices import NU, P_WIND_D, P_WIND_E, P_WIND_N, X_ZD
 
@@ -46,7 +48,7 @@ TS_NEED_INIT, TS_ENABLED, TS_STEPS, TS_X = 0, 1, 2, 3
 # layout of the turbulence configuration vector (DrydenTurbulence.loop_data)
 TC_B, TC_DT, TC_VMIN, TC_W20, TC_L, TC_SIGMA = 0, 1, 2, 3, 4, 7
 # status returned by run_chunk
-OK, DIVERGED = 0, 1
+OK, DIVERGED, OUTSIDE = 0, 1, 2
 
 
 @njit(inline="always")
@@ -103,6 +105,7 @@ def run_chunk(
     n_total,
     every,
     limits,
+    envlim,
     ev_k,
     ev_slot,
     ev_val,
@@ -132,9 +135,12 @@ def run_chunk(
     at every ``every``-th step and the last one.  ``evp[0]`` is the next event; ``ts`` the
     turbulence state (its 8 filter states at TS_X on); ``noise`` the rows it draws from.
 
-    Returns ``(status, k, rows, npos)``: status OK with k = kstop, or DIVERGED with k the step whose
-    result left the runaway limits (``work[5]`` holds that state, x the last good one, its row
-    stored); ``rows`` rows written; ``npos`` noise rows used.
+    Returns ``(status, code, k, rows, npos)``: status OK with k = kstop; OUTSIDE with k the step whose
+    state (``x``, its row stored) is outside the envelope ``envlim``
+    (:meth:`~helidyn.integrate.envelope.Envelope.array`) and ``code`` the limit
+    (:func:`~helidyn.integrate.envelope.envelope_check`); or DIVERGED with k the step whose result
+    left the runaway limits (``work[5]`` holds that state, x the last good one, its row stored);
+    ``rows`` rows written; ``npos`` noise rows used.
     """
     nx = x.size
     k1, k2, k3, k4, xt, xn = work[0], work[1], work[2], work[3], work[4], work[5]
@@ -172,12 +178,18 @@ def run_chunk(
         store = k % every == 0 or k == n_total
         if store:
             derivatives_core(t, x, u, prm, k1, diag)
-            _store_row(r, x, u, diag, k, xs, us_out, diags, rows_k)
-            r += 1
         else:
             derivatives_state(t, x, u, prm, k1, diag)
+        code = envelope_check(x, diag, prm, envlim)
+        if store or code != INSIDE:
+            if not store:  # the loads are there; the outputs of the row need the full evaluation
+                derivatives_core(t, x, u, prm, k1, diag)
+            _store_row(r, x, u, diag, k, xs, us_out, diags, rows_k)
+            r += 1
+        if code != INSIDE:
+            return OUTSIDE, code, k, r, npos
         if k == n_total:
-            return OK, k + 1, r, npos
+            return OK, INSIDE, k + 1, r, npos
         model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, xn)
         bad = False
         for i in range(nx):
@@ -189,7 +201,7 @@ def run_chunk(
                 derivatives_core(t, x, u, prm, k1, diag)
                 _store_row(r, x, u, diag, k, xs, us_out, diags, rows_k)
                 r += 1
-            return DIVERGED, k, r, npos
+            return DIVERGED, INSIDE, k, r, npos
         for i in range(nx):
             x[i] = xn[i]
-    return OK, kstop, r, npos
+    return OK, INSIDE, kstop, r, npos

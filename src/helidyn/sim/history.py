@@ -77,10 +77,14 @@ class TimeHistory:
         *,
         loader=None,
         output_path: str | None = None,
+        outcome: str | None = None,
     ):
         self._data = data
         self._loader = loader
         self.success = success
+        #: completed, ground impact, envelope exceeded, diverged or interrupted
+        #: (:data:`helidyn.integrate.envelope.OUTCOMES`)
+        self.outcome = outcome if outcome is not None else ("completed" if success else "diverged")
         self.message = message
         self.meta = {} if meta is None else meta
         self.csv_path = csv_path

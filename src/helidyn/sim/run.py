@@ -18,6 +18,15 @@ from typing import Any
 import numpy as np
 
 from helidyn.environment.wind import WindProfile
+from helidyn.integrate.envelope import (
+    GROUND_IMPACT,
+    INSIDE,
+    Envelope,
+    describe_violation,
+    envelope_check,
+    lowest_point_depth,
+    outcome_of,
+)
 from helidyn.integrate.loop import (
     DIVERGED,
     ENV_GROUND,
@@ -29,6 +38,7 @@ from helidyn.integrate.loop import (
     ENV_WIND_SPEED,
     ENV_Z0,
     N_ENV,
+    OUTSIDE,
     run_chunk,
 )
 from helidyn.integrate.rk4 import check_state, rk4_step
@@ -42,6 +52,7 @@ from helidyn.model.indices import (
     NU,
     NU_GUST,
     NX,
+    P_GROUND_ELEV,
     P_SCAS_ON,
     P_WIND_D,
     P_WIND_N,
@@ -111,7 +122,8 @@ def simulate(
     meta: dict | None = None,
     turbulence: Any = None,
     wind: Any = None,
-    ground_elevation: float = 0.0,
+    ground_elevation: float | None = None,
+    envelope: Envelope | None = None,
     events: Any = (),
     output_every: int | None = None,
     output_rate_hz: float | None = None,
@@ -132,7 +144,7 @@ def simulate(
 
     ``turbulence``: a :class:`~helidyn.environment.turbulence.DrydenTurbulence`
     (its ``dt`` must equal the run's); its gusts are drawn once per step at the
-    current airspeed relative to the mean air mass and height above ``ground_elevation`` and held
+    current airspeed relative to the mean air mass and height above the ground and held
     over the step.  ``wind``: the mean wind, a :class:`~helidyn.environment.wind.WindProfile` or any
     function ``h_agl -> (north, east, down)`` (ft/s, velocity of the air); evaluated once per step.
     ``events``: ``(t, fire)`` pairs (:func:`~helidyn.sim.events.scas_switch`,
@@ -145,6 +157,17 @@ def simulate(
     ``<name>.csv`` (or ``.parquet`` with ``output_format="parquet"``, which needs pyarrow) a block
     at a time, with ``<name>.json`` beside it; ``in_memory`` keeps them in memory too (default:
     unless that would exceed 64 MB), otherwise the returned history reads its file when asked.
+
+    The run ends early, keeping its history, when the state leaves the flight envelope
+    (``envelope``, an :class:`~helidyn.integrate.envelope.Envelope`; default: the terrain at the
+    helicopter's ground elevation, the atmosphere's range, rotor speed 50-130 %, 300 kt, -4..8 g,
+    360 deg/s): the result's ``outcome`` is then ``ground impact`` or ``envelope exceeded`` and its
+    ``message`` names the limit.  Other outcomes: ``completed``, ``diverged`` (a non-finite or
+    runaway state), ``interrupted``.  ``ground_elevation`` (ft): the terrain of this run (default
+    the helicopter's, 0 ft unless set), also for ground contact, ground effect, and the height the
+    wind and the turbulence see.  A start outside the envelope (e.g. below the terrain: a trim at
+    0 ft has its skids under a ground at 0 ft) is refused; ``Envelope(ground=False)`` runs without a
+    ground, as the paper's responses far from it.
 
     Every run goes through the compiled loop (:mod:`helidyn.integrate.loop`): the pilot's inputs
     are evaluated as arrays, the wind profile, the turbulence and the built-in events as data.
@@ -176,6 +199,15 @@ def simulate(
         raise ValueError(f"output_format {output_format!r}: use one of {', '.join(FORMATS)}")
     n = int(round(duration / dt))
     prm = heli.prm.copy()
+    envelope = Envelope() if envelope is None else envelope
+    if not isinstance(envelope, Envelope):
+        raise ValueError(f"envelope must be a helidyn.integrate.envelope.Envelope; got {envelope!r}")
+    if ground_elevation is not None:
+        if not math.isfinite(ground_elevation):
+            raise ValueError(f"ground_elevation = {ground_elevation!r} ft: must be a finite number")
+        prm[P_GROUND_ELEV] = float(ground_elevation)
+    ground_elevation = float(prm[P_GROUND_ELEV])
+    _check_start(x0, u0, prm, envelope)
     if turbulence is not None and abs(turbulence.dt - dt) > 1e-12 * dt:
         raise ValueError(f"turbulence dt = {turbulence.dt} s differs from the run's dt = {dt} s")
     scheduled = _event_steps(events, dt)
@@ -204,6 +236,8 @@ def simulate(
         },
         "wind": None if wind is None else repr(wind),
         "events": [e[0] for e in events],
+        "terrain_ft": ground_elevation if envelope.ground else None,
+        "envelope": envelope.describe(),
         "output": {"every_steps": every, "rate_hz": 1.0 / (every * dt), "format": output_format},
         **(meta or {}),
     }
@@ -248,7 +282,7 @@ def simulate(
     info["loop"] = "compiled" if compiled else "python (reference)"
     try:
         with StopFlag() as flag:
-            success, message = run(
+            outcome, message = run(
                 heli,
                 prm,
                 x0,
@@ -262,6 +296,7 @@ def simulate(
                 turbulence,
                 tdata,
                 ground_elevation,
+                envelope,
                 sink,
                 flag,
                 progress,
@@ -269,9 +304,11 @@ def simulate(
             )
     finally:
         sink.close()
+    success = outcome == "completed"
     info.update(
         {
             "success": success,
+            "outcome": outcome,
             "message": message,
             "clipped_control_samples": clipped,
             "t_end_s": sink.t_last,
@@ -290,7 +327,29 @@ def simulate(
         json_path,
         loader=None if sink.in_memory else sink.loader(),
         output_path=out_path,
+        outcome=outcome,
     )
+
+
+def _check_start(x0, u0, prm, envelope):
+    """Refuse a start outside the envelope (one line saying which limit and what to do)."""
+    xd, dg = np.empty(NX), np.empty(NDIAG)
+    u = np.zeros(NU_GUST)
+    u[:NU] = u0[:NU]
+    x = as_core_array(x0)
+    derivatives_state(0.0, x, u, prm, xd, dg)
+    code = envelope_check(x, dg, prm, envelope.array())
+    if code == INSIDE:
+        return
+    if code == GROUND_IMPACT:
+        depth = float(lowest_point_depth(x, prm))
+        raise ValueError(
+            f"the start at altitude {-x0[X_ZD]:.1f} ft has the helicopter's lowest point {depth:.1f} ft below the "
+            f"terrain at {prm[P_GROUND_ELEV]:.1f} ft: start higher (e.g. --altitude 500ft), lower the terrain "
+            "(--terrain; in Python ground_elevation=) or run without a ground (--terrain none; in Python "
+            "envelope=Envelope(ground=False))"
+        )
+    raise ValueError("the start is outside the flight envelope: " + describe_violation(code, 0.0, x, dg, prm, envelope))
 
 
 def _run_compiled(
@@ -307,6 +366,7 @@ def _run_compiled(
     turbulence,
     tdata,
     ground,
+    envelope,
     sink,
     flag,
     progress,
@@ -341,12 +401,13 @@ def _run_compiled(
     rows_cap = chunk // every + 2
     xs, us_out = np.zeros((rows_cap, NX)), np.zeros((rows_cap, nu))
     dgs, rows_k = np.zeros((rows_cap, NDIAG_PUBLIC)), np.zeros(rows_cap, dtype=np.int64)
+    envlim = envelope.array()
     k0 = 0
     while k0 <= n:
         kstop = min(k0 + chunk, n + 1)
         us = pilot_controls(k0, kstop - 1)
         noise = turbulence.draw_noise(kstop - k0 + 1) if turbulence is not None else np.zeros((1, 8))
-        status, k, r, npos = run_chunk(
+        status, code, k, r, npos = run_chunk(
             x,
             us,
             prm,
@@ -356,6 +417,7 @@ def _run_compiled(
             n,
             every,
             RUNAWAY_LIMITS,
+            envlim,
             ev_k,
             ev_slot,
             ev_val,
@@ -382,13 +444,15 @@ def _run_compiled(
         sink.add(rows_k[:r] * dt, xs[:r], us_out[:r], dgs[:r])
         if progress is not None:
             progress(min(k, n) * dt, n * dt)
+        if status == OUTSIDE:
+            return outcome_of(code), describe_violation(code, k * dt, x, diag, prm, envelope)
         if status == DIVERGED:
             msg = check_state((k + 1) * dt, work[5], STATE_NAMES, RUNAWAY_LIMITS)
-            return False, f"simulation diverged: {msg}; the history up to t = {k * dt:.3f} s is kept"
+            return "diverged", f"simulation diverged: {msg}; the history up to t = {k * dt:.3f} s is kept"
         k0 = kstop
         if flag.stop and k0 <= n:
-            return False, f"interrupted at t = {(k0 - 1) * dt:.3f} s"
-    return True, "completed"
+            return "interrupted", f"interrupted at t = {(k0 - 1) * dt:.3f} s"
+    return "completed", "completed"
 
 
 def _run_reference(
@@ -405,6 +469,7 @@ def _run_reference(
     turbulence,
     tdata,
     ground,
+    envelope,
     sink,
     flag,
     progress,
@@ -436,6 +501,7 @@ def _run_reference(
                 rows.clear()
 
     x = x0.copy()
+    envlim = envelope.array()
     for k in range(n + 1):
         t = k * dt
         ctx.t = t
@@ -450,8 +516,12 @@ def _run_reference(
                 u[U_GUST:] = turbulence.step(mean_air_speed(x, prm), max(h_agl, 10.0))
         u[:NU] = pilot_controls(k, k)[0]
         derivatives_core(t, x, u, prm, xd, dg)
-        if k % every == 0 or k == n:
+        code = envelope_check(x, dg, prm, envlim)
+        if k % every == 0 or k == n or code != INSIDE:
             keep(t, x, u)
+        if code != INSIDE:
+            emit()
+            return outcome_of(code), describe_violation(code, t, x, dg, prm, envelope)
         if len(rows_t) >= chunk or k == n:
             emit()
             if progress is not None:
@@ -462,7 +532,7 @@ def _run_reference(
             if k % every != 0:
                 keep(t, x, u)
             emit()
-            return False, f"interrupted at t = {t:.3f} s"
+            return "interrupted", f"interrupted at t = {t:.3f} s"
         # the one RK4 with the controls held over the step; stage 1 is the evaluation above
         xn = rk4_step(state_derivative, t, x, u, dt, k1=xd.copy())
         msg = check_state(t + dt, xn, STATE_NAMES, RUNAWAY_LIMITS)
@@ -470,10 +540,10 @@ def _run_reference(
             if k % every != 0:
                 keep(t, x, u)
             emit()
-            return False, f"simulation diverged: {msg}; the history up to t = {t:.3f} s is kept"
+            return "diverged", f"simulation diverged: {msg}; the history up to t = {t:.3f} s is kept"
         x = xn
     emit()
-    return True, "completed"
+    return "completed", "completed"
 
 
 def linear_response(lm, history: TimeHistory, inputs):

@@ -253,6 +253,7 @@ def _linear_vs_nonlinear():
     from helidyn.analysis.linearize import linearize_6dof, linearize_full, residualize
     from helidyn.analysis.trim import trim
     from helidyn.config.loader import load_aircraft
+    from helidyn.integrate.envelope import Envelope
     from helidyn.model.helicopter import Helicopter
     from helidyn.sim.inputs import ControlInputs, Doublet
     from helidyn.sim.run import linear_response, simulate
@@ -260,7 +261,7 @@ def _linear_vs_nonlinear():
 
     tr = trim(Helicopter(load_aircraft()), airspeed=60 * FPS_PER_KT)
     inp = ControlInputs(lon=Doublet(start=0.5, amplitude=0.1, width=1.0))
-    h = simulate(tr, 4.0, inputs=inp, dt=0.005)
+    h = simulate(tr, 4.0, inputs=inp, dt=0.005, envelope=Envelope(ground=False))  # sea level, no ground
     lin = linear_response(linearize_full(tr), h, inp)
     peak = np.max(np.abs(h["q"] - tr.x[X_Q]))
     err = float(np.max(np.abs(lin["q"] - h["q"])) / peak)

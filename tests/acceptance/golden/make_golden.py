@@ -23,6 +23,9 @@ FPS_PER_KT = 1.6878098571011957
 def compute() -> dict:
     import helidyn as hd
 
+    # the runs are at sea level, far from any ground (the flight envelope's ground came later)
+    FAR = hd.Envelope(ground=False)
+
     out: dict = {}
     heli = hd.load_helicopter()
     trims = {}
@@ -53,15 +56,15 @@ def compute() -> dict:
     from helidyn.sim.inputs import Doublet  # the signal library (stable path: helidyn.sim.inputs)
 
     inp = hd.ControlInputs(lon=Doublet(start=1.0, amplitude=0.5, width=1.0))
-    bare = hd.simulate(tr60, 10.0, inputs=inp)
+    bare = hd.simulate(tr60, 10.0, inputs=inp, envelope=FAR)
     out["run_bare_states"] = bare.states()
     out["run_bare_power"] = np.asarray(bare["power_hp"])
     heli_s = hd.load_helicopter(scas="ah1g_example")
     tr60s = hd.trim(heli_s, airspeed=60 * FPS_PER_KT)
-    scas = hd.simulate(tr60s, 10.0, inputs=inp)
+    scas = hd.simulate(tr60s, 10.0, inputs=inp, envelope=FAR)
     out["run_scas_states"] = scas.states()
     turb = hd.DrydenTurbulence(0.01, seed=7, severity="moderate", rotor_radius_ft=heli_s.aircraft.main_rotor.radius)
-    tur = hd.simulate(tr60s, 10.0, inputs=inp, turbulence=turb)
+    tur = hd.simulate(tr60s, 10.0, inputs=inp, turbulence=turb, envelope=FAR)
     out["run_turb_states"] = tur.states()
     # a batch: four vehicles from the 0/60/100/140 kt trims with a collective pulse on two
     xs0 = np.array([trims[v].x for v in (0, 60, 100, 140)])
@@ -69,7 +72,7 @@ def compute() -> dict:
     ctl = np.repeat(np.array([trims[v].u for v in (0, 60, 100, 140)])[:, None, :], n + 1, axis=1)
     ctl[1, 50:100, 1] += 0.3
     ctl[3, 20:60, 2] -= 0.2
-    xs, dg, done = hd.batch_simulate(heli.prm, xs0, ctl, 0.01)
+    xs, dg, done, _ = hd.batch_simulate(heli.prm, xs0, ctl, 0.01, envelope=FAR)
     out["batch_states"] = xs
     out["batch_done"] = np.asarray(done)
     return out

@@ -19,6 +19,23 @@ def add_parser(subparsers):
     )
     add_common_options(p, formats=("csv", "parquet"))  # the history's file: CSV, or Parquet (needs pyarrow)
     add_condition_options(p)
+    # a run has a ground (the terrain, 0 ft unless --terrain): it starts above it by default
+    p.set_defaults(altitude="500ft")
+    p.add_argument(
+        "--terrain",
+        default="0ft",
+        metavar="ELEVATION|none",
+        help="terrain elevation, e.g. 0ft (the default); the run ends when the skids reach it; "
+        "none: no ground (flight far from any ground)",
+    )
+    p.add_argument(
+        "--limit",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a limit of the flight envelope that ends the run: rotor_speed_max=130%%, rotor_speed_min=50%%, "
+        "airspeed_max=300kt, load_factor_max=8g, load_factor_min=-4g, angular_rate_max=360deg/s (the "
+        "defaults); repeatable",
+    )
     p.add_argument("--duration", default="10s", help="simulated time, e.g. 10s")
     p.add_argument("--dt", default="0.01s", help="integration step (RK4), e.g. 0.01s")
     p.add_argument("--input", action="append", metavar="CONTROL=KIND,key=value,...", help="pilot input; repeatable")
@@ -67,6 +84,29 @@ def parse_input(spec, travel):
         raise CliError(f"--input {spec!r}: {exc}") from None
 
 
+#: exit code of each run outcome: 0 completed, 130 interrupted (as Ctrl-C), 1 any other end
+OUTCOME_EXIT_CODES = {"completed": 0, "ground impact": 1, "envelope exceeded": 1, "diverged": 1, "interrupted": 130}
+
+
+def envelope_from_args(args):
+    """``(Envelope, terrain elevation ft or None)`` of ``--terrain`` and ``--limit``."""
+    from helidyn.integrate.envelope import Envelope
+
+    text = str(args.terrain).strip()
+    ground = text.lower() != "none"
+    terrain = quantity(text, "length", "ft", "--terrain") if ground else None
+    limits = {}
+    for item in args.limit or ():
+        if "=" not in item:
+            raise CliError(f"--limit {item!r}: write NAME=VALUE, e.g. --limit rotor_speed_max=120%")
+        k, v = item.split("=", 1)
+        limits[k.strip()] = v.strip()
+    try:
+        return Envelope.from_user(ground=ground, **limits), terrain
+    except ValueError as exc:
+        raise CliError(f"--limit: {exc}") from None
+
+
 def run(args) -> int:
     from helidyn.model.controls import full_travel
     from helidyn.sim.inputs import ControlInputs
@@ -90,6 +130,7 @@ def run(args) -> int:
     if args.output_every is not None and args.output_every < 1:
         raise CliError(f"--output-every {args.output_every}: must be an integer >= 1 (steps)")
     rate = None if args.output_rate is None else quantity(args.output_rate, "frequency", "Hz", "--output-rate")
+    envelope, terrain = envelope_from_args(args)
     heli = helicopter(args)
     res = trim_from_args(args, heli)
     travel = full_travel(heli.aircraft)
@@ -139,6 +180,8 @@ def run(args) -> int:
             columns=cols,
             output_format=args.format,
             in_memory=False if not args.plot else None,
+            envelope=envelope,
+            ground_elevation=terrain,
         )
     except ValueError as exc:
         raise CliError(str(exc)) from None
@@ -146,6 +189,8 @@ def run(args) -> int:
         print(file=sys.stderr)
         print(f"simulation from {res.condition.describe()}: {hist.message}; {hist.meta['rows']} rows")
         print(f"written: {hist.output_path}, {hist.json_path}")
+    elif not hist.success:  # --quiet still says when a run did not complete
+        print(f"helidyn: {hist.outcome}: {hist.message}", file=sys.stderr)
     if args.plot:
         from helidyn.analysis.linearize import linearize_full
         from helidyn.io.plots import plot_comparison
@@ -155,4 +200,4 @@ def run(args) -> int:
         png = plot_comparison(hist, lin, Path(out) / "simulation.png", res.condition.describe())
         if not args.quiet:
             print(f"plot: {png}")
-    return 0 if hist.success else 1
+    return OUTCOME_EXIT_CODES[hist.outcome]
