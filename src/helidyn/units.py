@@ -92,7 +92,16 @@ _QUANTITY_UNITS = {
     "weight": {"": 1.0, "lb": 1.0},
 }
 
+#: the largest magnitude of a quantity (internal unit): nothing the model computes comes near it
+MAX_MAGNITUDE = 1e12
+
 _NUM_RE = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([A-Za-z/]*)\s*$")
+
+
+def _shown(text, limit=40):
+    """``repr(text)`` for an error message, at most about ``limit`` characters."""
+    r = repr(text) if not isinstance(text, int) or abs(text) < 10**limit else "a number of more than 40 digits"
+    return r if len(r) <= limit else f"{r[: limit - 12]}...{r[-8:]}"
 
 
 def parse_quantity(text, kind, default_unit=""):
@@ -102,19 +111,26 @@ def parse_quantity(text, kind, default_unit=""):
     number takes ``default_unit``.  Raises ``ValueError`` with the accepted
     units when the text cannot be read.
     """
+    if not isinstance(kind, str) or kind not in _QUANTITY_UNITS:
+        raise ValueError(f"unknown kind of quantity {_shown(kind)}; kinds: {', '.join(_QUANTITY_UNITS)}")
     units = _QUANTITY_UNITS[kind]
+    if isinstance(text, bool):
+        raise ValueError(f"{_shown(text)} is not a {kind}; write a number with an optional unit")
     if isinstance(text, (int, float)):
-        value, unit = float(text), default_unit
+        value, unit = (float(text) if abs(text) < 1e300 else math.inf), default_unit
     else:
         m = _NUM_RE.match(str(text))
         if not m:
             raise ValueError(
-                f"cannot read {text!r} as a {kind}; write a number with an "
+                f"cannot read {_shown(text)} as a {kind}; write a number with an "
                 f"optional unit, one of: {', '.join(u for u in units if u)}"
             )
         value, unit = float(m.group(1)), (m.group(2) or default_unit)
     if unit not in units:
-        raise ValueError(f"unknown {kind} unit {unit!r} in {text!r}; allowed: {', '.join(u for u in units if u)}")
-    if not math.isfinite(value):
-        raise ValueError(f"{text!r} is not a finite {kind}")
-    return value * units[unit]
+        raise ValueError(
+            f"unknown {kind} unit {_shown(unit)} in {_shown(text)}; allowed: {', '.join(u for u in units if u)}"
+        )
+    value *= units[unit]
+    if not math.isfinite(value) or abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"{_shown(text)} is not a finite {kind} of at most {MAX_MAGNITUDE:g} in magnitude")
+    return value

@@ -34,17 +34,123 @@ LOCK_TOL = 0.01
 _META_KEYS = {"value", "unit", "symbol", "mnemonic", "name", "source", "note"}
 
 
+#: the largest magnitude a number of a configuration may have (no helicopter parameter comes near
+#: it in the file's units; it keeps every product and power of the checks finite)
+MAX_MAGNITUDE = 1e12
+#: how deep arrays and tables of a TOML file may nest (an aircraft file needs 3 levels)
+MAX_NESTING = 32
+#: the longest value an error message repeats (a longer one is shortened with "...")
+MAX_SHOWN = 60
+
+
 class ConfigError(ValueError):
     """A configuration problem, with the file, key and value it concerns."""
 
     def __init__(self, file, key, value, allowed):
         self.file, self.key, self.value, self.allowed = file, key, value, allowed
         where = f"{file}: " if file else ""
-        val = "" if value is _MISSING else f" = {value!r}"
+        val = "" if value is _MISSING else f" = {shown(value)}"
         super().__init__(f"{where}{key}{val}: {allowed}")
 
 
 _MISSING = object()
+
+
+def shown(value, limit=MAX_SHOWN) -> str:
+    """``repr(value)`` for an error message, shortened to about ``limit`` characters.
+
+    A value of thousands of digits or of deeply nested brackets is shown by its beginning, its length
+    and its end, so the message stays one readable line (and ``repr`` never recurses deeply)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        digits = len(str(abs(value))) if value.bit_length() < 14000 else None
+        return f"an integer of {digits} digits" if digits else "an integer of more than 4000 digits"
+    if isinstance(value, (list, tuple, dict)) and _depth(value) > 4:
+        return f"a {type(value).__name__} nested {_depth(value)} levels deep"
+    text = repr(value)
+    if len(text) > limit:
+        text = f"{text[: limit // 2]}...{text[-limit // 4 :]} ({len(text)} characters)"
+    return text
+
+
+def _depth(obj) -> int:
+    """How deep lists and dicts nest in ``obj`` (0 for a scalar); iterative, so never a RecursionError."""
+    deepest, stack = 0, [(obj, 0)]
+    while stack:
+        o, d = stack.pop()
+        if isinstance(o, dict):
+            o = list(o.values())
+        if isinstance(o, (list, tuple)):
+            deepest = max(deepest, d + 1)
+            if d + 1 <= MAX_NESTING + 1:
+                stack.extend((x, d + 1) for x in o)
+    return deepest
+
+
+def read_text_file(path, hint="") -> str:
+    """The text of a UTF-8 file; every failure one :class:`ConfigError` naming the file and what is wrong.
+
+    ``hint`` (e.g. ``"built-in aircraft: ah1g, bo105"``) is added in parentheses when the path is not a
+    file.  A UTF-8 byte-order mark is dropped.  This is the one place where configuration files
+    (aircraft, SCAS, study) are read.
+    """
+    p = Path(path)
+    more = f" ({hint})" if hint else ""
+    try:
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise ConfigError(str(p), "file", _MISSING, f"no such file{more}") from None
+    except IsADirectoryError:
+        raise ConfigError(str(p), "file", _MISSING, f"is a directory, not a file{more}") from None
+    except PermissionError:
+        raise ConfigError(str(p), "file", _MISSING, "cannot be read: permission denied") from None
+    except OSError as exc:
+        reason = (exc.strerror or "input/output error").lower()
+        raise ConfigError(str(p), "file", _MISSING, f"cannot be read: {reason}") from None
+    return decode_text(data, str(p))
+
+
+def decode_text(data: bytes, label: str) -> str:
+    """UTF-8 bytes -> text (a byte-order mark dropped); anything else is a ConfigError naming ``label``."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise ConfigError(label, "file", _MISSING, "is UTF-16 text; save it as UTF-8")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            label,
+            "file",
+            _MISSING,
+            f"is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start}); save it as UTF-8",
+        ) from None
+
+
+def parse_toml(text: str, label: str) -> dict:
+    """The TOML document ``text`` of file ``label``; invalid TOML, or arrays and tables nested deeper
+    than :data:`MAX_NESTING`, is a ConfigError naming the file."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(label, "TOML", _MISSING, f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(
+            label, "TOML", _MISSING, f"arrays or tables nested too deeply; at most {MAX_NESTING} levels allowed"
+        ) from None
+    if _depth(data) > MAX_NESTING:
+        raise ConfigError(
+            label, "TOML", _MISSING, f"arrays or tables nested too deeply; at most {MAX_NESTING} levels allowed"
+        )
+    return data
+
+
+def finite_number(value) -> float | None:
+    """``value`` as a float when it is a real number (not a bool) of at most :data:`MAX_MAGNITUDE`, else None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        x = float(value)
+    except OverflowError:
+        return None
+    return x if math.isfinite(x) and abs(x) <= MAX_MAGNITUDE else None
 
 
 def _section_class(section: str):
@@ -133,6 +239,19 @@ def as_dict(ac: Aircraft) -> dict:
     return {s: dataclasses.asdict(getattr(ac, s)) for s in SECTIONS}
 
 
+def magnitude_note(value) -> str:
+    """What to add to the allowed values when ``value`` holds a number too large in magnitude."""
+    items = value if isinstance(value, (list, tuple)) else [value]
+    big = any(
+        isinstance(v, (int, float))
+        and not isinstance(v, bool)
+        and not (isinstance(v, float) and not math.isfinite(v))  # inf and nan are simply not finite
+        and abs(v) > MAX_MAGNITUDE
+        for v in items
+    )
+    return f", at most {MAX_MAGNITUDE:g} in magnitude" if big else ""
+
+
 def _check_value(file, section, prm: Param, raw):
     key = f"{section}.{prm.key}"
     value = raw
@@ -164,21 +283,19 @@ def _check_value(file, section, prm: Param, raw):
         if (
             not isinstance(value, (list, tuple))
             or len(value) != 4
-            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)
+            or not all(finite_number(v) is not None for v in value)
         ):
-            raise ConfigError(file, key, value, prm.allowed())
+            raise ConfigError(file, key, value, prm.allowed() + magnitude_note(value))
         return tuple(float(v) for v in value)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(file, key, value, prm.allowed())
+    x = finite_number(value)
+    if x is None:
+        raise ConfigError(file, key, value, prm.allowed() + magnitude_note(value))
     if prm.kind == "int":
-        if isinstance(value, float):
-            if not value.is_integer():
-                raise ConfigError(file, key, value, prm.allowed())
-            value = int(value)
+        if not x.is_integer():
+            raise ConfigError(file, key, value, prm.allowed())
+        value = int(x)
     else:
-        value = float(value)
-    if not math.isfinite(value):
-        raise ConfigError(file, key, value, prm.allowed())
+        value = x
     too_low = value <= prm.lo if prm.lo_open else value < prm.lo
     too_high = value >= prm.hi if prm.hi_open else value > prm.hi
     if too_low or too_high:
@@ -303,19 +420,12 @@ def load_aircraft(path: str | Path | None = None, overrides: Mapping[str, Any] |
     """
     if path is None or str(path).lower() in BUILTIN:
         fname = BUILTIN[str(path or "ah1g").lower()]
-        text = resources.files("helidyn.config").joinpath("data", fname).read_text()
+        text = resources.files("helidyn.config").joinpath("data", fname).read_text(encoding="utf-8")
         label = f"<built-in {fname}>"
     else:
-        p = Path(path)
-        if not p.is_file():
-            raise ConfigError(str(p), "file", _MISSING, "no such file (built-in aircraft: " + ", ".join(BUILTIN) + ")")
-        text = p.read_text()
-        label = str(p)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(label, "TOML", _MISSING, f"not valid TOML: {exc}") from None
-    ac = from_dict(data, source=label)
+        text = read_text_file(path, "built-in aircraft: " + ", ".join(BUILTIN))
+        label = str(Path(path))
+    ac = from_dict(parse_toml(text, label), source=label)
     return ac.replace(overrides) if overrides else ac
 
 

@@ -8,13 +8,13 @@ a configuration into the model's parameter vector.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from helidyn.config.loader import MAX_MAGNITUDE, ConfigError, parse_toml, read_text_file, shown
 from helidyn.model.indices import SCAS_MAX_BREAKPOINTS
 from helidyn.model.layout import COCKPIT_CONTROLS as CONTROLS
 from helidyn.model.layout import FEEDBACK_STATES as FEEDBACK
@@ -58,15 +58,18 @@ class ScasConfig:
 
 
 def _err(file, key, value, allowed):
-    return ScasError(f"{file}: {key} = {value!r}: {allowed}")
+    return ScasError(f"{file}: {key} = {shown(value)}: {allowed}")
 
 
 def _num(file, key, v, positive=False, allow_inf=False):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise _err(file, key, v, "must be a number")
-    v = float(v)
-    if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise _err(file, key, v, "must be a finite number")
+    try:
+        v = float(v)
+    except OverflowError:
+        v = math.copysign(math.inf, v)
+    if math.isnan(v) or (math.isinf(v) and not allow_inf) or (math.isfinite(v) and abs(v) > MAX_MAGNITUDE):
+        raise _err(file, key, v, f"must be a finite number of at most {MAX_MAGNITUDE:g} in magnitude")
     if positive and v < 0:
         raise _err(file, key, v, "must be >= 0")
     return v
@@ -155,16 +158,13 @@ def scas_from_dict(d, file="<dict>"):
 
 def load_scas(path):
     """Load a SCAS file (path or built-in name, e.g. ``"ah1g_example"``)."""
-    if str(path) in BUILTIN:
-        text = resources.files("helidyn.config").joinpath("data", BUILTIN[str(path)]).read_text()
-        label = f"<built-in {BUILTIN[str(path)]}>"
-    else:
-        pth = Path(path)
-        if not pth.is_file():
-            raise ScasError(f"{pth}: file: no such file (built-in SCAS: {', '.join(BUILTIN)})")
-        text, label = pth.read_text(), str(pth)
     try:
-        d = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScasError(f"{label}: TOML: not valid TOML: {exc}") from None
+        if str(path) in BUILTIN:
+            text = resources.files("helidyn.config").joinpath("data", BUILTIN[str(path)]).read_text(encoding="utf-8")
+            label = f"<built-in {BUILTIN[str(path)]}>"
+        else:
+            text, label = read_text_file(path, f"built-in SCAS: {', '.join(BUILTIN)}"), str(Path(path))
+        d = parse_toml(text, label)
+    except ConfigError as exc:
+        raise ScasError(str(exc)) from None
     return scas_from_dict(d, label)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from helidyn.config.loader import shown
+
 
 class StudyError(ValueError):
     """A study-file problem, naming the file, the key, the value and what is allowed."""
@@ -9,7 +11,7 @@ class StudyError(ValueError):
     def __init__(self, file, key, value=None, allowed="", *, has_value=True):
         self.file, self.key, self.value, self.allowed = file, key, value, allowed
         where = f"{file}: " if file else ""
-        val = f" = {value!r}" if has_value else ""
+        val = f" = {shown(value)}" if has_value else ""
         super().__init__(f"{where}{key}{val}: {allowed}")
 
 

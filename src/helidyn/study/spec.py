@@ -14,13 +14,12 @@ import json
 import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from helidyn.config.loader import BUILTIN, ConfigError, load_aircraft
+from helidyn.config.loader import BUILTIN, ConfigError, load_aircraft, parse_toml, read_text_file
 from helidyn.config.schema import SECTIONS
 from helidyn.sim.inputs import CONTROL_NAMES
 from helidyn.sim.inputs.spec import KINDS, from_spec
@@ -86,20 +85,20 @@ def load_study(source: str | Path | Mapping | Study, base_dir: str | Path | None
     if isinstance(source, Mapping):
         return Study(_normalise(dict(source), "<dict>", Path(base_dir or os.getcwd()).resolve()), "<dict>", None)
     text_src = str(source)
-    if text_src in BUILTIN_STUDIES:
-        text = resources.files("helidyn.config").joinpath("data", BUILTIN_STUDIES[text_src]).read_text()
-        label = f"<built-in {BUILTIN_STUDIES[text_src]}>"
-        bdir = Path(base_dir or os.getcwd()).resolve()
-    else:
-        p = Path(source)
-        if not p.is_file():
-            raise _missing(str(p), "file", "no such study file (built-in studies: " + ", ".join(BUILTIN_STUDIES) + ")")
-        text, label = p.read_text(), str(p)
-        bdir = Path(base_dir).resolve() if base_dir else p.resolve().parent
     try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise _missing(label, "TOML", f"not valid TOML: {exc}") from None
+        if text_src in BUILTIN_STUDIES:
+            data_dir = resources.files("helidyn.config").joinpath("data")
+            text = data_dir.joinpath(BUILTIN_STUDIES[text_src]).read_text(encoding="utf-8")
+            label = f"<built-in {BUILTIN_STUDIES[text_src]}>"
+            bdir = Path(base_dir or os.getcwd()).resolve()
+        else:
+            p = Path(source)
+            text = read_text_file(p, "built-in studies: " + ", ".join(BUILTIN_STUDIES))
+            label = str(p)
+            bdir = Path(base_dir).resolve() if base_dir else p.resolve().parent
+        data = parse_toml(text, label)
+    except ConfigError as exc:
+        raise _missing(exc.file, exc.key, exc.allowed) from None
     return Study(_normalise(data, label, bdir), label, text)
 
 
@@ -117,6 +116,25 @@ def _file_sha(path):
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+def _referenced_file(file, key, v, bdir, what, builtin):
+    """The absolute path of a file the study names (relative to the study file's directory)."""
+    try:
+        p = (bdir / v).resolve()
+        exists = p.exists()
+    except (OSError, ValueError):  # a NUL character, a name too long for the system ...
+        exists = False
+    if not exists:
+        raise StudyError(file, key, v, f"no such {what} file ({bdir / v}); built-in: " + ", ".join(builtin))
+    return p
+
+
+def _sha_of(file, key, v, p):
+    try:
+        return _file_sha(p)
+    except OSError as exc:
+        raise StudyError(file, key, v, f"cannot be read: {(exc.strerror or 'input/output error').lower()}") from None
+
+
 def _resolve_aircraft(file, key, v, bdir):
     if v is None:
         v = "ah1g"
@@ -125,14 +143,14 @@ def _resolve_aircraft(file, key, v, bdir):
     if v.lower() in BUILTIN:
         src, sha = v.lower(), None
     else:
-        p = (bdir / v).resolve()
-        if not p.is_file():
-            raise StudyError(file, key, v, f"no such aircraft file ({p}); built-in: " + ", ".join(BUILTIN))
-        src, sha = str(p), _file_sha(p)
+        p = _referenced_file(file, key, v, bdir, "aircraft", BUILTIN)
+        src, sha = str(p), None
     try:
         ac = load_aircraft(src)
     except ConfigError as exc:
         raise StudyError(file, key, v, f"the aircraft does not load: {exc}") from None
+    if src not in BUILTIN:
+        sha = _sha_of(file, key, v, src)
     return {"source": src, "sha256": sha}, ac
 
 
@@ -146,14 +164,14 @@ def _resolve_scas(file, key, v, bdir):
     if v in BUILTIN:
         src, sha = v, None
     else:
-        p = (bdir / v).resolve()
-        if not p.is_file():
-            raise StudyError(file, key, v, f"no such SCAS file ({p}); built-in: " + ", ".join(BUILTIN))
-        src, sha = str(p), _file_sha(p)
+        p = _referenced_file(file, key, v, bdir, "SCAS", BUILTIN)
+        src, sha = str(p), None
     try:
         load_scas(src)
     except ValueError as exc:
         raise StudyError(file, key, v, f"the SCAS configuration does not load: {exc}") from None
+    if src not in BUILTIN:
+        sha = _sha_of(file, key, v, src)
     return {"source": src, "sha256": sha}
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from helidyn.config.loader import finite_number, magnitude_note
 from helidyn.config.schema import ALIASES, all_params, lookup
 from helidyn.study.errors import StudyError, _check_keys, _missing
 from helidyn.units import FPS_PER_KT, RAD_PER_DEG, parse_quantity
@@ -71,7 +72,8 @@ DISTRIBUTIONS = {
 
 
 def _is_num(v):
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+    """A real number (not a bool), finite and of at most MAX_MAGNITUDE (an integer of 400 digits is not)."""
+    return finite_number(v) is not None
 
 
 def _classify(file, key, name, inputs):
@@ -114,7 +116,7 @@ def _value(file, key, kind, info, v, inputs, check_range=True):
             return v
         if c.kind is None:
             if not _is_num(v):
-                raise StudyError(file, key, v, f"a finite number ({c.unit})")
+                raise StudyError(file, key, v, f"a finite number ({c.unit}){magnitude_note(v)}")
             return float(v)
         if isinstance(v, str):
             try:
@@ -122,7 +124,9 @@ def _value(file, key, kind, info, v, inputs, check_range=True):
             except ValueError as exc:
                 raise StudyError(file, key, v, f"a number in {c.unit} or a quantity with a unit: {exc}") from None
         if not _is_num(v):
-            raise StudyError(file, key, v, f"a finite number ({c.unit}) or a quantity such as '10{c.unit}'")
+            raise StudyError(
+                file, key, v, f"a finite number ({c.unit}) or a quantity such as '10{c.unit}'{magnitude_note(v)}"
+            )
         if check_range and c.column == "airspeed_kt" and v < 0:
             raise StudyError(file, key, v, "an airspeed >= 0 kt (use sideslip = 180 for rearward flight)")
         return float(v)
@@ -149,7 +153,7 @@ def _value(file, key, kind, info, v, inputs, check_range=True):
             raise StudyError(file, key, v, prm.allowed())
         return v
     if not _is_num(v):
-        raise StudyError(file, key, v, f"{prm.allowed()} ({prm.unit})")
+        raise StudyError(file, key, v, f"{prm.allowed()} ({prm.unit}){magnitude_note(v)}")
     if prm.kind == "int":
         if float(v) != int(v):
             raise StudyError(file, key, v, f"{prm.allowed()} ({prm.unit})")

@@ -662,7 +662,7 @@ def _read_csv_columns(
         raise ValueError(f"{where} does not exist; give the path of an existing CSV file") from None
     except IsADirectoryError:
         raise ValueError(f"{where} is a directory; give the path of a CSV file") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+    except (OSError, ValueError, csv.Error) as exc:  # ValueError: undecodable text, a NUL in the path
         raise ValueError(f"{where} cannot be read as UTF-8 CSV text: {exc}") from None
 
     rows = [(n, row) for n, row in rows if any(row) and not row[0].startswith("#")]

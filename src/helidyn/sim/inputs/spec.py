@@ -7,6 +7,8 @@ command line.  An ``amplitude`` may be given as a percentage of the control's fu
 
 from __future__ import annotations
 
+import inspect
+import math
 import re
 from typing import Any
 
@@ -54,9 +56,21 @@ def from_spec(kind: str, params: dict[str, Any], travel_in: float) -> Input:
 
     Raises ``ValueError`` with one line naming the kind, parameter or value and what is allowed.
     """
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise ValueError(f"input kind {kind!r} is not one of {', '.join(KINDS)}")
     kw = dict(params)
+    names = parameters(kind)
+    for k in kw:
+        if k not in names or k == "percent_of":
+            raise ValueError(f"{kind} input: unknown parameter {k!r}; allowed: {', '.join(names)}")
+    missing = [k for k, p in names.items() if p.default is inspect.Parameter.empty and k not in kw]
+    if missing:
+        raise ValueError(
+            f"{kind} input: missing {', '.join(missing)}; a {kind} input needs {', '.join(required(kind))}"
+        )
+    for k, v in kw.items():
+        if isinstance(v, str) and k not in TEXT_PARAMETERS.get(kind, ()) and not (k == "amplitude" and "%" in v):
+            kw[k] = _number_with_unit(k, v.strip())
     amp = kw.get("amplitude")
     if isinstance(amp, str) and amp.strip().endswith("%"):
         try:
@@ -66,8 +80,19 @@ def from_spec(kind: str, params: dict[str, Any], travel_in: float) -> Input:
         kw["percent_of"] = travel_in
     try:
         return KINDS[kind](**kw)
-    except TypeError as exc:
+    except TypeError as exc:  # pragma: no cover - the parameters are checked above
         raise ValueError(f"{kind} input: {exc}") from None
+
+
+def parameters(kind: str) -> dict[str, inspect.Parameter]:
+    """The parameters an input kind takes (``percent_of`` is set from a ``"N%"`` amplitude)."""
+    sig = inspect.signature(KINDS[kind])
+    return {k: p for k, p in sig.parameters.items() if k != "percent_of"}
+
+
+def required(kind: str) -> list[str]:
+    """The parameters an input kind cannot do without."""
+    return [k for k, p in parameters(kind).items() if p.default is inspect.Parameter.empty]
 
 
 def parse_control_input(text: str, travel: dict[str, float]) -> tuple[str, Input]:
@@ -115,4 +140,7 @@ def _number_with_unit(key: str, text: str) -> Any:
     if unit and unit != allowed:
         hint = f"the unit of {key} is {allowed} (e.g. {key}=1{allowed})" if allowed else f"{key} takes a plain number"
         raise ValueError(f"{key}={text!r}: unit {unit!r} not allowed; {hint}")
-    return float(value)
+    x = float(value)
+    if not math.isfinite(x):
+        raise ValueError(f"{key}={text!r}: not a finite number")
+    return x
