@@ -7,7 +7,10 @@ need it, so building the parser (``helidyn --help``) stays fast.
 
 from __future__ import annotations
 
+import errno
 import json
+import os
+import tempfile
 from pathlib import Path
 
 from helidyn.units import parse_quantity
@@ -15,6 +18,11 @@ from helidyn.units import parse_quantity
 
 class CliError(ValueError):
     """A mistake in the command line: reported as one line on stderr, exit code 2."""
+
+
+class RunFailed(Exception):
+    """A run that could not do what was asked (e.g. the trim did not converge): one line on stderr,
+    exit code 1.  Not a ValueError: the command line itself was fine."""
 
 
 # ----------------------------------------------------------------------------- options
@@ -90,10 +98,17 @@ def quantity(text, kind, default_unit, name):
 
 # ----------------------------------------------------------------------------- aircraft, trim
 def aircraft(args):
-    """The aircraft of ``--aircraft`` with the ``--set`` overrides."""
-    from helidyn.config.loader import load_aircraft
+    """The aircraft of ``--aircraft`` with the ``--set`` overrides (errors in them name ``--set``)."""
+    from helidyn.config.loader import ConfigError, load_aircraft
 
-    return load_aircraft(args.aircraft, overrides=parse_sets(args.set))
+    sets = parse_sets(args.set)
+    ac = load_aircraft(args.aircraft)
+    if not sets:
+        return ac
+    try:
+        return ac.replace(sets)
+    except ConfigError as exc:
+        raise ConfigError("--set", exc.key, exc.value, exc.allowed) from None
 
 
 def helicopter(args, **kwargs):
@@ -121,13 +136,13 @@ def condition(args):
 
 
 def trim_from_args(args, heli=None):
-    """Trim ``heli`` (default: :func:`helicopter`) at :func:`condition`; a failed trim is a CliError."""
+    """Trim ``heli`` (default: :func:`helicopter`) at :func:`condition`; a failed trim is :class:`RunFailed`."""
     from helidyn.analysis.trim import trim
 
     heli = heli or helicopter(args)
     res = trim(heli, condition(args))
     if not res.success:
-        raise CliError(res.summary())
+        raise RunFailed(res.summary())
     return res
 
 
@@ -140,21 +155,89 @@ def linear_model(args):
 
 
 # ----------------------------------------------------------------------------- output
+def output_dir(args, default=None, option="--output"):
+    """The output directory of ``--output`` (or ``default`` when it is not given; None: no output),
+    created and checked to be a writable directory *before* the command computes anything.
+
+    A path that is a file, that cannot be created (under a regular file, in ``/proc`` ...) or whose
+    directory cannot be written is a :class:`CliError` naming the path and the reason.
+    """
+    path = getattr(args, "output", None) or default
+    if path is None:
+        return None
+    return writable_directory(path, option)
+
+
+def writable_directory(path, option="--output") -> Path:
+    """``path`` created if missing (with its parents) and checked to be a directory this process can
+    write; otherwise a :class:`CliError` ``"{option} {path}: <reason>"``."""
+    p = Path(path)
+
+    shown = str(path) if str(path).isprintable() else repr(str(path))
+
+    def fail(reason):
+        return CliError(f"{option} {shown}: {reason}")
+
+    try:
+        if p.exists() and not p.is_dir():
+            raise fail("exists and is not a directory; give a directory")
+        p.mkdir(parents=True, exist_ok=True)
+    except CliError:
+        raise
+    except (FileExistsError, NotADirectoryError):  # a parent is a regular file
+        raise fail(f"cannot be created: {_file_above(p)} is not a directory") from None
+    except OSError as exc:
+        raise fail(f"cannot be created: {_reason(exc)}") from None
+    except ValueError:  # a NUL character in the path
+        raise fail("not a valid path") from None
+    if not p.is_dir():
+        raise fail("exists and is not a directory; give a directory")
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise fail("is not writable")
+    try:  # what access() cannot see: a read-only mount, /proc and /sys, an ACL ...
+        fd, probe = tempfile.mkstemp(prefix=".helidyn-probe-", dir=p)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise fail(f"is not writable: {_reason(exc)}") from None
+    return p
+
+
+def _file_above(p: Path) -> str:
+    """The nearest ancestor of ``p`` that exists but is not a directory (what stops a mkdir)."""
+    for a in p.parents:
+        if a.exists() and not a.is_dir():
+            return str(a)
+    return "a parent"
+
+
+def _reason(exc: OSError) -> str:
+    """The reason of an OSError in words (``permission denied``), without the errno and the path."""
+    if exc.errno == errno.EACCES or exc.errno == errno.EPERM:
+        return "permission denied"
+    if exc.errno == errno.ENOENT:  # the parent exists, yet the system refuses (/proc, /sys)
+        return "the system does not allow files there"
+    if exc.errno == errno.EROFS:
+        return "read-only file system"
+    return (exc.strerror or "input/output error").lower()
+
+
 def write_output(args, name, payload_rows, json_payload):
     """Write ``name.csv`` (rows) or ``name.json`` (``--format json``) into ``--output``; the path, or None."""
     if not args.output:
         return None
-    out = Path(args.output)
-    out.mkdir(parents=True, exist_ok=True)
-    if args.format == "json":
-        path = out / f"{name}.json"
-        path.write_text(json.dumps(json_payload, indent=1, default=str))
-    else:
-        import csv
+    out = output_dir(args)
+    path = out / f"{name}.{'json' if args.format == 'json' else 'csv'}"
+    try:
+        if args.format == "json":
+            path.write_text(json.dumps(json_payload, indent=1, default=str))
+        else:
+            import csv
 
-        path = out / f"{name}.csv"
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            for row in payload_rows:
-                w.writerow(row)
+            with open(path, "w", newline="") as f:
+                w = csv.writer(f)
+                for row in payload_rows:
+                    w.writerow(row)
+    except OSError as exc:
+        raise CliError(f"--output {args.output}: cannot write {path.name}: {_reason(exc)}") from None
     return path

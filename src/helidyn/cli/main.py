@@ -3,7 +3,9 @@
 Every command accepts ``--aircraft FILE`` (or a built-in name), repeated
 ``--set NAME=VALUE`` overrides and ``--quiet``.  Quantities take units:
 ``--speed 60kt``, ``--climb 500fpm``, ``--bank 30deg``.  Errors are one line
-on stderr and exit code 2.
+on stderr: exit code 2 for a usage error, 1 for a run that failed (a trim that
+does not converge), 3 for an internal error, 130 when interrupted
+(docs/howto/errors.md).
 
 This module is the parser, the error handling and the exit codes; each verb is a module of
 :mod:`helidyn.cli.commands` with ``add_parser(subparsers)`` and ``run(args) -> int``, and what
@@ -19,7 +21,7 @@ import os
 import sys
 
 from helidyn.cli.commands import fly, info, linearize, modes, replay, report, simulate, study, sweep, trim, validate
-from helidyn.cli.common import CliError
+from helidyn.cli.common import CliError, RunFailed
 
 EPILOG = """examples:
   helidyn info
@@ -37,7 +39,7 @@ EPILOG = """examples:
 # the verbs of the main parser, in the order of ``helidyn --help``; ``study`` has its own parser
 COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, validate, replay)
 
-__all__ = ["CliError", "COMMANDS", "EPILOG", "announcer", "build_parser", "main", "program"]
+__all__ = ["CliError", "RunFailed", "COMMANDS", "EPILOG", "announcer", "build_parser", "main", "program"]
 
 
 def build_parser():
@@ -81,8 +83,9 @@ def _join_negative_values(argv):
 def main(argv=None, *, program=False) -> int:
     """Run one ``helidyn`` command line (default ``sys.argv[1:]``); returns the exit code.
 
-    0 success; 1 a simulation, flight or replay that did not complete cleanly, or a failed validation;
-    2 a usage error or a one-line error; 3 an internal error; 130 interrupted.  ``--help`` and
+    0 success; 1 a run that failed (a trim that does not converge: :class:`RunFailed`), a simulation,
+    flight or replay that did not complete cleanly, or a failed validation; 2 a usage error or a one-line
+    error; 3 an internal error; 130 interrupted.  ``--help`` and
     ``--version`` return 0.  A compilation by numba (the first run after an install or an upgrade)
     is announced on stderr, with the time it took.
 
@@ -158,6 +161,9 @@ def _run(argv, program=False):
 
     try:
         return args.func(args)
+    except RunFailed as exc:  # the command line was fine; what it asked for could not be done
+        print(f"helidyn: error: {exc}", file=sys.stderr)
+        return 1
     except (ConfigError, CliError, ValueError, ImportError) as exc:
         print(f"helidyn: error: {exc}", file=sys.stderr)
         return 2

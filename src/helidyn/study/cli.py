@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import sys
 from pathlib import Path
 
+from helidyn.cli.common import writable_directory
 from helidyn.study.errors import StudyError
-from helidyn.study.run import StudyRun, resume_study, run_study
+from helidyn.study.run import StudyRun, _SigTerm, resume_study, run_study
 from helidyn.study.spec import load_study
 from helidyn.study.summary import summarize
 
@@ -87,7 +89,8 @@ def main(argv=None) -> int:
     out_dir = None
     try:
         if args.action == "summary":
-            s = summarize(args.dir)
+            with _SigTerm():
+                s = summarize(args.dir)
             if not args.quiet:
                 print(s.text)
                 print("summary files: " + ", ".join(s.files))
@@ -102,6 +105,7 @@ def main(argv=None) -> int:
         if args.action == "run":
             st = load_study(args.file)
             out_dir = args.output or str(Path("out") / "study" / st.name)
+            writable_directory(out_dir, "--output")  # before any case runs
             if not args.quiet:
                 print(
                     f"study {st.name!r}: {st.n_cases} cases in {len(st.spec['groups'])} group"
@@ -121,9 +125,18 @@ def main(argv=None) -> int:
             file=sys.stderr,
         )
         return 130
-    except (StudyError, ValueError, ImportError, OSError) as exc:
+    except (StudyError, ValueError, ImportError) as exc:
         print(f"helidyn: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # a file of the study directory that cannot be written or read
+        print(f"helidyn: error: {_os_error(exc)}", file=sys.stderr)
+        return 2
+
+
+def _os_error(exc: OSError) -> str:
+    """``path: reason`` of an OSError, without its class name or errno."""
+    reason = "permission denied" if exc.errno in (errno.EACCES, errno.EPERM) else (exc.strerror or str(exc)).lower()
+    return f"{exc.filename}: {reason}" if exc.filename else reason
 
 
 if __name__ == "__main__":  # pragma: no cover

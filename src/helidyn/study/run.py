@@ -108,7 +108,8 @@ def run_study(
     writes the plots and statistics (:func:`summarize`) when the study is complete.
 
     Ctrl-C or SIGTERM stops the run after writing every finished case; KeyboardInterrupt is
-    then raised.
+    then raised.  While ``results.parquet`` or the summary is written, they raise it too, leaving the
+    previous file (or none), never a half-written one.
     """
     _need_pyarrow()
     st = load_study(study)
@@ -204,7 +205,8 @@ def _now():
 
 
 class _SigTerm:
-    """SIGTERM -> KeyboardInterrupt in the driver, so a terminated run writes what it finished."""
+    """SIGTERM -> KeyboardInterrupt in the driver, so a terminated run writes what it finished (and
+    the command line reports it as an interruption, exit code 130)."""
 
     def __enter__(self):
         self.old = None
@@ -374,7 +376,8 @@ def _execute(
         results_path = None
         if n_done >= st.n_cases:
             results_path = out / "results.parquet"
-            _write_parquet(results_path, load_results(out))
+            with _SigTerm():  # written atomically; SIGTERM meanwhile: interrupted (resume writes it)
+                _write_parquet(results_path, load_results(out))
     run = StudyRun(
         str(out),
         st.name,
@@ -393,5 +396,6 @@ def _execute(
         failures,
     )
     if want_summary and run.complete:
-        run.summary = summarize(out)
+        with _SigTerm():  # SIGTERM while summarising: interrupted, and no half-written summary/
+            run.summary = summarize(out)
     return run

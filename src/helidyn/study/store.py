@@ -185,7 +185,7 @@ def _pid_alive(pid):
 def _clear(out: Path):
     for name in ("study.json", "study.toml", "manifest.json", "results.parquet"):
         (out / name).unlink(missing_ok=True)
-    for d in ("results", "histories", "summary"):
+    for d in ("results", "histories", "summary", "summary.partial", "summary.partial.old"):
         shutil.rmtree(out / d, ignore_errors=True)
 
 

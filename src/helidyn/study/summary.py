@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import csv
+import os
 import re
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,12 +37,39 @@ def summarize(output_dir: str | Path, confidence: float = 0.95) -> Summary:
     * ``statistics.csv`` / ``statistics.json``: for groups with ``[random]``, per grid point and
       numeric output, n, mean, std, standard error and the ``confidence`` interval of the mean
       over the successful samples; ``montecarlo_<group>.png`` histograms of the main outputs.
+
+    The files are written into ``summary.partial/``, which then replaces ``summary/`` whole: a run
+    stopped meanwhile (Ctrl-C, SIGTERM) leaves the previous complete summary or none, never a
+    half-written one.
     """
     out = Path(output_dir)
     st = _study_of(out)
     table = load_results(out)
-    sdir = out / "summary"
-    sdir.mkdir(exist_ok=True)
+    final = out / "summary"
+    sdir = out / PARTIAL
+    shutil.rmtree(sdir, ignore_errors=True)  # left by a run stopped while it summarised
+    sdir.mkdir()
+    try:
+        files, stats, text = _write_summary(out, st, table, sdir, final, confidence)
+        old = out / (PARTIAL + ".old")
+        shutil.rmtree(old, ignore_errors=True)
+        if final.exists():
+            os.replace(final, old)
+        os.replace(sdir, final)
+        shutil.rmtree(old, ignore_errors=True)
+    finally:
+        shutil.rmtree(sdir, ignore_errors=True)
+    files = [str(final / Path(f).name) for f in files]
+    return Summary(str(out), files, stats, text)
+
+
+#: the directory a summary is written into before it replaces ``summary/``
+PARTIAL = "summary.partial"
+
+
+def _write_summary(out, st, table, sdir, final, confidence):
+    """Write the summary files into ``sdir`` (the text names ``final``, where they will be); ``(files,
+    statistics, text)``."""
     files, stats, lines = [], [], []
     n_ok = sum(table.column("success").to_pylist()) if table.num_rows else 0
     lines.append(
@@ -94,8 +123,8 @@ def summarize(output_dir: str | Path, confidence: float = 0.95) -> Summary:
                 f" {s['unit']}"
             )
         if len(shown) > 16:
-            lines.append(f"  ... {len(stats)} rows in all in {sdir / 'statistics.csv'}")
+            lines.append(f"  ... {len(stats)} rows in all in {final / 'statistics.csv'}")
     text = "\n".join(lines)
     (sdir / "summary.txt").write_text(text + "\n")
     files.append(str(sdir / "summary.txt"))
-    return Summary(str(out), files, stats, text)
+    return files, stats, text

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from helidyn.cli.common import CliError, add_common_options, add_condition_options, linear_model, write_output
+from helidyn.cli.common import (
+    CliError,
+    add_common_options,
+    add_condition_options,
+    linear_model,
+    output_dir,
+    write_output,
+)
 
 
 def add_parser(subparsers):
@@ -29,6 +36,7 @@ def run(args) -> int:
 
     from helidyn.analysis.linearize import derivative_table
 
+    out = output_dir(args)  # checked before the trim
     lm, res = linear_model(args)
     if not args.quiet:
         with np.printoptions(precision=5, suppress=True, linewidth=160):
@@ -64,12 +72,12 @@ def run(args) -> int:
             "condition": res.condition.describe(),
         },
     )
-    if args.output:
+    if out is not None:
         from helidyn.io.matfile import save_linear_model
 
-        save_linear_model(lm, Path(args.output) / "linear_model.mat")
+        save_linear_model(lm, out / "linear_model.mat")
         if not args.quiet:
-            print(f"written: {path}, {Path(args.output) / 'linear_model.mat'}")
+            print(f"written: {path}, {out / 'linear_model.mat'}")
     if args.bode:
         from helidyn.io.plots import bode_plot
 
@@ -83,7 +91,7 @@ def run(args) -> int:
                     f"--bode pair {item!r}: outputs are {', '.join(lm.states)}; controls {', '.join(lm.controls)}"
                 )
             pairs.append((o, c))
-        png = bode_plot(lm, pairs, Path(args.output or ".") / "bode.png", title=res.condition.describe())
+        png = bode_plot(lm, pairs, (out or Path(".")) / "bode.png", title=res.condition.describe())
         if not args.quiet:
             print(f"plot: {png}")
     return 0

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from helidyn.cli.common import add_common_options, add_condition_options, linear_model, write_output
+from helidyn.cli.common import add_common_options, add_condition_options, linear_model, output_dir, write_output
 
 COLUMNS = ("name", "real", "imag", "wn_rad_s", "zeta", "period_s", "time_to_half_s", "time_to_double_s")
 
@@ -24,6 +24,7 @@ def interpreted(args) -> bool:
 def run(args) -> int:
     from helidyn.analysis.modes import mode_table, modes
 
+    output_dir(args)  # checked before the trim
     lm, res = linear_model(args)
     ms = modes(lm)
     if not args.quiet:

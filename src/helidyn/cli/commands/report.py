@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from helidyn.cli.common import add_common_options, helicopter, quantity
+from helidyn.cli.common import CliError, add_common_options, helicopter, output_dir, quantity
 
 DEFAULT_OUTPUT = "out/report"
+#: the most sweep speeds a report trims (a 0.2 kt step up to 200 kt)
+MAX_SPEEDS = 1001
 
 
 def add_parser(subparsers):
@@ -27,21 +29,23 @@ def run(args) -> int:
     from helidyn.report import make_report
     from helidyn.units import FPS_PER_KT
 
-    if not args.output:
-        args.output = DEFAULT_OUTPUT
-    heli = helicopter(args)
     speeds = None
     if args.max_speed or args.speed_step:
         import numpy as np
 
-        hi = (quantity(args.max_speed, "speed", "kt", "--max-speed") or 200 * FPS_PER_KT) / FPS_PER_KT
-        st = (quantity(args.speed_step, "speed", "kt", "--speed-step") or 5 * FPS_PER_KT) / FPS_PER_KT
+        hi = quantity(args.max_speed or "200kt", "speed", "kt", "--max-speed") / FPS_PER_KT
+        st = quantity(args.speed_step or "5kt", "speed", "kt", "--speed-step") / FPS_PER_KT
+        if st <= 0:
+            raise CliError(f"--speed-step {args.speed_step}: must be > 0")
+        if hi < 0:
+            raise CliError(f"--max-speed {args.max_speed}: must be >= 0")
+        if hi / st >= MAX_SPEEDS:
+            raise CliError(f"--speed-step {args.speed_step}: more than {MAX_SPEEDS} speeds up to {hi:g} kt")
         speeds = np.arange(0.0, hi + 0.5 * st, st)
-    make_report(
-        args.output,
-        heli,
-        speeds_kt=speeds,
-        duration=quantity(args.duration, "time", "s", "--duration"),
-        quiet=args.quiet,
-    )
+    duration = quantity(args.duration, "time", "s", "--duration")
+    if duration <= 0:
+        raise CliError(f"--duration {args.duration}: must be > 0")
+    out = output_dir(args, DEFAULT_OUTPUT)  # checked before the work
+    heli = helicopter(args)
+    make_report(out, heli, speeds_kt=speeds, duration=duration, quiet=args.quiet)
     return 0

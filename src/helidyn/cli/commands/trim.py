@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from helidyn.cli.common import add_common_options, add_condition_options, trim_from_args, write_output
+from helidyn.cli.common import add_common_options, add_condition_options, output_dir, trim_from_args, write_output
 
 
 def add_parser(subparsers):
@@ -23,6 +23,7 @@ def interpreted(args) -> bool:
 def run(args) -> int:
     from helidyn.units import DEG_PER_RAD
 
+    output_dir(args)  # checked before the trim
     res = trim_from_args(args)
     rows = [["quantity", "value", "unit"]]
     c = res.controls_in

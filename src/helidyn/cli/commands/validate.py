@@ -17,10 +17,12 @@ def add_parser(subparsers):
 
 
 def run(args) -> int:
+    from helidyn.cli.common import output_dir
     from helidyn.verification.record import validation_record, write_record
 
+    out = output_dir(args, "out/validation")  # checked before the checks run
     checks = validation_record(quick=args.quick)
-    path = write_record(checks, args.output or "out/validation")
+    path = write_record(checks, out)
     if not args.quiet:
         for c in checks:
             print(f"  {'pass' if c.passed else 'FAIL'}  {c.area}: {c.name}: {c.measured}")
