@@ -350,3 +350,125 @@ def test_override_errors():
     with pytest.raises(ConfigError) as e:
         load_aircraft(overrides={"weight": float("nan")})
     assert str(e.value) == "override: mass.weight = nan: a finite number > 0"
+
+
+# ---------------------------------------------------------------- files that cannot be read (issue 20)
+
+
+def _bytes_file(tmp_path, data: bytes, name="a.toml"):
+    p = tmp_path / name
+    p.write_bytes(data)
+    return p
+
+
+@pytest.mark.parametrize(
+    "data,reason",
+    [
+        (b'[aircraft]\nname = "\xff"\n', "file: is not UTF-8 text (byte 0xff at offset 19); save it as UTF-8"),
+        ("[aircraft]\n".encode("utf-16"), "file: is UTF-16 text; save it as UTF-8"),
+        ("[aircraft]\n".encode("utf-16-le"), "file: holds NUL bytes: not UTF-8 text (UTF-16?); save it as UTF-8"),
+        (
+            ("a = " + "[" * 5000 + "]" * 5000).encode(),
+            "TOML: arrays or tables nested too deeply; at most 32 levels allowed",
+        ),
+        (
+            ("a = " + "[" * 40 + "]" * 40).encode(),
+            "TOML: arrays or tables nested too deeply; at most 32 levels allowed",
+        ),
+    ],
+    ids=["latin1", "utf16-bom", "utf16-no-bom", "nested-5000", "nested-40"],
+)
+def test_unreadable_text_names_the_file(tmp_path, data, reason):
+    p = _bytes_file(tmp_path, data)
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(p)
+    assert str(e.value) == f"{p}: {reason}"
+
+
+def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
+    p = _bytes_file(tmp_path, b"\xef\xbb\xbf" + BUILTIN_TEXT.encode())
+    assert as_dict(load_aircraft(p)) == as_dict(load_aircraft())
+
+
+def test_a_directory_or_an_unreadable_file_names_the_file(tmp_path, monkeypatch):
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(tmp_path)
+    assert str(e.value) == f"{tmp_path}: file: is a directory, not a file (built-in aircraft: ah1g, bo105)"
+    p = _write(tmp_path, BUILTIN_TEXT)
+    real = Path.read_bytes
+
+    def refuse(self):  # root reads any file whatever its mode: refuse it the way the system would
+        if self == p:
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self)
+
+    monkeypatch.setattr(Path, "read_bytes", refuse)
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(p)
+    assert str(e.value) == f"{p}: file: cannot be read: permission denied"
+
+
+def test_scas_files_are_read_the_same_way(tmp_path):
+    from helidyn.config.scas import ScasError, load_scas
+
+    with pytest.raises(ScasError) as e:
+        load_scas(tmp_path)
+    assert str(e.value) == f"{tmp_path}: file: is a directory, not a file (built-in SCAS: ah1g_example)"
+    p = _bytes_file(tmp_path, b"[scas]\nname = '\xfe'\n")
+    with pytest.raises(ScasError) as e:
+        load_scas(p)
+    assert str(e.value) == f"{p}: file: is not UTF-8 text (byte 0xfe at offset 15); save it as UTF-8"
+    p = _bytes_file(tmp_path, ("[scas]\nbreakpoints_kt = " + "[" * 3000 + "]" * 3000).encode(), "deep.toml")
+    with pytest.raises(ScasError) as e:
+        load_scas(p)
+    assert str(e.value) == f"{p}: TOML: arrays or tables nested too deeply; at most 32 levels allowed"
+    p = _bytes_file(tmp_path, b"[scas]\nbreakpoints_kt = [0, 1e300]\n", "big.toml")
+    with pytest.raises(ScasError) as e:
+        load_scas(p)
+    assert str(e.value) == (
+        f"{p}: scas.breakpoints_kt = 1e+300: must be a finite number of at most 1e+12 in magnitude"
+    )
+
+
+# ---------------------------------------------------------------- huge and non-finite numbers (issue 20)
+
+
+@pytest.mark.parametrize(
+    "value,shown,allowed",
+    [
+        (10**400, "an integer of 401 digits", "a finite number > 0, at most 1e+12 in magnitude"),
+        (1e13, "10000000000000.0", "a finite number > 0, at most 1e+12 in magnitude"),
+        (-(10**30), "-1000000000000000000000000000000", "a finite number > 0, at most 1e+12 in magnitude"),
+        (float("inf"), "inf", "a finite number > 0"),
+        (float("-inf"), "-inf", "a finite number > 0"),
+        (float("nan"), "nan", "a finite number > 0"),
+        ("x" * 500, "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxx...xxxxxxxxxxxxxx' (502 characters)", "a finite number > 0"),
+    ],
+)
+def test_huge_and_non_finite_overrides_are_refused(value, shown, allowed):
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(overrides={"weight": value})
+    assert str(e.value) == f"override: mass.weight = {shown}: {allowed}"
+
+
+def test_huge_numbers_in_a_file_are_refused(tmp_path):
+    p = _write(tmp_path, _replace_value(BUILTIN_TEXT, "main_rotor", "radius", "1" + "0" * 400))
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(p)
+    assert str(e.value) == (
+        f"{p}: main_rotor.radius = an integer of 401 digits: a finite number > 0, at most 1e+12 in magnitude"
+    )
+    p = _write(tmp_path, _replace_value(BUILTIN_TEXT, "interference", "fuselage_downwash", "[1.0, 2.0, 3.0, 1e300]"))
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(p)
+    assert str(e.value) == (
+        f"{p}: interference.fuselage_downwash = [1.0, 2.0, 3.0, 1e+300]: "
+        "an array of 4 finite numbers, at most 1e+12 in magnitude"
+    )
+    p = _write(tmp_path, _replace_value(BUILTIN_TEXT, "main_rotor", "blades", "1" + "0" * 30))
+    with pytest.raises(ConfigError) as e:
+        load_aircraft(p)
+    assert str(e.value) == (
+        f"{p}: main_rotor.blades = 1000000000000000000000000000000: an integer >= 2 and <= 12, "
+        "at most 1e+12 in magnitude"
+    )

@@ -381,3 +381,77 @@ def test_written_inputs_refuse_with_one_clear_line(text, message):
     with pytest.raises(ValueError) as e:
         parse_control_input(text, TRAVEL)
     assert message in str(e.value) and "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        # every time and frequency parameter refuses the other quantities' units (a frequency is not a length)
+        (
+            "lon=step,amplitude=1,start=1Hz",
+            "start='1Hz': unit 'Hz' not allowed; the unit of start is s (e.g. start=1s)",
+        ),
+        (
+            "lon=pulse,amplitude=1,start=1,width=2in",
+            "width='2in': unit 'in' not allowed; the unit of width is s (e.g. width=1s)",
+        ),
+        ("lon=3211,amplitude=1,start=1,dt=1Hz", "dt='1Hz': unit 'Hz' not allowed; the unit of dt is s (e.g. dt=1s)"),
+        (
+            "lon=ramp,amplitude=1s,start=1,duration=2",
+            "amplitude='1s': unit 's' not allowed; the unit of amplitude is in (e.g. amplitude=1in)",
+        ),
+        (
+            "lon=ramp,amplitude=1,start=1,duration=2ft",
+            "duration='2ft': unit 'ft' not allowed; the unit of duration is s (e.g. duration=1s)",
+        ),
+        (
+            "lon=sweep,amplitude=1,f0=1,f1=2kt,duration=5",
+            "f1='2kt': unit 'kt' not allowed; the unit of f1 is Hz (e.g. f1=1Hz)",
+        ),
+        (
+            "lon=sweep,amplitude=1,f0=1,f1=2,duration=5,fade=1Hz",
+            "fade='1Hz': unit 'Hz' not allowed; the unit of fade is s (e.g. fade=1s)",
+        ),
+        # parameters by name: unknown or missing ones are named, with what the kind takes
+        ("lon=step,start=1,amplitude=1,foo=2", "step input: unknown parameter 'foo'; allowed: start, amplitude"),
+        ("lon=step,start=1,amplitude=1,=2", "step input: unknown parameter ''; allowed: start, amplitude"),
+        (
+            "lon=step,start=1,amplitude=1,percent_of=3",
+            "step input: unknown parameter 'percent_of'; allowed: start, amplitude",
+        ),
+        (
+            "lon=doublet,amplitude=1",
+            "doublet input: missing start, width; a doublet input needs start, amplitude, width",
+        ),
+        (
+            "lon=sweep,amplitude=1,f0=1,f1=2,start=0",
+            "sweep input: missing duration; a sweep input needs start, amplitude, f0, f1, duration",
+        ),
+        # numbers that are not finite
+        ("lon=step,start=1e999,amplitude=1", "start='1e999': not a finite number"),
+        ("lon=step,start=1,amplitude=" + "9" * 400, "amplitude='" + "9" * 400 + "': not a finite number"),
+        (
+            "lon=step,start=1,amplitude=inf%",
+            "Step: amplitude = inf is invalid; amplitude must be a finite number (in, or % of travel with percent_of)",
+        ),
+        ("lon=step,start=nan,amplitude=1", "Step: start = 'nan' is invalid; start must be a finite number (s)"),
+    ],
+)
+def test_written_inputs_check_units_names_and_numbers(text, message):
+    from helidyn.sim.inputs.spec import parse_control_input
+
+    with pytest.raises(ValueError) as e:
+        parse_control_input(text, TRAVEL)
+    assert str(e.value) == message
+
+
+def test_inputs_from_a_study_table_take_units_too():
+    """A study file writes parameters as TOML values: a string with a unit is read like the CLI's."""
+    from helidyn.sim.inputs.spec import from_spec
+
+    inp = from_spec("doublet", {"start": "1s", "amplitude": "0.5in", "width": 0.5}, 10.0)
+    assert (inp.start, inp.amplitude, inp.width) == (1.0, 0.5, 0.5)
+    with pytest.raises(ValueError, match=r"^f0='1in': unit 'in' not allowed; the unit of f0 is Hz"):
+        from_spec("sweep", {"start": 0, "amplitude": 1, "f0": "1in", "f1": 2, "duration": 5}, 10.0)
+    with pytest.raises(ValueError, match=r"^input kind \['step'\] is not one of step"):
+        from_spec(["step"], {}, 10.0)

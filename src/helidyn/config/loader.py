@@ -113,6 +113,8 @@ def decode_text(data: bytes, label: str) -> str:
     """UTF-8 bytes -> text (a byte-order mark dropped); anything else is a ConfigError naming ``label``."""
     if data.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise ConfigError(label, "file", _MISSING, "is UTF-16 text; save it as UTF-8")
+    if b"\x00" in data:
+        raise ConfigError(label, "file", _MISSING, "holds NUL bytes: not UTF-8 text (UTF-16?); save it as UTF-8")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
