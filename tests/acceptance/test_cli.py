@@ -128,15 +128,20 @@ def test_simulate_output_rate_columns_and_parquet(run, tmp_path):
     "args,msg",
     [
         (("trim", "--speed", "fast"), "--speed: cannot read 'fast'"),
-        (("trim", "--speed", "300kt"), "trim failed at 300.0 kt"),
-        (("trim", "--speed", "60kt", "--climb", "6000fpm"), "power required"),
         (("info", "--set", "wieght=9000"), "unknown parameter"),
         (("info", "--set", "weight=-1"), "mass.weight = -1.0: a finite number > 0"),
         (("info", "--aircraft", "nope.toml"), "no such file"),
         (("simulate", "--input", "tail=step,amplitude=1"), "control 'tail' is not one of"),
         (("simulate", "--input", "lon=wiggle"), "input kind 'wiggle'"),
         (("sweep", "--from", "0kt", "--to", "10kt", "--step", "0kt"), "--step must be > 0"),
-        (("sweep", "--from", "0kt", "--to", "100kt", "--step", "1e-9kt"), "100000000001 points from 0kt to 100kt"),
+        (
+            ("sweep", "--from", "0kt", "--to", "100kt", "--step", "1e-9kt"),
+            "--step 1e-9kt: 100000000001 points from 0kt to 100kt; at most 10001 allowed",
+        ),
+        (
+            ("sweep", "--from", "0kt", "--to", "100kt", "--step", "1e-320kt"),
+            "--step 1e-320kt: more than 1e18 points from 0kt to 100kt; at most 10001 allowed",
+        ),
         (("simulate", "--input", "lon="), "no input kind after lon="),
         (("simulate", "--input", "lon=doublet,amplitude=0.5Hz,start=1,width=1"), "unit 'Hz' not allowed"),
         (("simulate", "--turbulence", "light", "--seed=-1"), "--seed -1: must be an integer >= 0"),
@@ -381,3 +386,289 @@ def test_a_compilation_is_announced_with_its_time_and_a_cache_load_is_not(tmp_pa
     assert "model.assembly" not in first.stderr  # the model itself came from the cache
     second = subprocess.run(cmd, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0 and "compiling" not in second.stderr, second.stderr
+
+
+# ----------------------------------------------------------------------------- honest outcomes (issue 20)
+def _one_line(r):
+    """The one error line of a run (compilation notices aside)."""
+    lines = [ln for ln in r.stderr.strip().splitlines() if not ln.startswith("helidyn: compiling")]
+    assert len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("trim", "--speed", "60kt"),
+        ("sweep", "--from", "0kt", "--to", "10kt", "--step", "10kt"),
+        ("linearize", "--speed", "60kt"),
+        ("modes", "--speed", "60kt"),
+        ("report",),
+        ("validate", "--quick"),
+        ("study", "run", "example"),
+    ],
+    ids=lambda a: a[0] if a[0] != "study" else "study-run",
+)
+def test_an_output_that_cannot_be_a_directory_is_refused_before_any_work(run, tmp_path, monkeypatch, args):
+    """--output DIR that is a file, lies under a file or where the system allows no files: one line naming
+    the path and the reason, exit 2, and nothing computed (the model would fail the test if reached)."""
+
+    def no_work(*a, **k):
+        raise AssertionError("the command computed before checking --output")
+
+    for target in (
+        "helidyn.cli.common.helicopter",
+        "helidyn.cli.commands.sweep.helicopter",
+        "helidyn.cli.commands.report.helicopter",
+        "helidyn.verification.record.validation_record",
+        "helidyn.study.cli.run_study",
+    ):
+        monkeypatch.setattr(target, no_work)
+    f = tmp_path / "a_file"
+    f.write_text("not a directory")
+    cases = [
+        (f, f"--output {f}: exists and is not a directory; give a directory"),
+        (f / "sub" / "dir", f"--output {f / 'sub' / 'dir'}: cannot be created: {f} is not a directory"),
+    ]
+    if Path("/proc/self").is_dir():
+        cases.append(
+            (
+                "/proc/helidyn-test/x",
+                "--output /proc/helidyn-test/x: cannot be created: the system does not allow files there",
+            )
+        )
+    for path, message in cases:
+        r = run(*args, "--output", str(path))
+        assert r.returncode == 2, r.stderr
+        assert _one_line(r) == f"helidyn: error: {message}"
+    assert f.read_text() == "not a directory"
+
+
+def test_an_output_directory_that_cannot_be_written_is_refused(run, tmp_path, monkeypatch):
+    """As root every directory is writable whatever its mode: the refusals are simulated, once through
+    access() and once through the probe file access() cannot judge (a read-only mount)."""
+    import errno
+    import os
+    import tempfile
+
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    real_access, real_mkstemp = os.access, tempfile.mkstemp
+    monkeypatch.setattr(os, "access", lambda p, mode, **k: False if Path(p) == ro else real_access(p, mode, **k))
+    r = run("trim", "--output", str(ro))
+    assert r.returncode == 2 and _one_line(r) == f"helidyn: error: --output {ro}: is not writable"
+    monkeypatch.setattr(os, "access", real_access)
+
+    def read_only(*a, dir=None, **k):
+        if dir is not None and Path(dir) == ro:
+            raise OSError(errno.EROFS, "Read-only file system")
+        return real_mkstemp(*a, dir=dir, **k)
+
+    monkeypatch.setattr(tempfile, "mkstemp", read_only)
+    for args in (("modes",), ("sweep", "--from", "0kt", "--to", "10kt", "--step", "10kt"), ("study", "run", "example")):
+        r = run(*args, "--output", str(ro))
+        assert r.returncode == 2
+        assert _one_line(r) == f"helidyn: error: --output {ro}: is not writable: read-only file system"
+    assert list(ro.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "args",
+    [("trim",), ("linearize",), ("modes", "--full"), ("simulate", "--duration", "0.1s")],
+    ids=lambda a: a[0],
+)
+def test_a_failed_trim_is_a_run_failure_exit_1(run, args):
+    """The command line was fine, the helicopter cannot fly there: exit 1 (not 2), the trim's one line."""
+    r = run(*args, "--speed", "300kt")
+    assert r.returncode == 1
+    line = _one_line(r)
+    assert line.startswith("helidyn: error: trim failed at 300.0 kt, altitude 0 ft: no equilibrium found"), line
+    r = run(args[0], "--speed", "60kt", "--climb", "6000fpm")
+    assert r.returncode == 1 and "power required" in _one_line(r)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (
+            ("trim", "--speed", "5Hz"),
+            "--speed: unknown speed unit 'Hz' in '5Hz'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (("trim", "--altitude", "3kt"), "--altitude: unknown length unit 'kt' in '3kt'; allowed: ft, in, m"),
+        (
+            ("trim", "--climb", "5deg"),
+            "--climb: unknown speed unit 'deg' in '5deg'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (("trim", "--gamma", "5kt"), "--gamma: unknown angle unit 'kt' in '5kt'; allowed: rad, deg"),
+        (("trim", "--sideslip", "3Hz"), "--sideslip: unknown angle unit 'Hz' in '3Hz'; allowed: rad, deg"),
+        (("trim", "--heading", "5in"), "--heading: unknown angle unit 'in' in '5in'; allowed: rad, deg"),
+        (("trim", "--bank", "5s"), "--bank: unknown angle unit 's' in '5s'; allowed: rad, deg"),
+        (
+            ("trim", "--turn-rate", "3deg"),
+            "--turn-rate: unknown angular_rate unit 'deg' in '3deg'; allowed: rad/s, deg/s",
+        ),
+        (("trim", "--speed", "1e999kt"), "--speed: '1e999kt' is not a finite speed of at most 1e+12 in magnitude"),
+        (("simulate", "--duration", "5ft"), "--duration: unknown time unit 'ft' in '5ft'; allowed: s"),
+        (("simulate", "--dt", "1ft"), "--dt: unknown time unit 'ft' in '1ft'; allowed: s"),
+        (("simulate", "--output-rate", "5ft"), "--output-rate: unknown frequency unit 'ft' in '5ft'; allowed: Hz, hz"),
+        (
+            ("simulate", "--wind", "20ft@270deg"),
+            "--wind: unknown speed unit 'ft' in '20ft'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (("simulate", "--wind", "20kt@270ft"), "--wind: unknown angle unit 'ft' in '270ft'; allowed: rad, deg"),
+        (
+            ("simulate", "--input", "lon=step,amplitude=1,start=1Hz"),
+            "--input 'lon=step,amplitude=1,start=1Hz': start='1Hz': unit 'Hz' not allowed; "
+            "the unit of start is s (e.g. start=1s)",
+        ),
+        (
+            ("simulate", "--input", "lon=pulse,amplitude=1,start=1,width=2in"),
+            "--input 'lon=pulse,amplitude=1,start=1,width=2in': width='2in': unit 'in' not allowed; "
+            "the unit of width is s (e.g. width=1s)",
+        ),
+        (
+            ("simulate", "--input", "lon=sweep,amplitude=1,f0=1s,f1=2Hz,duration=5"),
+            "--input 'lon=sweep,amplitude=1,f0=1s,f1=2Hz,duration=5': f0='1s': unit 's' not allowed; "
+            "the unit of f0 is Hz (e.g. f0=1Hz)",
+        ),
+        (
+            ("sweep", "--from", "0ft", "--to", "10kt", "--step", "5kt"),
+            "--from: unknown speed unit 'ft' in '0ft'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (
+            ("sweep", "--from", "0kt", "--to", "10s", "--step", "5kt"),
+            "--to: unknown speed unit 's' in '10s'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (
+            ("sweep", "--variable", "weight", "--from", "7000kt", "--to", "8000lb", "--step", "500lb"),
+            "--from: unknown weight unit 'kt' in '7000kt'; allowed: lb",
+        ),
+        (
+            ("sweep", "--variable", "cg_station", "--from", "190in", "--to", "200in", "--step", "5deg"),
+            "--step: unknown length unit 'deg' in '5deg'; allowed: ft, in, m",
+        ),
+        (
+            ("report", "--max-speed", "100ft"),
+            "--max-speed: unknown speed unit 'ft' in '100ft'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (
+            ("report", "--speed-step", "5s"),
+            "--speed-step: unknown speed unit 's' in '5s'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (("report", "--duration", "5kt"), "--duration: unknown time unit 'kt' in '5kt'; allowed: s"),
+        (("report", "--speed-step", "0kt"), "--speed-step 0kt: must be > 0"),
+        (("report", "--duration", "0s"), "--duration 0s: must be > 0"),
+    ],
+)
+def test_a_quantity_in_the_wrong_unit_is_refused(run, args, message):
+    """Every quantity of the command line is read as its own kind: a frequency is not a length."""
+    r = run(*args)
+    assert r.returncode == 2
+    assert _one_line(r) == f"helidyn: error: {message}"
+
+
+@pytest.mark.parametrize(
+    "value, shown, allowed",
+    [
+        ("1" * 400, "an integer of 400 digits", "a finite number > 0, at most 1e+12 in magnitude"),
+        ("1e13", "10000000000000.0", "a finite number > 0, at most 1e+12 in magnitude"),
+        ("1e999", "inf", "a finite number > 0"),
+        ("inf", "inf", "a finite number > 0"),
+        ("nan", "nan", "a finite number > 0"),
+    ],
+)
+def test_huge_and_non_finite_set_values_are_refused(run, value, shown, allowed):
+    r = run("info", "--set", f"weight={value}")
+    assert r.returncode == 2
+    assert _one_line(r) == f"helidyn: error: --set: mass.weight = {shown}: {allowed}"
+
+
+def test_unreadable_aircraft_scas_and_study_files_name_the_file(run, tmp_path, monkeypatch):
+    latin = tmp_path / "latin.toml"
+    latin.write_bytes(b"# \xff\n")
+    utf16 = tmp_path / "utf16.toml"
+    utf16.write_bytes("[study]\n".encode("utf-16"))
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 5000 + "]" * 5000)
+    locked = tmp_path / "locked.toml"
+    locked.write_text("[study]\n")
+    real = Path.read_bytes
+
+    def refuse(self):  # root reads any file whatever its mode: refuse this one the way the system would
+        if self == locked:
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self)
+
+    monkeypatch.setattr(Path, "read_bytes", refuse)
+    reasons = {
+        tmp_path: "file: is a directory, not a file",
+        latin: "file: is not UTF-8 text (byte 0xff at offset 2); save it as UTF-8",
+        utf16: "file: is UTF-16 text; save it as UTF-8",
+        deep: "TOML: arrays or tables nested too deeply; at most 32 levels allowed",
+        locked: "file: cannot be read: permission denied",
+    }
+    hints = {"--aircraft": " (built-in aircraft: ah1g, bo105)", "--scas": " (built-in SCAS: ah1g_example)"}
+    for path, reason in reasons.items():
+        for args, option in (
+            (("info", "--aircraft", str(path)), "--aircraft"),
+            (("trim", "--scas", str(path)), "--scas"),
+            (("study", "run", str(path)), "study"),
+        ):
+            hint = {
+                "--aircraft": hints["--aircraft"],
+                "--scas": hints["--scas"],
+                "study": " (built-in studies: example)",
+            }
+            more = hint[option] if path == tmp_path else ""
+            r = run(*args)
+            assert r.returncode == 2, (args, r.stderr)
+            assert _one_line(r) == f"helidyn: error: {path}: {reason}{more}", args
+
+
+def test_an_interrupted_sweep_leaves_the_same_points_in_its_csv_and_json(run, tmp_path, monkeypatch):
+    """Ctrl-C while the JSON is being rewritten (the slow part of a point) used to leave it a point
+    behind the CSV; now both hold every finished point and the JSON says the sweep was interrupted."""
+    from helidyn.io import tables
+
+    real = tables.write_json
+    calls = []
+
+    def interrupted_third(path, obj, **kw):
+        calls.append(path)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(path, obj, **kw)
+
+    monkeypatch.setattr(tables, "write_json", interrupted_third)
+    out = tmp_path / "s"
+    r = run("sweep", "--from", "0kt", "--to", "100kt", "--step", "20kt", "--output", str(out))
+    assert r.returncode == 130 and r.stderr.splitlines()[-1] == "helidyn: interrupted"  # after the progress
+    assert "sweep of airspeed interrupted after 3/6 points" in r.stdout
+    rows = (out / "sweep.csv").read_text().splitlines()[1:]
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["interrupted"] is True and meta["n_points"] == 3 == len(meta["points"]) == len(rows)
+    assert [round(float(row.split(",")[0])) for row in rows] == [0, 20, 40]
+    assert [round(p["airspeed_kt"]) for p in meta["points"]] == [0, 20, 40]
+    monkeypatch.setattr(tables, "write_json", real)
+    r = run("sweep", "--from", "0kt", "--to", "20kt", "--step", "20kt", "--output", str(out), "--quiet")
+    assert r.returncode == 0
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["interrupted"] is False and meta["n_points"] == 2
+
+
+def test_a_sweep_runs_from_100kt_down_to_hover(run, tmp_path):
+    r = run("sweep", "--from", "100kt", "--to", "0kt", "--step", "50kt", "--output", str(tmp_path), "--quiet")
+    assert r.returncode == 0, r.stderr
+    rows = (tmp_path / "sweep.csv").read_text().splitlines()[1:]
+    assert [round(float(row.split(",")[0])) for row in rows] == [100, 50, 0]
+    assert [row.split(",")[7] for row in rows] == ["True"] * 3
+    assert len(json.loads((tmp_path / "sweep.json").read_text())["points"]) == 3
+
+
+def test_a_sweep_without_one_trimmed_point_is_a_run_failure(run, tmp_path):
+    r = run("sweep", "--from", "300kt", "--to", "310kt", "--step", "10kt", "--output", str(tmp_path), "--quiet")
+    assert r.returncode == 1
+    assert _one_line(r).startswith(
+        "helidyn: error: sweep of airspeed: none of the 2 points trimmed (first: trim failed"
+    )
+    assert len((tmp_path / "sweep.csv").read_text().splitlines()) == 3  # the failures are recorded
