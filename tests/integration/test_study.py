@@ -723,3 +723,154 @@ def test_cli_run_resume_summary(tmp_path, capsys, warm):
     # a cluster's size is its own business: --workers with a scheduler address is refused
     assert S.main(["run", str(p), "--output", str(out), "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"]) == 2
     assert "workers = 2: sets the size of a local cluster" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ honest outcomes (issue 20)
+ONE = "[study]\nname = 'v'\n[[group]]\nname = 'g'\n"
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        # quantities are read as their own kind
+        (
+            ONE + "[group.fixed]\naltitude = '3kt'\n",
+            "group.g.fixed.altitude = '3kt': a number in ft or a quantity with a unit: "
+            "unknown length unit 'kt' in '3kt'; allowed: ft, in, m",
+        ),
+        (
+            ONE + "[group.fixed]\nturn_rate = '3deg'\n",
+            "group.g.fixed.turn_rate = '3deg': a number in deg/s or a quantity with a unit: "
+            "unknown angular_rate unit 'deg' in '3deg'; allowed: rad/s, deg/s",
+        ),
+        (
+            ONE + "[group.grid]\nairspeed = {start = '0kt', stop = '10ft', step = '5kt'}\n",
+            "group.g.grid.airspeed.stop = '10ft': a number in kt or a quantity with a unit: "
+            "unknown speed unit 'ft' in '10ft'; allowed: fps, ft/s, kt, kts, knots, fpm, ft/min, m/s",
+        ),
+        (
+            BASE + "[group.simulate]\nduration = '5ft'\n",
+            "group.g.simulate.duration = '5ft': a time in s: unknown time unit 'ft' in '5ft'; allowed: s",
+        ),
+        (
+            BASE + "[group.simulate]\ndt = '1Hz'\n",
+            "group.g.simulate.dt = '1Hz': a time in s: unknown time unit 'Hz' in '1Hz'; allowed: s",
+        ),
+        (
+            BASE + "[inputs.d]\nlon = {kind = 'step', start = '1Hz', amplitude = 0.5}\n",
+            "inputs.d.lon = {'kind': 'step', 'start': '1Hz', 'amplitude': 0.5}: not a valid step input: "
+            "start='1Hz': unit 'Hz' not allowed; the unit of start is s (e.g. start=1s)",
+        ),
+        # huge and non-finite numbers
+        (
+            ONE + "[group.fixed]\nweight = 1" + "0" * 400 + "\n",
+            "group.g.fixed.weight = an integer of 401 digits: a finite number > 0 (lb), at most 1e+12 in magnitude",
+        ),
+        (
+            ONE + "[group.fixed]\naltitude = 1e300\n",
+            "group.g.fixed.altitude = 1e+300: a finite number (ft) or a quantity such as '10ft', "
+            "at most 1e+12 in magnitude",
+        ),
+        (
+            ONE + "[group.fixed]\naltitude = '1e300ft'\n",
+            "group.g.fixed.altitude = '1e300ft': a number in ft or a quantity with a unit: "
+            "'1e300ft' is not a finite length of at most 1e+12 in magnitude",
+        ),
+        (ONE + "[group.grid]\nweight = [nan]\n", "group.g.grid.weight[0] = nan: a finite number > 0 (lb)"),
+        (
+            ONE + "[group.random]\nn = 2\nweight = {distribution = 'uniform', low = 1e300, high = inf}\n",
+            "group.g.random.weight.low = 1e+300: a finite number > 0 (lb), at most 1e+12 in magnitude",
+        ),
+        (
+            ONE + "[group.grid]\nairspeed = {start = 0, stop = 1e12, step = 1e-300}\n",
+            "group.g.grid.airspeed.step = 1e-300: at most 1000000 values per range",
+        ),
+        (
+            "[study]\nname = 'v'\nseed = 1" + "0" * 30 + "\n[[group]]\nname = 'g'\n",
+            "study.seed = 1000000000000000000000000000000: an integer >= 0",
+        ),
+        # the file itself
+        ("a = " + "[" * 5000 + "]" * 5000, "TOML: arrays or tables nested too deeply; at most 32 levels allowed"),
+    ],
+)
+def test_study_values_are_refused_with_one_exact_line(tmp_path, text, message):
+    p = tmp_path / "bad.toml"
+    p.write_text(text)
+    with pytest.raises(S.StudyError) as ei:
+        S.load_study(p)
+    assert str(ei.value) == f"{p}: {message}"
+
+
+def test_study_files_that_cannot_be_read_name_the_file(tmp_path, capsys):
+    (tmp_path / "adir").mkdir()
+    cases = {
+        tmp_path / "adir": "file: is a directory, not a file (built-in studies: example)",
+        write(tmp_path, ONE.replace("name = 'v'", "name = 'v'\naircraft = 'adir'"), "ac.toml"): (
+            f"study.aircraft = 'adir': the aircraft does not load: {tmp_path / 'adir'}: file: is a directory, "
+            "not a file (built-in aircraft: ah1g, bo105)"
+        ),
+        write(tmp_path, ONE.replace("name = 'v'", "name = 'v'\nscas = 'adir'"), "scas.toml"): (
+            f"study.scas = 'adir': the SCAS configuration does not load: {tmp_path / 'adir'}: file: is a "
+            "directory, not a file (built-in SCAS: ah1g_example)"
+        ),
+    }
+    u16 = tmp_path / "u16.toml"
+    u16.write_bytes(ONE.encode("utf-16"))
+    cases[u16] = "file: is UTF-16 text; save it as UTF-8"
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 5000 + "]" * 5000)
+    cases[deep] = "TOML: arrays or tables nested too deeply; at most 32 levels allowed"
+    for path, message in cases.items():
+        assert S.main(["run", str(path), "--output", str(tmp_path / "o")]) == 2
+        err = capsys.readouterr().err
+        assert err == f"helidyn: error: {path}: {message}\n"
+    assert not (tmp_path / "o").exists()
+
+
+def test_sigterm_while_the_summary_is_written_is_an_interruption(tmp_path, capsys, monkeypatch, warm):
+    """SIGTERM during the summary used to end the process with -15 and no word; now it is an
+    interruption (exit 130, one line), and summary/ is the previous complete one or absent, never half
+    written.  The signal is sent from inside the summary, after its first figure; a SIGTERM handler
+    of the test's own raises if the run did not take SIGTERM over (the default would kill pytest)."""
+    from helidyn.study import summary as summary_module
+
+    p = write(tmp_path, ONE + "compute = ['trim']\n[group.grid]\nairspeed = [0, 40]\nweight = [8000, 9000]\n")
+    out = tmp_path / "o"
+    real = summary_module._envelope_plot
+
+    def terminated_meanwhile(*a, **k):
+        files = real(*a, **k)
+        signal.raise_signal(signal.SIGTERM)
+        return files
+
+    class NotTakenOver(Exception):
+        pass
+
+    def not_taken_over(signum, frame):
+        raise NotTakenOver("SIGTERM reached the test's handler: the run did not take it over")
+
+    monkeypatch.setattr(summary_module, "_envelope_plot", terminated_meanwhile)
+    old = signal.signal(signal.SIGTERM, not_taken_over)
+    try:
+        code = S.main(["run", str(p), "--output", str(out), "--workers", "0", "--quiet"])
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    err = capsys.readouterr().err
+    assert code == 130
+    assert err == f"helidyn: interrupted; finished cases are saved; resume with: helidyn study resume {out}\n"
+    assert not (out / "summary").exists() and not (out / "summary.partial").exists()
+    assert (out / "results.parquet").is_file()  # the results were complete before the summary began
+    # resume finds nothing to compute and writes the summary whole
+    monkeypatch.setattr(summary_module, "_envelope_plot", real)
+    assert S.main(["resume", str(out), "--quiet"]) == 0
+    assert sorted(f.name for f in (out / "summary").iterdir()) == ["envelope_g.png", "summary.txt"]
+    # an interrupted summary of a study that had one leaves the old one in place
+    before = (out / "summary" / "summary.txt").read_text()
+    monkeypatch.setattr(summary_module, "_envelope_plot", terminated_meanwhile)
+    old = signal.signal(signal.SIGTERM, not_taken_over)
+    try:
+        assert S.main(["summary", str(out), "--quiet"]) == 130
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    assert (out / "summary" / "summary.txt").read_text() == before
+    assert not (out / "summary.partial").exists()

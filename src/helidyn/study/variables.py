@@ -198,9 +198,10 @@ def _grid_values(file, key, kind, info, spec, inputs):
             step = float(conv("step", spec["step"]))
             if not step > 0 or stop < start:
                 raise StudyError(file, f"{key}.step", spec["step"], "a step > 0 with stop >= start")
-            count = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if count > MAX_CASES:
+            span = (stop - start) / step + 1e-9  # inf for a step of 1e-300
+            if not span < MAX_CASES:
                 raise StudyError(file, f"{key}.step", spec["step"], f"at most {MAX_CASES} values per range")
+            count = int(math.floor(span)) + 1
             vals = start + step * np.arange(count)
         # round away the last-bit noise of start + k*step so 0.1-steps print and compare as typed
         out = [float(f"{v:.12g}") for v in vals]
