@@ -48,12 +48,19 @@ class ConfigError(ValueError):
 
     def __init__(self, file, key, value, allowed):
         self.file, self.key, self.value, self.allowed = file, key, value, allowed
-        where = f"{file}: " if file else ""
+        where = f"{printable(file)}: " if file else ""
         val = "" if value is _MISSING else f" = {shown(value)}"
-        super().__init__(f"{where}{key}{val}: {allowed}")
+        super().__init__(f"{where}{printable(key)}{val}: {allowed}")
 
 
 _MISSING = object()
+
+
+def printable(name) -> str:
+    """A file name or key for a one-line message: as it is, or its ``repr`` when it holds a line break
+    or another character that does not print (a TOML key may be any string)."""
+    text = str(name)
+    return text if text.isprintable() else repr(text)
 
 
 def shown(value, limit=MAX_SHOWN) -> str:

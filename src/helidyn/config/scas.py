@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from helidyn.config.loader import MAX_MAGNITUDE, ConfigError, parse_toml, read_text_file, shown
+from helidyn.config.loader import MAX_MAGNITUDE, ConfigError, parse_toml, printable, read_text_file, shown
 from helidyn.model.indices import SCAS_MAX_BREAKPOINTS
 from helidyn.model.layout import COCKPIT_CONTROLS as CONTROLS
 from helidyn.model.layout import FEEDBACK_STATES as FEEDBACK
@@ -58,7 +58,7 @@ class ScasConfig:
 
 
 def _err(file, key, value, allowed):
-    return ScasError(f"{file}: {key} = {shown(value)}: {allowed}")
+    return ScasError(f"{printable(file)}: {printable(key)} = {shown(value)}: {allowed}")
 
 
 def _num(file, key, v, positive=False, allow_inf=False):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from helidyn.config.loader import shown
+from helidyn.config.loader import printable, shown
 
 
 class StudyError(ValueError):
@@ -10,9 +10,9 @@ class StudyError(ValueError):
 
     def __init__(self, file, key, value=None, allowed="", *, has_value=True):
         self.file, self.key, self.value, self.allowed = file, key, value, allowed
-        where = f"{file}: " if file else ""
+        where = f"{printable(file)}: " if file else ""
         val = f" = {shown(value)}" if has_value else ""
-        super().__init__(f"{where}{key}{val}: {allowed}")
+        super().__init__(f"{where}{printable(key)}{val}: {allowed}")
 
 
 def _missing(file, key, allowed):
