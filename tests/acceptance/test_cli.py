@@ -672,3 +672,51 @@ def test_a_sweep_without_one_trimmed_point_is_a_run_failure(run, tmp_path):
         "helidyn: error: sweep of airspeed: none of the 2 points trimmed (first: trim failed"
     )
     assert len((tmp_path / "sweep.csv").read_text().splitlines()) == 3  # the failures are recorded
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (
+            ("trim", "--speed=-10kt"),
+            "--speed -10kt: trim condition airspeed = -16.878098571011957 ft/s: must be >= 0 "
+            "(use sideslip = 180 deg for rearward flight)",
+        ),
+        (
+            ("trim", "--altitude=-30000ft"),
+            "--altitude -30000ft: altitude -30000 ft is outside the standard atmosphere's range [-16404, 104987] ft",
+        ),
+        (
+            ("trim", "--climb", "500fpm", "--gamma", "3deg"),
+            "--climb 500fpm, --gamma 3deg: give either climb_rate or flight_path_angle, not both",
+        ),
+        (
+            ("sweep", "--from", "0kt", "--to", "10kt", "--step", "5kt", "--turn-rate", "3deg/s", "--bank", "10deg"),
+            "--turn-rate 3deg/s, --bank 10deg: give either turn_rate or bank, not both",
+        ),
+        (
+            ("modes", "--climb", "1e5fpm"),
+            "--climb 1e5fpm, --speed 0kt: climb rate 1667 ft/s exceeds the airspeed 0 ft/s: "
+            "the airspeed includes the vertical component",
+        ),
+        (
+            ("trim", "--lateral", "wings_level", "--bank", "5deg"),
+            "--lateral wings_level, --bank 5deg: a wings-level trim cannot also prescribe a bank angle",
+        ),
+        (("info", "--set", "BLADES=2.5"), "--set: main_rotor.blades = 2.5: an integer >= 2 and <= 12"),
+        (
+            ("info", "--set", "main_rotor.type=flat"),
+            "--set: main_rotor.type = 'flat': one of 'teetering', 'articulated'",
+        ),
+        (("report", "--max-speed=-5kt"), "--max-speed -5kt: must be >= 0"),
+        (("report", "--speed-step", "1e-6kt"), "--speed-step 1e-6kt: more than 1001 speeds up to 200 kt"),
+        (("study", "run", "example", "--workers=-1"), "--workers -1: an integer >= 0 (0: in-process)"),
+        (("study", "run", "example", "--batch-size", "0"), "--batch-size 0: an integer >= 1"),
+        (("study", "run", "example", "--max-cases=-1"), "--max-cases -1: an integer >= 0"),
+    ],
+)
+def test_errors_name_the_option_they_concern(run, tmp_path, args, message):
+    r = run(*args)
+    assert r.returncode == 2
+    assert _one_line(r) == f"helidyn: error: {message}"
+    assert not (tmp_path / "out").exists()  # refused before anything was written

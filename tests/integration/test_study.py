@@ -722,7 +722,7 @@ def test_cli_run_resume_summary(tmp_path, capsys, warm):
     assert "4/4 cases with results, 4 successful" in capsys.readouterr().out
     # a cluster's size is its own business: --workers with a scheduler address is refused
     assert S.main(["run", str(p), "--output", str(out), "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"]) == 2
-    assert "workers = 2: sets the size of a local cluster" in capsys.readouterr().err
+    assert "helidyn: error: --workers 2: sets the size of a local cluster" in capsys.readouterr().err
 
 
 # ------------------------------------------------------------------ honest outcomes (issue 20)

@@ -118,10 +118,40 @@ def helicopter(args, **kwargs):
     return load_helicopter(aircraft(args), rpm_mode=args.rpm, scas=getattr(args, "scas", None), **kwargs)
 
 
+#: the trim condition's words for its fields -> the option that sets them
+_CONDITION_OPTIONS = (
+    ("airspeed", "speed"),
+    ("altitude", "altitude"),
+    ("climb_rate", "climb"),
+    ("climb rate", "climb"),
+    ("flight_path_angle", "gamma"),
+    ("sideslip", "sideslip"),
+    ("heading", "heading"),
+    ("turn_rate", "turn_rate"),
+    ("bank", "bank"),
+    ("wings-level", "lateral"),
+    ("lateral", "lateral"),
+)
+
+
 def condition(args):
-    """The :class:`~helidyn.analysis.trim.TrimCondition` of the condition options."""
+    """The :class:`~helidyn.analysis.trim.TrimCondition` of the condition options, validated: an
+    impossible condition is a CliError naming the options (``--climb 1e5fpm, --speed 0kt: ...``)."""
     from helidyn.analysis.trim import TrimCondition
 
+    cond = _condition(args, TrimCondition)
+    try:
+        return cond.validate()
+    except ValueError as exc:
+        msg = str(exc)
+        head = msg.split(":", 1)[0]
+        found = sorted((head.find(word), attr) for word, attr in _CONDITION_OPTIONS if word in head)
+        names = list(dict.fromkeys(attr for _, attr in found))
+        given = ", ".join(f"--{a.replace('_', '-')} {getattr(args, a)}" for a in names if getattr(args, a, None))
+        raise CliError(f"{given}: {msg}" if given else msg) from None
+
+
+def _condition(args, TrimCondition):
     return TrimCondition(
         airspeed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
         altitude=quantity(args.altitude, "length", "ft", "--altitude") or 0.0,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 from helidyn.cli.common import writable_directory
 from helidyn.study.errors import StudyError
+from helidyn.study.executors import _check_where
 from helidyn.study.run import StudyRun, _SigTerm, resume_study, run_study
 from helidyn.study.spec import load_study
 from helidyn.study.summary import summarize
@@ -95,6 +96,11 @@ def main(argv=None) -> int:
                 print(s.text)
                 print("summary files: " + ", ".join(s.files))
             return 0
+        _check_where(args.scheduler, args.workers)  # the options first: nothing written for a bad one
+        if args.batch_size is not None and args.batch_size < 1:
+            raise StudyError("", "batch_size", args.batch_size, "an integer >= 1")
+        if args.max_cases is not None and args.max_cases < 0:
+            raise StudyError("", "max_cases", args.max_cases, "an integer >= 0")
         kw = dict(
             scheduler=args.scheduler,
             workers=args.workers,
@@ -125,12 +131,27 @@ def main(argv=None) -> int:
             file=sys.stderr,
         )
         return 130
-    except (StudyError, ValueError, ImportError) as exc:
+    except StudyError as exc:
+        if not exc.file and exc.key in OPTIONS:  # an argument of run_study: name the option it came from
+            print(f"helidyn: error: {OPTIONS[exc.key]} {exc.value}: {exc.allowed}", file=sys.stderr)
+        else:
+            print(f"helidyn: error: {exc}", file=sys.stderr)
+        return 2
+    except (ValueError, ImportError) as exc:
         print(f"helidyn: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:  # a file of the study directory that cannot be written or read
         print(f"helidyn: error: {_os_error(exc)}", file=sys.stderr)
         return 2
+
+
+#: the arguments of run_study/resume_study that come from an option of the command line
+OPTIONS = {
+    "workers": "--workers",
+    "batch_size": "--batch-size",
+    "max_cases": "--max-cases",
+    "scheduler": "--scheduler",
+}
 
 
 def _os_error(exc: OSError) -> str:

@@ -96,11 +96,11 @@ def run(args) -> int:
 
     var = args.variable
     lo, hi, st, _ = _range(args)
+    base = condition(args)
     out = output_dir(args, "out/sweep")
     heli = helicopter(args)
     # a sweep may run either way (continuation from the neighbour works both ways)
     values = np.arange(lo, hi + 0.5 * st, st) if hi >= lo else np.arange(lo, hi - 0.5 * st, -st)
-    base = condition(args)
     n = len(values)
 
     def progress(i, total, res):
