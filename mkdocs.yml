@@ -23,6 +23,7 @@ nav:
       - Turbulence and wind: howto/turbulence.md
       - Flying with FlightGear and a joystick: howto/fly.md
       - Large studies (Dask): howto/study.md
+      - Errors and exit codes: howto/errors.md
   - Configuration:
       - Configuration reference: configuration.md
       - Example aircraft: aircraft.md
