@@ -425,9 +425,7 @@ def test_scas_files_are_read_the_same_way(tmp_path):
     p = _bytes_file(tmp_path, b"[scas]\nbreakpoints_kt = [0, 1e300]\n", "big.toml")
     with pytest.raises(ScasError) as e:
         load_scas(p)
-    assert str(e.value) == (
-        f"{p}: scas.breakpoints_kt = 1e+300: must be a finite number of at most 1e+12 in magnitude"
-    )
+    assert str(e.value) == (f"{p}: scas.breakpoints_kt = 1e+300: must be a finite number of at most 1e+12 in magnitude")
 
 
 # ---------------------------------------------------------------- huge and non-finite numbers (issue 20)
