@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+from helidyn.config.loader import printable, shown
+
 
 class StudyError(ValueError):
     """A study-file problem, naming the file, the key, the value and what is allowed."""
 
     def __init__(self, file, key, value=None, allowed="", *, has_value=True):
         self.file, self.key, self.value, self.allowed = file, key, value, allowed
-        where = f"{file}: " if file else ""
-        val = f" = {value!r}" if has_value else ""
-        super().__init__(f"{where}{key}{val}: {allowed}")
+        where = f"{printable(file)}: " if file else ""
+        val = f" = {shown(value)}" if has_value else ""
+        super().__init__(f"{where}{printable(key)}{val}: {allowed}")
 
 
 def _missing(file, key, allowed):
