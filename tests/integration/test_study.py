@@ -110,7 +110,7 @@ def warm():
                 {
                     "name": "w",
                     "compute": ["trim", "modes", "simulate"],
-                    "fixed": {"airspeed": 60, "turbulence": "light"},
+                    "fixed": {"airspeed": 60, "altitude": 500, "turbulence": "light"},
                     "simulate": {"duration": 0.1, "dt": 0.01},
                 }
             ],

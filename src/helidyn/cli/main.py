@@ -85,7 +85,8 @@ def main(argv=None, *, program=False) -> int:
 
     0 success; 1 a run that failed (a trim that does not converge: :class:`RunFailed`), a simulation,
     flight or replay that did not complete cleanly, or a failed validation; 2 a usage error or a one-line
-    error; 3 an internal error; 130 interrupted.  ``--help`` and
+    error (also an output the system cannot write: a full disk); 3 an internal error; 130 interrupted;
+    141 stdout closed by its reader (``helidyn trim | head``), as Unix tools.  ``--help`` and
     ``--version`` return 0.  A compilation by numba (the first run after an install or an upgrade)
     is announced on stderr, with the time it took.
 
@@ -170,6 +171,16 @@ def _run(argv, program=False):
     except KeyboardInterrupt:
         print("helidyn: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of stdout stopped reading (``helidyn trim | head``): as Unix tools
+        try:
+            sys.stdout = open(os.devnull, "w")  # nothing more reaches the closed pipe, not even at exit
+        except OSError:  # pragma: no cover
+            pass
+        return 141
+    except OSError as exc:  # the system could not do what was asked (a full disk, a file-size limit)
+        name = f"{exc.filename}: " if exc.filename and str(exc.filename) not in str(exc.strerror or "") else ""
+        print(f"helidyn: error: {name}{exc.strerror or exc}", file=sys.stderr)
+        return 1
     except Exception as exc:  # an internal error: one line, the traceback on request
         if os.environ.get("HELIDYN_DEBUG"):
             raise

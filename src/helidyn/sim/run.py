@@ -163,7 +163,8 @@ def simulate(
     helicopter's ground elevation, the atmosphere's range, rotor speed 50-130 %, 300 kt, -4..8 g,
     360 deg/s): the result's ``outcome`` is then ``ground impact`` or ``envelope exceeded`` and its
     ``message`` names the limit.  Other outcomes: ``completed``, ``diverged`` (a non-finite or
-    runaway state), ``interrupted``.  ``ground_elevation`` (ft): the terrain of this run (default
+    runaway state), ``interrupted``.  A history file that cannot be written (a full disk) raises
+    ``OSError`` saying so; its JSON file then says ``"outcome": "failed"`` with the message.  ``ground_elevation`` (ft): the terrain of this run (default
     the helicopter's, 0 ft unless set), also for ground contact, ground effect, and the height the
     wind and the turbulence see.  A start outside the envelope (e.g. below the terrain: a trim at
     0 ft has its skids under a ground at 0 ft) is refused; ``Envelope(ground=False)`` runs without a
@@ -302,8 +303,27 @@ def simulate(
                 progress,
                 max(int(flush_every), 1) * 40,
             )
-    finally:
         sink.close()
+    except OSError as exc:  # the file could not be written (a full disk, a file-size limit): say so
+        try:
+            sink.close()
+        except OSError:
+            pass
+        reason = exc.strerror or str(exc)
+        message = (
+            f"writing {out_path} failed: {reason}; the run stopped at t = {sink.t_last or 0.0:.3f} s and the file keeps "
+            "the rows written before"
+        )
+        info.update({"success": False, "outcome": "failed", "message": message, "rows_attempted": sink.rows})
+        if json_path is not None:
+            try:
+                write_json(json_path, info)
+            except OSError:
+                message += f" (and {json_path} could not be updated)"
+        raise OSError(exc.errno, message) from None
+    except BaseException:
+        sink.close()
+        raise
     success = outcome == "completed"
     info.update(
         {

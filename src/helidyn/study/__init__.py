@@ -81,7 +81,7 @@ Outputs (the names ``keep`` selects from)
   derivatives ``deriv_Xu`` ... ``deriv_N_ped`` of :func:`helidyn.analysis.linearize.derivative_table`;
 * modes: ``mode_name``, ``mode_real``, ``mode_imag``, ``mode_wn``, ``mode_zeta`` (lists, slowest
   first), ``modes_max_real`` (1/s; > 0 unstable), ``modes_stable``;
-* simulate: ``sim_success``, ``sim_message``, ``sim_t_end_s``, ``sim_clipped_samples`` and
+* simulate: ``sim_success``, ``sim_outcome``, ``sim_message``, ``sim_t_end_s``, ``sim_clipped_samples`` and
   ``sim_<metric>_<min|max|mean|std|final>`` per metric.
 
 Seeds and determinism

@@ -96,6 +96,7 @@ def _modes_columns():
 def _simulate_columns(metrics):
     c = [
         ("sim_success", "bool", "", "simulation completed"),
+        ("sim_outcome", "str", "", "completed, ground impact, envelope exceeded or diverged"),
         ("sim_message", "str", "", "simulation message"),
         ("sim_t_end_s", "f8", "s", "last simulated time"),
         ("sim_clipped_samples", "i8", "", "samples with a control clipped to its travel"),

@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 from helidyn.config.loader import load_aircraft
+from helidyn.integrate.envelope import Envelope
 from helidyn.sim.inputs import ControlInputs
 from helidyn.study.catalogue import _group_output_catalogue
 from helidyn.study.spec import _make_input
@@ -238,12 +239,22 @@ def _simulate_case(tr, ac, spec, g, vals, out):
         turb = DrydenTurbulence.for_aircraft(
             ac, sim["dt"], seed=int(vals["turbulence_seed"]), severity=vals["turbulence"]
         )
-    hist = simulate(tr, sim["duration"], inputs=inputs, dt=sim["dt"], turbulence=turb)
-    if not hist.success and hist.message.startswith("interrupted"):
+    terrain = sim.get("terrain", 0.0)
+    hist = simulate(
+        tr,
+        sim["duration"],
+        inputs=inputs,
+        dt=sim["dt"],
+        turbulence=turb,
+        ground_elevation=terrain,
+        envelope=Envelope(ground=terrain is not None),
+    )
+    if hist.outcome == "interrupted":
         # simulate() turned SIGINT/SIGTERM into an early end; that is a stop of the study,
         # not a result of this case
         raise _Interrupted(hist.message)
     out["sim_success"] = bool(hist.success)
+    out["sim_outcome"] = hist.outcome
     out["sim_message"] = hist.message
     out["sim_t_end_s"] = float(hist.data["t"][-1])
     out["sim_clipped_samples"] = int(hist.meta.get("clipped_control_samples", 0))

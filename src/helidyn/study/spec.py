@@ -447,8 +447,8 @@ def _short_list(names, n=24):
 
 def _simulate_spec(file, key, t, hist_cols):
     if not isinstance(t, dict):
-        raise StudyError(file, key, t, "a table with duration, dt, metrics, history")
-    _check_keys(file, key, t, ("duration", "dt", "metrics", "history"))
+        raise StudyError(file, key, t, "a table with duration, dt, terrain, metrics, history")
+    _check_keys(file, key, t, ("duration", "dt", "terrain", "metrics", "history"))
 
     def seconds(k, default):
         v = t.get(k, default)
@@ -466,6 +466,19 @@ def _simulate_spec(file, key, t, hist_cols):
         raise StudyError(file, f"{key}.dt", t.get("dt"), f"a step not longer than the duration ({duration:g} s)")
     if duration / dt > 10_000_000:
         raise StudyError(file, f"{key}.dt", t.get("dt"), "at most 1e7 steps per simulation")
+    # the ground that ends a run (helidyn.integrate.envelope): an elevation, or "none"
+    terrain = t.get("terrain", 0.0)
+    if isinstance(terrain, str) and terrain.strip().lower() == "none":
+        terrain = None
+    else:
+        try:
+            if isinstance(terrain, bool) or not isinstance(terrain, (str, int, float)):
+                raise ValueError("not a number")
+            terrain = parse_quantity(terrain, "length", "ft")
+        except ValueError as exc:
+            raise StudyError(
+                file, f"{key}.terrain", t.get("terrain"), f"a terrain elevation in ft (or 'none'): {exc}"
+            ) from None
     metrics = t.get("metrics", list(DEFAULT_METRICS))
     if not isinstance(metrics, list) or not all(isinstance(m, str) for m in metrics):
         raise StudyError(file, f"{key}.metrics", metrics, "a list of time-history column names")
@@ -498,4 +511,10 @@ def _simulate_spec(file, key, t, hist_cols):
                 hist += [c for c in hits if c not in hist]
             if "t" not in hist:
                 hist.insert(0, "t")
-    return {"duration": duration, "dt": dt, "metrics": list(dict.fromkeys(metrics)), "history": hist}
+    return {
+        "duration": duration,
+        "dt": dt,
+        "terrain": terrain,
+        "metrics": list(dict.fromkeys(metrics)),
+        "history": hist,
+    }

@@ -5,7 +5,15 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from helidyn.cli.common import CliError, add_common_options, add_condition_options, helicopter, quantity, trim_from_args
+from helidyn.cli.common import (
+    CliError,
+    add_common_options,
+    add_condition_options,
+    helicopter,
+    output_dir,
+    quantity,
+    trim_from_args,
+)
 
 
 def add_parser(subparsers):
@@ -131,29 +139,11 @@ def run(args) -> int:
         raise CliError(f"--output-every {args.output_every}: must be an integer >= 1 (steps)")
     rate = None if args.output_rate is None else quantity(args.output_rate, "frequency", "Hz", "--output-rate")
     envelope, terrain = envelope_from_args(args)
-    heli = helicopter(args)
-    res = trim_from_args(args, heli)
-    travel = full_travel(heli.aircraft)
-    specs = {}
-    for s in args.input or ():
-        ctl, inp = parse_input(s, travel)
-        specs[ctl] = specs[ctl] + inp if ctl in specs else inp
-    inputs = ControlInputs(**specs) if specs else None
     duration = quantity(args.duration, "time", "s", "--duration")
     dt = quantity(args.dt, "time", "s", "--dt")
-    out = args.output or "out/simulate"
-
-    def progress(t, total):
-        if not args.quiet:
-            print(f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True, file=sys.stderr)
-
-    turb = wind = None
     if args.seed < 0:
         raise CliError(f"--seed {args.seed}: must be an integer >= 0")
-    if args.turbulence != "off":
-        from helidyn.environment.turbulence import DrydenTurbulence
-
-        turb = DrydenTurbulence.for_aircraft(heli.aircraft, dt, seed=args.seed, severity=args.turbulence)
+    wind = None
     if args.wind:
         from helidyn.environment.wind import WindProfile
 
@@ -163,6 +153,25 @@ def run(args) -> int:
         spd = quantity(spd, "speed", "kt", "--wind")
         frm = quantity(frm, "angle", "deg", "--wind") * DEG_PER_RAD
         wind = WindProfile(spd, frm, log_profile=args.wind_profile == "log")
+    out = output_dir(args, "out/simulate")  # checked before any work
+    heli = helicopter(args)
+    travel = full_travel(heli.aircraft)
+    specs = {}
+    for s in args.input or ():
+        ctl, inp = parse_input(s, travel)
+        specs[ctl] = specs[ctl] + inp if ctl in specs else inp
+    inputs = ControlInputs(**specs) if specs else None
+    res = trim_from_args(args, heli)
+
+    def progress(t, total):
+        if not args.quiet:
+            print(f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True, file=sys.stderr)
+
+    turb = None
+    if args.turbulence != "off":
+        from helidyn.environment.turbulence import DrydenTurbulence
+
+        turb = DrydenTurbulence.for_aircraft(heli.aircraft, dt, seed=args.seed, severity=args.turbulence)
 
     try:
         hist = simulate(
