@@ -238,7 +238,7 @@ def test_replay_verifies_that_the_file_holds_every_recorded_row(hover, tmp_path,
         path.write_text("".join(full[: 1 + keep]))
         res = replay(path)
         assert not res.identical and res.rows == keep
-        assert res.truncated == f"truncated at row {keep}: the header records 30 rows, the file holds {keep}"
+        assert res.truncated == f"truncated at row {keep} (the header says 30 rows)"
         assert main(["replay", str(path), "--quiet"]) == 1  # reported even with --quiet
         assert f"truncated at row {keep}" in capsys.readouterr().out
     # the same rows from a writer that never closed: checked as far as they go, and flagged
@@ -250,3 +250,207 @@ def test_replay_verifies_that_the_file_holds_every_recorded_row(hover, tmp_path,
     assert res.identical and not res.complete and res.truncated is None
     assert main(["replay", str(path)]) == 1
     assert "the recording is incomplete" in capsys.readouterr().out
+
+
+# ------------------------------------------------------------------ issue 20: honest replays
+
+
+@pytest.fixture
+def copy_of(flight, tmp_path):
+    """A fresh copy of the 2 s hover recording (CSV and header) to damage."""
+
+    def make(name="copy.csv"):
+        src, _ = flight
+        dst = tmp_path / name
+        dst.write_bytes(src.read_bytes())
+        header_path(dst).write_bytes(header_path(src).read_bytes())
+        return dst
+
+    return make
+
+
+def edit_header(path, **changes):
+    h = json.loads(header_path(path).read_text())
+    for k, v in changes.items():
+        if v is None:
+            h.pop(k, None)
+        else:
+            h[k] = v
+    header_path(path).write_text(json.dumps(h))
+
+
+def replay_cli(path, capsys, *extra):
+    from helidyn.cli.main import main
+
+    code = main(["replay", str(path), *extra])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_a_recording_without_its_header_or_columns_is_one_line(copy_of, capsys):
+    path = copy_of()
+    edit_header(path, columns=None)
+    code, out, err = replay_cli(path, capsys)
+    assert (code, out) == (2, "")
+    assert (
+        err
+        == f"helidyn: error: {header_path(path)}: the header has no 'columns' (the list of the CSV's column names)\n"
+    )
+    header_path(path).write_text('{"format": "helidyn-flight-recording", "format_version": 1,')
+    code, out, err = replay_cli(path, capsys)
+    assert code == 2 and err.startswith(f"helidyn: error: {header_path(path)}: not a JSON header (line 1, column ")
+    header_path(path).unlink()
+    code, out, err = replay_cli(path, capsys)
+    assert code == 2 and err == (
+        f"helidyn: error: {path}: the recording's JSON header {header_path(path)} is missing "
+        "(a recording is the CSV and the header beside it)\n"
+    )
+
+
+def test_replay_says_where_a_closed_recording_was_cut_short(copy_of, capsys):
+    path = copy_of()
+    lines = path.read_bytes().splitlines(keepends=True)
+    path.write_bytes(b"".join(lines[: 1 + 100]))  # 100 of its 200 rows
+    code, out, _ = replay_cli(path, capsys, "--quiet")
+    assert code == 1 and out == f"replayed 100 frames of {path}: truncated at row 100 (the header says 200 rows)\n"
+    path.write_bytes(lines[0])  # the column names only
+    code, out, _ = replay_cli(path, capsys)
+    assert code == 1 and out.endswith(f"replayed 0 frames of {path}: truncated at row 0 (the header says 200 rows)\n")
+
+
+def test_the_checksum_is_recorded_and_verified(flight, capsys):
+    import hashlib
+
+    path, _ = flight
+    h = json.loads(header_path(path).read_text())
+    data = path.read_bytes().split(b"\n", 1)[1]
+    assert h["sha256"] == hashlib.sha256(data).hexdigest()
+    col = hashlib.sha256(b"".join(line.split(b",")[3] + b"\n" for line in data.splitlines())).hexdigest()
+    assert h["control_sha256"]["ctl_lon"] == col
+    res = replay(path)
+    assert res.identical and res.checksum == "verified" and res.notes == ()
+    code, out, _ = replay_cli(path, capsys)
+    assert (
+        code == 0
+        and out == f"replayed 200 frames of {path}: identical to the recording, bit for bit, checksum verified\n"
+    )
+
+
+def _change_field(path, row, column, new):
+    lines = path.read_bytes().split(b"\n")
+    cols = lines[0].decode().split(",")
+    fields = lines[1 + row].split(b",")
+    old = fields[cols.index(column)]
+    fields[cols.index(column)] = new(old)
+    lines[1 + row] = b",".join(fields)
+    path.write_bytes(b"\n".join(lines))
+
+
+def _one_ulp_up(old):
+    # the next double up, written as the recorder writes it: a valid row with another value
+    return repr(float(np.nextafter(float(old), np.inf))).encode()
+
+
+@pytest.mark.parametrize(
+    "row, column, change, what",
+    [
+        (120, "q", _one_ulp_up, "the recorded value differs from the replay"),
+        (77, "ctl_lat", _one_ulp_up, "its bytes differ from the recorded checksum"),
+        (150, "q2", lambda old: old + b"0", None),
+        (30, "k", lambda old: b"+" + old, None),
+    ],
+)
+def test_damage_is_found_by_row_and_column(copy_of, capsys, row, column, change, what):
+    path = copy_of()
+    _change_field(path, row, column, change)
+    res = replay(path)
+    assert not res.identical and res.checksum == "mismatch"
+    assert res.damaged.startswith(f"damaged at row {row} (line {row + 2}), column {column}: ")
+    if what:
+        assert res.damaged.endswith(what)
+    else:  # the same number written otherwise than the recorder writes it
+        assert "is not as the recorder writes" in res.damaged
+    code, out, _ = replay_cli(path, capsys, "--quiet")
+    assert code == 1 and out == f"replayed 200 frames of {path}: {res.damaged}\n"
+
+
+def test_unreadable_rows_are_damage_with_row_and_column(copy_of, capsys):
+    path = copy_of()
+    _change_field(path, 42, "w", lambda old: b"1.5x")
+    code, out, _ = replay_cli(path, capsys, "--quiet")
+    assert code == 1
+    assert (
+        out == f"replayed 0 frames of {path}: {path}: damaged at row 42 (line 44), column w: '1.5x' is not a number\n"
+    )
+    path = copy_of("b.csv")
+    _change_field(path, 3, "u", lambda old: old + b"\xe9")
+    with pytest.raises(ValueError, match=r"damaged at row 3 \(line 5\), column u: byte 0xe9 is not ASCII"):
+        read_recording(path)
+
+
+def test_a_recording_from_before_checksums_still_replays_and_says_so(copy_of, capsys):
+    path = copy_of()
+    edit_header(path, sha256=None, control_sha256=None)
+    res = replay(path)
+    assert res.identical and res.checksum == "absent"
+    code, out, _ = replay_cli(path, capsys)
+    assert code == 0 and out.splitlines() == [
+        "note: the recording has no checksum (written before helidyn recorded one); rows not verified by one",
+        f"replayed 200 frames of {path}: identical to the recording, bit for bit",
+    ]
+
+
+def test_replay_errors_name_the_recording(copy_of):
+    path = copy_of()
+    edit_header(path, sha256=None, control_sha256=None)  # no checksum: a gap is an error, not damage
+    lines = path.read_bytes().splitlines(keepends=True)
+    path.write_bytes(b"".join(lines[:100] + lines[101:]))
+    edit_header(path, rows=199)
+    with pytest.raises(ValueError) as e:
+        replay(path)
+    assert str(e.value) == f"{path}: row 99: step 101 follows step 99 in segment 0; rows are missing"
+    path = copy_of("b.csv")  # with its checksum the same gap is damage, found at its row
+    lines = path.read_bytes().splitlines(keepends=True)
+    path.write_bytes(b"".join(lines[:100] + lines[101:]))
+    edit_header(path, rows=199)
+    res = replay(path)
+    assert (
+        res.damaged == "damaged at row 99 (line 101), column k: step 101 follows step 99 in segment 0; rows are missing"
+    )
+
+
+def test_replay_uses_the_recorded_aircraft_when_its_file_is_gone_or_changed(hover, tmp_path, capsys):
+    from importlib import resources
+
+    from helidyn.config.loader import load_aircraft
+    from helidyn.model.helicopter import Helicopter
+
+    acfile = tmp_path / "mine.toml"
+    text = resources.files("helidyn.config").joinpath("data", "ah1g.toml").read_text()
+    acfile.write_text(text)
+    heli = Helicopter(load_aircraft(acfile))
+    path = tmp_path / "mine.csv"
+    loop = RealtimeLoop(heli.derivatives, hover.x, hover.u, input_source=pilot_for(hover), clock=ManualClock())
+    rec = FlightRecorder.for_loop(path, loop, helicopter=heli)
+    loop.recorder = rec
+    loop.run(0.5)
+    rec.close()
+    assert replay(path).notes == ()
+    h = json.loads(header_path(path).read_text())
+    assert h["aircraft"]["values"]["main_rotor"]["radius"] == heli.aircraft.main_rotor.radius
+    heavier = text.replace("weight = { value = 8000.0,", "weight = { value = 9000.0,")
+    assert heavier != text
+    acfile.write_text(text + "\n# a comment changes the file but not its values\n")
+    assert replay(path).notes == ()
+    cases = [(heavier, "changed since the recording"), ("this is not TOML [", "no longer loads"), (None, "is gone")]
+    for new, words in cases:
+        if new is None:
+            acfile.unlink()
+        else:
+            acfile.write_text(new)
+        res = replay(path)
+        assert res.identical, res.first_mismatch
+        assert len(res.notes) == 1 and res.notes[0].startswith(f"aircraft file {acfile} {words}")
+        assert res.notes[0].endswith("; replaying with the recorded parameters")
+        code, out, _ = replay_cli(path, capsys)
+        assert code == 0 and out.splitlines()[0] == f"note: {res.notes[0]}"

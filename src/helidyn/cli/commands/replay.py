@@ -1,4 +1,11 @@
-"""``helidyn replay``: re-simulate a recorded flight bit for bit; plot it or send it to FlightGear."""
+"""``helidyn replay``: re-simulate a recorded flight bit for bit; plot it or send it to FlightGear.
+
+Exit codes: 0 the replay is identical to the recording, bit for bit, and the file holds
+every row its header records with the recorded checksum; 1 it is not (rows differ, the
+file is truncated or damaged, or the recording is incomplete); 2 the recording cannot be
+read (no header, a header without the keys a replay needs, a missing file).  A failed
+check is reported even with ``--quiet``.
+"""
 
 from __future__ import annotations
 
@@ -21,22 +28,40 @@ def add_parser(subparsers):
     return p
 
 
-def run(args) -> int:
-    from helidyn.realtime.recording import read_recording, replay
-
-    rec = read_recording(args.file)
-    res = replay(rec)
+def verdict(res) -> tuple[bool, str]:
+    """(ok, the one-line verdict) of a :class:`~helidyn.realtime.recording.ReplayResult`."""
     if res.truncated:
-        verdict = res.truncated
+        text = res.truncated
+    elif res.damaged:
+        text = res.damaged
     elif res.identical:
-        verdict = "identical to the recording, bit for bit"
+        text = "identical to the recording, bit for bit"
+        if res.checksum == "verified":
+            text += ", checksum verified"
     else:
-        verdict = f"{res.n_mismatched_rows} rows differ (largest {res.max_abs_diff:.3g}); first: {res.first_mismatch}"
-    if not res.complete:
-        verdict += "; the recording is incomplete (its writer did not close it), so only the rows present were checked"
-    ok = res.identical and res.complete
+        text = f"{res.n_mismatched_rows} rows differ (largest {res.max_abs_diff:.3g}); first: {res.first_mismatch}"
+    if res.write_error:
+        text += f"; the recording stops at row {res.rows} because writing it failed"
+    elif not res.complete:
+        text += "; the recording is incomplete (its writer did not close it), so only the rows present were checked"
+    return res.identical and res.complete, text
+
+
+def run(args) -> int:
+    from helidyn.realtime.recording import RecordingDamaged, read_recording, replay
+
+    try:
+        rec = read_recording(args.file)
+    except RecordingDamaged as exc:  # the file is there but a row cannot be read: a failed replay
+        print(f"replayed 0 frames of {args.file}: {exc}")
+        return 1
+    res = replay(rec)
+    ok, text = verdict(res)
+    if not args.quiet:
+        for note in res.notes:
+            print(f"note: {note}")
     if not ok or not args.quiet:  # a failed check is reported even with --quiet
-        print(f"replayed {res.rows} frames of {args.file}: {verdict}")
+        print(f"replayed {res.rows} frames of {args.file}: {text}")
     if args.plot:
         from helidyn.io.plots import plot_replay
 
