@@ -52,7 +52,10 @@ Robustness
 * An exception in a sink is counted (per sink) and logged once; the loop and the other
   sinks go on.
 * An exception in the input source, or a control vector of the wrong shape or with
-  non-finite values, is counted; the previous controls are held.
+  non-finite values, is counted; the previous controls are held.  Input that a source
+  rejects itself (the pilot sources' ``rejected`` counts by reason, e.g. a network packet
+  of the wrong size) and values it clamps (``n_clamped``) are copied into the stats
+  (``input_rejected``, ``input_clamped``) after each sample.
 * A recorder exception is counted; the loop goes on (the recording is then incomplete).
 * A non-finite or runaway state, or an exception in ``derivatives``, is a *fault*: the
   step is not committed, the loop pauses on the last good state and
@@ -222,6 +225,10 @@ class LoopStats:
     frame_time_total: float = 0.0  #: sum of whole-frame work times (input + step + outputs), s
     frame_time_max: float = 0.0  #: slowest frame, s
     input_errors: int = 0  #: input-source exceptions or invalid control vectors
+    #: input the source rejected, by reason (a source's ``rejected`` mapping, e.g. network
+    #: packets of the wrong size or with non-finite values; the loop holds its controls)
+    input_rejected: dict[str, int] = field(default_factory=dict)
+    input_clamped: int = 0  #: input values the source accepted after clamping them to the travel
     recorder_errors: int = 0  #: recorder exceptions
     faults: int = 0  #: divergences or model exceptions (each pauses the loop)
     resets: int = 0  #: resets applied
@@ -242,10 +249,24 @@ class LoopStats:
     def total_sink_errors(self) -> int:
         return sum(self.sink_errors.values())
 
+    @property
+    def total_input_rejected(self) -> int:
+        """Input rejected by the source, all reasons together."""
+        return sum(self.input_rejected.values())
+
+    def rejected_text(self) -> str:
+        """``3 (wrong_size 2, non_finite 1)``: the rejected input, with the count of each reason."""
+        n = self.total_input_rejected
+        if not n:
+            return "0"
+        return f"{n} (" + ", ".join(f"{k} {v}" for k, v in sorted(self.input_rejected.items()) if v) + ")"
+
     def as_dict(self) -> dict[str, Any]:
         """Plain dict of every counter and timing (for logs and recording headers)."""
-        d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "sink_errors"}
+        d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k not in ("sink_errors", "input_rejected")}
         d["sink_errors"] = dict(self.sink_errors)
+        d["input_rejected"] = dict(self.input_rejected)
+        d["input_rejected_total"] = self.total_input_rejected
         d["step_time_mean"] = self.step_time_mean
         d["frame_time_mean"] = self.frame_time_mean
         return d
@@ -258,7 +279,8 @@ class LoopStats:
             f"{self.deadline_misses} deadline misses, {self.catchup_frames} catch-up frames, "
             f"{self.dropped_frames} dropped ({self.dropped_time:.3f} s); "
             f"errors: input {self.input_errors}, sinks {self.total_sink_errors}, "
-            f"recorder {self.recorder_errors}, faults {self.faults}"
+            f"recorder {self.recorder_errors}, faults {self.faults}; "
+            f"input rejected {self.rejected_text()}, clamped {self.input_clamped}"
         )
 
 
@@ -461,6 +483,7 @@ class RealtimeLoop:
             if self.stats.input_errors == 1:
                 log.warning("input source raised; holding the previous controls", exc_info=True)
             return
+        self._input_counts()
         if u.shape != self.u0.shape or not np.all(np.isfinite(u)):
             self.stats.input_errors += 1
             self.stats.last_error = (
@@ -468,6 +491,19 @@ class RealtimeLoop:
             )
             return
         self.u = u
+
+    def _input_counts(self) -> None:
+        """Copy the source's own counts of rejected and clamped input (when it keeps them) into the stats."""
+        src = self.input_source
+        try:
+            rejected = getattr(src, "rejected", None)
+            if rejected is not None:
+                self.stats.input_rejected = {str(k): int(v) for k, v in dict(rejected).items()}
+            clamped = getattr(src, "n_clamped", None)
+            if clamped is not None:
+                self.stats.input_clamped = int(clamped)
+        except Exception as exc:  # a source's counters are informative: never a reason to stop
+            self.stats.last_error = f"input source counters: {type(exc).__name__}: {exc}"
 
     def _step(self) -> bool:
         """Integrate one step; on a fault, pause without committing.  True if stepped."""

@@ -133,6 +133,12 @@ class PilotSource:
         return self._n_clamped
 
     @property
+    def rejected(self) -> dict[str, int]:
+        """Inputs ignored, by reason (reasons with a count only); the network sources name
+        the packet's fault (``wrong_size``, ``non_finite``, ``bad_json``, ...)."""
+        return {"malformed": self._n_malformed} if self._n_malformed else {}
+
+    @property
     def controls(self) -> np.ndarray:
         """The current control vector (a copy)."""
         return self._u.copy()

@@ -34,6 +34,21 @@ def _travel_limits(travel: np.ndarray) -> TravelLimits:
     )
 
 
+_FG_REASONS = {"size": "wrong_size", "version": "wrong_version", "value": "non_finite"}
+"""The receiver's kinds of rejected FGNetCtrls packets, in the words of the loop's statistics."""
+
+
+def _by_reason(errors, names: dict[str, str], own: int, own_reason: str) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for kind, n in errors.items():
+        if n:
+            key = names.get(kind, kind or "malformed")
+            out[key] = out.get(key, 0) + n
+    if own:
+        out[own_reason] = out.get(own_reason, 0) + own
+    return out
+
+
 def _from_normalised(n: float, lo: float, hi: float) -> float:
     """Map -1..1 linearly onto lo..hi (a symmetric travel gives n times the half travel)."""
     return lo + 0.5 * (n + 1.0) * (hi - lo)
@@ -95,6 +110,12 @@ class FlightGearPilot(PilotSource):
     def n_malformed(self) -> int:
         """Packets rejected by the receiver plus packets this mapping could not use."""
         return self.receiver.n_malformed + self._n_malformed
+
+    @property
+    def rejected(self) -> dict[str, int]:
+        """Rejected packets by reason: ``wrong_size``, ``wrong_version``, ``non_finite``
+        (a control, or a control plus its trim, that is NaN or infinite)."""
+        return _by_reason(self.receiver.errors, _FG_REASONS, self._n_malformed, "non_finite")
 
     def _norm(self, value: float, lo: float, hi: float) -> float:
         v = min(max(value, lo), hi)
@@ -169,6 +190,12 @@ class JsonPilot(PilotSource):
     def n_malformed(self) -> int:
         """Packets rejected by the receiver (by kind in ``receiver.errors``)."""
         return self.receiver.n_malformed + self._n_malformed
+
+    @property
+    def rejected(self) -> dict[str, int]:
+        """Rejected packets by reason: the kinds of :data:`helidyn.io.pilot_json.JSON_ERROR_KINDS`
+        (``bad_json``, ``missing_key``, ``non_finite``, ...)."""
+        return _by_reason(self.receiver.errors, {}, self._n_malformed, "non_finite")
 
     @property
     def n_clamped(self) -> int:
