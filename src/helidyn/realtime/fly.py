@@ -22,8 +22,10 @@ frame is ``--origin LAT,LON,ALT_FT`` (default near KSFO, as above).
 
 from __future__ import annotations
 
+import json
 import math
 import sys
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +50,85 @@ from helidyn.model.indices import (
 )
 from helidyn.model.rigid_body import euler_from_quat
 from helidyn.units import KT_PER_FPS
+
+MIN_RATE_HZ = 25.0
+"""Lowest frame rate ``fly`` accepts, Hz.
+
+The frame rate is also the integration rate.  RK4 goes unstable on the AH-1G's rotor
+flapping mode (about -10.7 +- 64j rad/s) below about 22 Hz: a 5 s flight at 20 Hz
+diverges within 3 s, on the skids and in a trim, while 22 Hz holds.  25 Hz keeps a
+margin; below 100 Hz the flapping is integrated less accurately (see
+:mod:`helidyn.realtime.loop`)."""
+
+MAX_RATE_HZ = 1000.0
+"""Highest frame rate ``fly`` accepts, Hz.
+
+A frame must fit a pilot sample, a model step (about 35 us here, 100 us at worst), a
+recorded row and the outputs, and the loop waits for its slots with ``time.sleep``,
+which overshoots by up to about a millisecond on a desktop OS.  A frame period below
+1 ms cannot be kept: ``--rate 1e6`` dropped 99.3 % of its frames."""
+
+DROPPED_WARNING_SHARE = 0.01
+"""Share of a flight's frames dropped (the computer did not keep up) above which the
+summary says so in a line of its own."""
+
+
+def check_rate(rate_hz) -> float:
+    """The frame rate as a float, or ValueError saying what is allowed (see :data:`MIN_RATE_HZ`)."""
+    try:
+        r = float(rate_hz)
+    except (TypeError, ValueError):
+        r = math.nan
+    if not (MIN_RATE_HZ <= r <= MAX_RATE_HZ):
+        raise ValueError(
+            f"--rate {rate_hz}: allowed {MIN_RATE_HZ:g} to {MAX_RATE_HZ:g} Hz (below {MIN_RATE_HZ:g} Hz the RK4 "
+            f"step is unstable on the rotor flapping mode; above {MAX_RATE_HZ:g} Hz a frame is shorter than "
+            "the operating system's sleep can keep)"
+        )
+    return r
+
+
+@dataclass
+class FlightOutcome:
+    """What else a flight's end has to say beyond the loop (set as ``loop.outcome`` by :func:`fly`).
+
+    ``recording``/``stats_file``: the files (None without ``record``); ``recording_error``:
+    why writing the recording stopped (the flight was then stopped too);
+    ``header_error``/``stats_error``: why the header or the stats file could not be
+    written; ``stopped_at``: simulation time when a recording error stopped the flight.
+    """
+
+    recording: Path | None = None
+    stats_file: Path | None = None
+    recording_error: str | None = None
+    recording_rows: int = 0
+    header_error: str | None = None
+    stats_error: str | None = None
+    stopped_at: float | None = None
+    problems: list[str] = field(default_factory=list)
+
+    @property
+    def failed(self) -> bool:
+        """True when the flight's files are not what a clean flight leaves."""
+        return bool(self.recording_error or self.header_error or self.stats_error)
+
+
+def dropped_warning(stats, rate_hz: float) -> str | None:
+    """A plain sentence when a flight dropped more than :data:`DROPPED_WARNING_SHARE` of its frames."""
+    slots = stats.frames + stats.dropped_frames
+    if not slots or stats.dropped_frames <= DROPPED_WARNING_SHARE * slots:
+        return None
+    share = 100.0 * stats.dropped_frames / slots
+    return (
+        f"not real time: the loop dropped {stats.dropped_frames} of {slots} frames ({share:.1f} %), "
+        f"so the flight ran {stats.dropped_time:.3f} s behind the clock; this computer did not keep up "
+        f"with {rate_hz:g} Hz"
+    )
+
+
+def write_stats(path: Path, stats) -> None:
+    """The loop statistics as JSON (every counter, the rejected input by reason); OSError if it cannot."""
+    path.write_text(json.dumps(stats.as_dict(), indent=1, default=str, allow_nan=False) + "\n", encoding="utf-8")
 
 
 def fdm_state(heli, x, u):
@@ -132,15 +213,26 @@ def fly(
     clock=None,
     out=sys.stdout,
 ):
-    """Fly in real time.  Returns the loop (its ``stats``, final state) after ``duration`` s or a stop."""
+    """Fly in real time.  Returns the loop (its ``stats``, final state) after ``duration`` s or a stop.
+
+    ``rate_hz`` must lie within :data:`MIN_RATE_HZ` .. :data:`MAX_RATE_HZ` and ``record``
+    must be writable (:func:`helidyn.realtime.recording.check_record_path`): both are
+    checked before anything else, ValueError otherwise.  ``loop.outcome`` is a
+    :class:`FlightOutcome`: a recording that cannot be written on (a full disk) stops the
+    flight at that frame and is kept up to its last complete row; the stats file
+    (``<record>.stats.json``) is then still written if it can be.
+    """
     from helidyn.analysis.ground import on_ground
     from helidyn.analysis.trim import trim
     from helidyn.config.loader import load_aircraft
     from helidyn.io.flightgear import DEFAULT_ORIGIN, FlightGearSender
     from helidyn.model.helicopter import Helicopter
     from helidyn.realtime.loop import RealtimeLoop, every
-    from helidyn.realtime.recording import FlightRecorder
+    from helidyn.realtime.recording import FlightRecorder, check_record_path, stats_path
 
+    rate_hz = check_rate(rate_hz)
+    if record is not None:
+        check_record_path(record)  # before the flight: one line naming the path
     heli = heli or Helicopter(load_aircraft(), ground_contact=True, ground_effect=True)
     if start == "ground":
         g = on_ground(heli)
@@ -169,13 +261,23 @@ def fly(
                 f"\r t {f.t:7.2f} s  alt {-f.x[X_ZD]:7.1f} ft  IAS {o['vair'] * KT_PER_FPS:5.1f} kt  "
                 f"pitch {th:5.1f}  roll {phi:5.1f}  hdg {psi % 360:5.1f} deg  power {o['p_req']:5.0f} hp  "
                 f"rpm {f.x[X_OMEGA] * 30 / math.pi:5.1f}  step {1e6 * st.step_time_max:4.0f} us max  "
-                f"misses {st.deadline_misses}{'  PAUSED' if f.paused else ''}"
+                f"misses {st.deadline_misses}  dropped {st.dropped_frames}  rejected {st.rejected_text()}"
+                f"{'  PAUSED' if f.paused else ''}"
             )
             out.flush()
 
         sinks.append(every(max(1, int(rate_hz // 4)), show))
 
+    outcome = FlightOutcome()
+
     def commands(f):
+        if rec is not None and rec.error is not None and outcome.recording_error is None:
+            # a full disk: end the flight here rather than fly on unrecorded
+            outcome.recording_error = rec.error
+            outcome.stopped_at = f.t
+            loop.stats.recorder_errors += 1
+            loop.stats.last_error = rec.error
+            loop.stop()
         # keyboard pause/reset keys (KeyboardPilot.commands)
         cmds = getattr(src, "commands", None)
         while cmds:
@@ -188,7 +290,6 @@ def fly(
     sinks.append(commands)
     rec = None
     if record is not None:
-        Path(record).parent.mkdir(parents=True, exist_ok=True)
         rec = FlightRecorder(
             record,
             x0=x0,
@@ -210,24 +311,26 @@ def fly(
         names=STATE_NAMES,
         limits=state.RUNAWAY_LIMITS,
     )
+    loop.outcome = outcome
     try:
         loop.run(duration)
     except KeyboardInterrupt:
         pass
     finally:
         if rec is not None:
-            rec.close()
-            import json
-
-            stats_path = Path(record).with_suffix(".stats.json")
-            st = loop.stats
-            stats_path.write_text(
-                json.dumps(
-                    {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in vars(st).items()},
-                    indent=1,
-                    default=str,
-                )
-            )
+            rec.close(loop.stats)
+            outcome.recording = rec.path
+            outcome.recording_rows = rec.rows
+            if rec.error is not None and outcome.recording_error is None:  # the final flush failed
+                outcome.recording_error = rec.error
+                loop.stats.recorder_errors += 1
+            outcome.header_error = rec.header_error
+            outcome.stats_file = stats_path(record)
+            try:
+                write_stats(outcome.stats_file, loop.stats)
+            except (OSError, ValueError) as exc:
+                why = getattr(exc, "strerror", None) or exc
+                outcome.stats_error = f"cannot write the stats file {outcome.stats_file}: {why}"
         if sender is not None:
             sender.close()
         if hasattr(src, "close"):

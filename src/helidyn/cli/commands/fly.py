@@ -36,7 +36,7 @@ def add_parser(subparsers):
     p.add_argument("--fg-port", dest="fg_port", type=int, default=5550, help="FlightGear --native-fdm port")
     p.add_argument("--no-flightgear", action="store_true", help="do not send FDM packets")
     p.add_argument("--origin", help="geodetic origin of the local frame LAT,LON,ALT_FT (deg, deg, ft)")
-    p.add_argument("--rate", type=float, default=100.0, help="frame rate, Hz (default 100)")
+    p.add_argument("--rate", default="100", help="frame and integration rate, Hz, 25 to 1000 (default 100)")
     p.add_argument("--duration", help="stop after this time, e.g. 60s (default: until Ctrl-C)")
     p.add_argument("--record", metavar="FILE", help="flight recording CSV (a JSON header is written beside it)")
     p.set_defaults(func=run)
@@ -44,11 +44,19 @@ def add_parser(subparsers):
 
 
 def run(args) -> int:
+    """Exit 0 for a clean flight; 1 when it diverged or its recording or stats could not be written."""
     import time as _time
 
     from helidyn.io.flightgear import DEFAULT_ORIGIN, GeodeticOrigin
-    from helidyn.realtime.fly import fly
+    from helidyn.realtime.fly import check_rate, dropped_warning, fly
+    from helidyn.realtime.recording import RecordingError, check_record_path
 
+    rate = check_rate(args.rate)  # before anything else: one line saying what is allowed
+    record = args.record or str(Path(args.output or "out/flights") / f"flight-{_time.strftime('%Y%m%d-%H%M%S')}.csv")
+    try:
+        check_record_path(record)
+    except RecordingError as exc:
+        raise CliError(f"--record: {exc}") from None
     heli = helicopter(args, ground_contact=True, ground_effect=True)
     origin = DEFAULT_ORIGIN
     if args.origin:
@@ -57,7 +65,6 @@ def run(args) -> int:
         except ValueError:
             raise CliError(f"--origin {args.origin!r}: write LAT,LON,ALT_FT in degrees and ft") from None
         origin = GeodeticOrigin(lat, lon, alt)
-    record = args.record or str(Path(args.output or "out/flights") / f"flight-{_time.strftime('%Y%m%d-%H%M%S')}.csv")
     dur = quantity(args.duration, "time", "s", "--duration") if args.duration else math.inf
     loop = fly(
         heli=heli,
@@ -65,7 +72,7 @@ def run(args) -> int:
         speed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
         altitude=quantity(args.altitude, "length", "ft", "--altitude") or 0.0,
         duration=dur,
-        rate_hz=args.rate,
+        rate_hz=rate,
         input_kind=args.input,
         mapping=args.mapping,
         input_port=args.input_port,
@@ -76,9 +83,26 @@ def run(args) -> int:
         status=not args.quiet,
         out=sys.stdout,
     )
+    oc = loop.outcome
     if not args.quiet:
         print(loop.stats.summary())
-        if loop.fault:
-            print(f"stopped: {loop.fault}")
+    # what went wrong is printed even with --quiet
+    slow = dropped_warning(loop.stats, rate)
+    if slow:
+        print(slow)
+    if loop.fault:
+        print(f"stopped: {loop.fault}")
+    if oc.recording_error:
+        at = "" if oc.stopped_at is None else f"the flight was stopped at t = {oc.stopped_at:.2f} s; "
+        print(
+            f"helidyn: error: {oc.recording_error}; {at}the recording keeps its first {oc.recording_rows} rows",
+            file=sys.stderr,
+        )
+    for problem in (oc.header_error, oc.stats_error):
+        if problem:
+            print(f"helidyn: error: {problem}", file=sys.stderr)
+    if not args.quiet:
+        if not oc.stats_error:
+            print(f"stats: {oc.stats_file}")
         print(f"recorded: {record} (replay: helidyn replay {record})")
-    return 1 if loop.fault else 0
+    return 1 if loop.fault or oc.failed else 0
