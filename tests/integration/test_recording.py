@@ -379,9 +379,7 @@ def test_unreadable_rows_are_damage_with_row_and_column(copy_of, capsys):
     _change_field(path, 42, "w", lambda old: b"1.5x")
     code, out, _ = replay_cli(path, capsys, "--quiet")
     assert code == 1
-    assert (
-        out == f"replayed 0 frames of {path}: {path}: damaged at row 42 (line 44), column w: '1.5x' is not a number\n"
-    )
+    assert out == f"replayed 0 frames of {path}: damaged at row 42 (line 44), column w: '1.5x' is not a number\n"
     path = copy_of("b.csv")
     _change_field(path, 3, "u", lambda old: old + b"\xe9")
     with pytest.raises(ValueError, match=r"damaged at row 3 \(line 5\), column u: byte 0xe9 is not ASCII"):

@@ -485,6 +485,7 @@ def test_flightgear_out_of_range_clamped_malformed_counted(udp):
         u2 = deliver(pilot, udp, bad, lambda p, u: p.n_malformed == 4)
         assert np.array_equal(u2, u) and within_travel(u2)
         assert pilot.receiver.errors == {"size": 2, "version": 1, "value": 1}
+        assert pilot.rejected == {"wrong_size": 2, "wrong_version": 1, "non_finite": 1}  # the loop's words
 
 
 def test_json_pilot_clamps_counts_and_keeps_throttle(udp):
@@ -505,6 +506,8 @@ def test_json_pilot_clamps_counts_and_keeps_throttle(udp):
         ]
         u2 = deliver(pilot, udp, bad, lambda p, u: p.n_malformed == len(bad))
         assert np.array_equal(u2, u)
+        kinds = ("bad_json", "missing_key", "non_finite", "non_numeric", "bad_encoding", "not_object")
+        assert pilot.rejected == dict.fromkeys(kinds, 1)
 
 
 def test_every_source_returns_a_fresh_full_vector(udp):

@@ -48,12 +48,12 @@ def verdict(res) -> tuple[bool, str]:
 
 
 def run(args) -> int:
-    from helidyn.realtime.recording import RecordingDamaged, read_recording, replay
+    from helidyn.realtime.recording import RecordingDamaged, damage_text, read_recording, replay
 
     try:
         rec = read_recording(args.file)
     except RecordingDamaged as exc:  # the file is there but a row cannot be read: a failed replay
-        print(f"replayed 0 frames of {args.file}: {exc}")
+        print(f"replayed 0 frames of {args.file}: {damage_text(exc.row, exc.column, exc.what)}")
         return 1
     res = replay(rec)
     ok, text = verdict(res)
