@@ -319,3 +319,105 @@ def test_envelope_from_user_units_and_refusals():
             Envelope.from_user(**kw)
     with pytest.raises(ValueError, match="envelope rotor_speed_max = 0.9: must be a number from 1 to inf"):
         Envelope(rotor_speed_max=0.9)
+
+
+def test_real_time_loop_pauses_where_a_flight_crashes(ah1g):
+    """The real-time loop runs the same check each step: dropped from 60 ft onto its skids the
+    helicopter crashes; the loop keeps the crash state, pauses there with the outcome, and the
+    frames after it are paused (a reset would fly on)."""
+    from helidyn.analysis.ground import on_ground
+    from helidyn.integrate.envelope import violation
+    from helidyn.realtime.loop import ManualClock, RealtimeLoop
+
+    h = Helicopter(ah1g, ground_contact=True, ground_effect=True)
+    g = on_ground(h)
+    x0 = g.x.copy()
+    x0[X_ZD] -= 60.0
+    env = Envelope()
+    loop = RealtimeLoop(
+        h.derivatives, x0, g.u, clock=ManualClock(), check=lambda t, x, u: violation(t, x, u, h.prm, env)
+    )
+    loop.run(5.0)
+    assert loop.stats.outcome == "ground impact" and loop.paused
+    assert loop.fault.startswith("ground impact: hit the ground at t = ")
+    assert loop.stats.paused_frames > 0 and loop.stats.faults == 1
+    ended = violation(loop.t, loop.x, loop.u, h.prm, env)
+    assert ended is not None and ended[0] == "ground impact"
+    # parked on the skids, the same check lets the flight go on
+    parked = RealtimeLoop(
+        h.derivatives, g.x, g.u, clock=ManualClock(), check=lambda t, x, u: violation(t, x, u, h.prm, env)
+    )
+    parked.run(2.0)
+    assert parked.stats.outcome == "completed" and parked.fault is None
+
+
+def test_fly_refuses_a_start_outside_the_envelope():
+    from helidyn.realtime.fly import fly
+
+    with pytest.raises(ValueError, match="the start is outside the flight envelope: left the envelope at t = 0.000 s"):
+        fly(
+            start="trim",
+            speed=60 * FPS_PER_KT,
+            altitude=500.0,
+            duration=0.1,
+            status=False,
+            envelope=Envelope(airspeed_max_fps=50 * FPS_PER_KT),
+        )
+
+
+def test_engine_failure_decays_the_throttle_and_ends_on_the_ground(heli):
+    """The throttle input: the switch goes from 1 to 0 at t = 1 s; the throttle state decays with
+    the engine's time constant, exp(-(t - 1)/tau_T), to RK4's accuracy; in a hover at 500 ft with the
+    collective held the helicopter sinks and hits the ground (the outcome says when).  The compiled
+    and the reference loop agree bit for bit, and the CLI's --engine-failure is the same input."""
+    from helidyn.model.indices import P_TAU_T
+    from helidyn.sim.inputs import engine_failure
+
+    tr = trim(heli, TrimCondition(airspeed=0.0, altitude=500.0))
+    inp = ControlInputs(throttle=engine_failure(1.0))
+    a = simulate(tr, 20.0, inputs=inp)
+    assert a.outcome == "ground impact" and a.t[-1] > 3.0
+    t, sw, xt = a.t, a["u_throttle"], a["throttle"]
+    assert np.all(sw[t < 1.0 - 1e-9] == 1.0) and np.all(sw[t >= 1.0 - 1e-9] == 0.0)
+    later = t >= 1.0 - 1e-9
+    expected = np.exp(-(t[later] - t[later][0]) / heli.prm[P_TAU_T])
+    assert np.max(np.abs(xt[later] - expected)) < 1e-8  # RK4 on a linear lag, 0.01 s steps, tau 2 s
+    assert a["rotor_rpm"][-1] < a["rotor_rpm"][0]
+    b = simulate(tr, 20.0, inputs=inp, _force_python=True)
+    assert b.outcome == a.outcome and np.array_equal(a.states(), b.states())
+    # the throttle stays within its switch's 0..1 whatever the input asks
+    over = simulate(tr, 0.5, inputs=ControlInputs(throttle=Step(start=0.1, amplitude=3.0)))
+    assert np.all(over["u_throttle"] == 1.0)
+
+
+def test_cli_engine_failure_and_throttle_input(tmp_path, capsys):
+    from helidyn.cli.main import main
+    from helidyn.sim.inputs.spec import parse_control_input
+
+    ctl, inp = parse_control_input("throttle=step,amplitude=-100%,start=1", {})
+    assert ctl == "throttle" and inp(np.array([0.5, 1.5])).tolist() == [0.0, -1.0]
+    with pytest.raises(ValueError, match="the throttle's amplitude is a fraction of its switch"):
+        parse_control_input("throttle=step,amplitude=-1in,start=1", {})
+    args = ["simulate", "--speed", "0kt", "--duration", "30s", "--quiet", "--output-rate", "10Hz"]
+    assert main([*args, "--engine-failure", "1s", "--output", str(tmp_path / "a")]) == 1
+    err_a = capsys.readouterr().err.strip().splitlines()[-1]
+    assert main([*args, "--input", "throttle=step,amplitude=-1,start=1", "--output", str(tmp_path / "b")]) == 1
+    err_b = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err_a == err_b and err_a.startswith("helidyn: ground impact: hit the ground at t = ")
+    assert (tmp_path / "a" / "simulation.csv").read_bytes() == (tmp_path / "b" / "simulation.csv").read_bytes()
+    assert main(["simulate", "--engine-failure", "-1s", "--duration", "1s"]) == 2
+    assert "--engine-failure -1s: must be a time >= 0 s" in capsys.readouterr().err
+
+
+def test_vertical_descent_at_zero_airspeed_is_the_90_degree_flight_path():
+    """``--speed 0kt --climb -1000fpm`` is a vertical descent: the same trim as 1000 fpm at -90 deg."""
+    from helidyn.cli.main import main
+
+    a = TrimCondition(airspeed=0.0, climb_rate=-1000 / 60).validate()
+    b = TrimCondition(airspeed=1000 / 60, flight_path_angle=-math.pi / 2).validate()
+    assert a == b and a.describe() == "vertical descent 1000 ft/min, altitude 0 ft"
+    ta, tb = trim(None, a), trim(None, b)
+    assert ta.success and np.array_equal(ta.x, tb.x) and np.array_equal(ta.u, tb.u)
+    assert main(["trim", "--speed", "0kt", "--climb", "-1000fpm", "--quiet"]) == 0
+    with pytest.raises(ValueError, match=r"exceeds the airspeed .* \(a vertical climb or descent: airspeed 0"):
+        TrimCondition(airspeed=5.0, climb_rate=-10.0).validate()

@@ -74,6 +74,7 @@ __all__ = [
     "envelope_check",
     "describe_violation",
     "outcome_of",
+    "violation",
 ]
 
 # layout of the envelope vector (Envelope.array)
@@ -336,3 +337,22 @@ def describe_violation(code: int, t: float, x, diag, prm, envelope: Envelope) ->
     else:  # pragma: no cover - every code is named above
         raise AssertionError(f"unknown envelope code {code}")
     return f"left the envelope at t = {t:.3f} s: {what}"
+
+
+def violation(t: float, x, u, prm, envelope: Envelope, lim=None):
+    """``(outcome, message)`` if state ``x`` (controls ``u``) is outside ``envelope``, else None: the
+    check of the compiled loops for callers stepping in Python (the real-time loop, a run's start).
+    ``lim``: ``envelope.array()``, when the caller keeps it."""
+    from helidyn.model.assembly import as_core_array, derivatives_state
+    from helidyn.model.indices import NDIAG, NU, NU_GUST, NX
+
+    x = as_core_array(x)
+    uu = np.asarray(u, dtype=float)
+    if uu.size not in (NU, NU_GUST):
+        raise ValueError(f"controls must have {NU} or {NU_GUST} entries; got {uu.size}")
+    xd, dg = np.empty(NX), np.empty(NDIAG)
+    derivatives_state(float(t), x, as_core_array(uu), prm, xd, dg)
+    code = envelope_check(x, dg, prm, envelope.array() if lim is None else lim)
+    if code == INSIDE:
+        return None
+    return outcome_of(code), describe_violation(code, t, x, dg, prm, envelope)

@@ -212,6 +212,7 @@ def fly(
     status=True,
     clock=None,
     out=sys.stdout,
+    envelope=None,
 ):
     """Fly in real time.  Returns the loop (its ``stats``, final state) after ``duration`` s or a stop.
 
@@ -220,11 +221,16 @@ def fly(
     checked before anything else, ValueError otherwise.  ``loop.outcome`` is a
     :class:`FlightOutcome`: a recording that cannot be written on (a full disk) stops the
     flight at that frame and is kept up to its last complete row; the stats file
-    (``<record>.stats.json``) is then still written if it can be.
+    (``<record>.stats.json``) is then still written if it can be.  ``envelope``: the flight
+    envelope (:class:`helidyn.integrate.envelope.Envelope`; default with the skids on the ground
+    model: a crash is a skid more than 1 ft in or a load factor beyond -4..8 g on the skids): a
+    flight that leaves it pauses there with the fault ``"ground impact: hit the ground at ..."``
+    (or ``envelope exceeded``), ``loop.stats.outcome`` says which, and a reset flies on.
     """
     from helidyn.analysis.ground import on_ground
     from helidyn.analysis.trim import trim
     from helidyn.config.loader import load_aircraft
+    from helidyn.integrate.envelope import Envelope, violation
     from helidyn.io.flightgear import DEFAULT_ORIGIN, FlightGearSender
     from helidyn.model.helicopter import Helicopter
     from helidyn.realtime.loop import RealtimeLoop, every
@@ -299,6 +305,11 @@ def fly(
             trim=tr,
             metadata={"start": start, "input": input_kind},
         )
+    env = envelope if envelope is not None else Envelope()
+    start_check = violation(0.0, x0, u0, h.prm, env)
+    if start_check is not None:
+        raise ValueError(f"the start is outside the flight envelope: {start_check[1]}")
+    lim = env.array()
     loop = RealtimeLoop(
         h.derivatives,
         x0,
@@ -310,12 +321,14 @@ def fly(
         recorder=rec,
         names=STATE_NAMES,
         limits=state.RUNAWAY_LIMITS,
+        check=lambda t, x, u: violation(t, x, u, h.prm, env, lim),
     )
     loop.outcome = outcome
     try:
         loop.run(duration)
-    except KeyboardInterrupt:
-        pass
+    except KeyboardInterrupt:  # Ctrl-C ends an open-ended flight; a flight of a set duration is cut short
+        if math.isfinite(duration) and loop.stats.outcome == "completed":
+            loop.stats.outcome = "interrupted"
     finally:
         if rec is not None:
             rec.close(loop.stats)

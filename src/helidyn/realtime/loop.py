@@ -230,7 +230,10 @@ class LoopStats:
     input_rejected: dict[str, int] = field(default_factory=dict)
     input_clamped: int = 0  #: input values the source accepted after clamping them to the travel
     recorder_errors: int = 0  #: recorder exceptions
-    faults: int = 0  #: divergences or model exceptions (each pauses the loop)
+    faults: int = 0  #: divergences, envelope stops or model exceptions (each pauses the loop)
+    #: how the flight ended: completed, or the latest fault's kind (ground impact, envelope exceeded,
+    #: diverged, model error); the caller sets interrupted
+    outcome: str = "completed"
     resets: int = 0  #: resets applied
     sink_errors: collections.Counter = field(default_factory=collections.Counter)  #: by sink name
     last_error: str | None = None  #: text of the latest counted error of any kind
@@ -351,6 +354,11 @@ class RealtimeLoop:
         State names and divergence limits for the fault check (default: the helicopter
         layout and :data:`helidyn.model.state.RUNAWAY_LIMITS` when ``x0`` has the
         helicopter's size, otherwise generic names and a finiteness check only).
+    check : callable, optional
+        ``check(t, x, u) -> (outcome, message) | None`` on each new state, e.g. the flight
+        envelope (:func:`helidyn.integrate.envelope.violation`): a state it refuses is kept (the
+        frame shows and records it) and the loop pauses there with the fault
+        ``"<outcome>: <message>"``, as on a divergence.
     """
 
     def __init__(
@@ -368,6 +376,7 @@ class RealtimeLoop:
         t0: float = 0.0,
         names: tuple[str, ...] | None = None,
         limits: np.ndarray | None = None,
+        check: Callable | None = None,
     ) -> None:
         if not callable(derivatives):
             raise TypeError("derivatives must be callable as derivatives(t, x, u)")
@@ -400,6 +409,7 @@ class RealtimeLoop:
         if msg:
             raise ValueError("initial state is not valid: " + msg)
         self.input_source = input_source
+        self.check = check
         self.clock: Clock = clock if clock is not None else SystemClock()
         self.max_catchup = max_catchup
         self.recorder = recorder
@@ -516,15 +526,21 @@ class RealtimeLoop:
             return False
         msg = check_state(tn, xn, self.names, self.limits)
         if msg:
-            self._set_fault(f"simulation diverged: {msg}; paused on the last good state at t = {t:.4f} s")
+            self._set_fault(f"simulation diverged: {msg}; paused on the last good state at t = {t:.4f} s", "diverged")
             return False
         self.x = xn
         self.k += 1
+        if self.check is not None:
+            ended = self.check(tn, xn, self.u)
+            if ended is not None:  # kept, so the frame shows (and the recording holds) where it ended
+                kind, message = ended
+                self._set_fault(f"{kind}: {message}", kind)
         return True
 
-    def _set_fault(self, message: str) -> None:
+    def _set_fault(self, message: str, kind: str = "model error") -> None:
         self.fault = message
         self.paused = True
+        self.stats.outcome = kind
         self.stats.faults += 1
         self.stats.last_error = message
         log.error(message)

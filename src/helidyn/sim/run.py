@@ -19,13 +19,13 @@ import numpy as np
 
 from helidyn.environment.wind import WindProfile
 from helidyn.integrate.envelope import (
-    GROUND_IMPACT,
     INSIDE,
     Envelope,
     describe_violation,
     envelope_check,
     lowest_point_depth,
     outcome_of,
+    violation,
 )
 from helidyn.integrate.loop import (
     DIVERGED,
@@ -58,6 +58,7 @@ from helidyn.model.indices import (
     P_WIND_N,
     STATE_NAMES,
     U_GUST,
+    U_THROTTLE,
     X_ZD,
 )
 from helidyn.model.state import RUNAWAY_LIMITS
@@ -138,7 +139,8 @@ def simulate(
     controls and helicopter taken from it) or a state vector (then give
     ``helicopter`` and ``controls``).  ``inputs``: a
     :class:`~helidyn.sim.inputs.ControlInputs` (increments in inches added to
-    the trim controls), any ``f(t) -> 4-vector``, or None (fixed controls).
+    the trim controls; its ``throttle`` input moves the engine's switch, e.g.
+    :func:`~helidyn.sim.inputs.engine_failure`), any ``f(t) -> 4-vector``, or None (fixed controls).
     Cockpit controls are clipped to their travel when ``clamp_to_travel``
     (the result's meta counts the clipped samples).
 
@@ -164,11 +166,12 @@ def simulate(
     360 deg/s): the result's ``outcome`` is then ``ground impact`` or ``envelope exceeded`` and its
     ``message`` names the limit.  Other outcomes: ``completed``, ``diverged`` (a non-finite or
     runaway state), ``interrupted``.  A history file that cannot be written (a full disk) raises
-    ``OSError`` saying so; its JSON file then says ``"outcome": "failed"`` with the message.  ``ground_elevation`` (ft): the terrain of this run (default
-    the helicopter's, 0 ft unless set), also for ground contact, ground effect, and the height the
-    wind and the turbulence see.  A start outside the envelope (e.g. below the terrain: a trim at
-    0 ft has its skids under a ground at 0 ft) is refused; ``Envelope(ground=False)`` runs without a
-    ground, as the paper's responses far from it.
+    ``OSError`` saying so; its JSON file then says ``"outcome": "failed"`` with the message.
+    ``ground_elevation`` (ft): the terrain of this run (default the helicopter's, 0 ft unless set),
+    also for ground contact, ground effect, and the height the wind and the turbulence see.  A start
+    outside the envelope (e.g. below the terrain: a trim at 0 ft has its skids under a ground at
+    0 ft) is refused; ``Envelope(ground=False)`` runs without a ground, as the paper's responses far
+    from it.
 
     Every run goes through the compiled loop (:mod:`helidyn.integrate.loop`): the pilot's inputs
     are evaluated as arrays, the wind profile, the turbulence and the built-in events as data.
@@ -269,6 +272,8 @@ def simulate(
                 us[:, :4] += du.T if du.ndim == 2 else du[:, None]
             else:
                 us[:, :4] += np.array([np.asarray(inputs(t), dtype=float).reshape(4) for t in ts])
+        if isinstance(inputs, ControlInputs) and inputs.throttle is not None:  # the switch stays in 0..1
+            us[:, U_THROTTLE] = np.clip(u0[U_THROTTLE] + inputs.throttle_increment(ts), 0.0, 1.0)
         if clamp_to_travel:
             c = np.clip(us[:, :4], lo, hi)
             clipped += int(np.count_nonzero(np.any(c != us[:, :4], axis=1)))
@@ -311,8 +316,8 @@ def simulate(
             pass
         reason = exc.strerror or str(exc)
         message = (
-            f"writing {out_path} failed: {reason}; the run stopped at t = {sink.t_last or 0.0:.3f} s and the file keeps "
-            "the rows written before"
+            f"writing {out_path} failed: {reason}; the run stopped at t = {sink.t_last or 0.0:.3f} s and the "
+            "file keeps the rows written before"
         )
         info.update({"success": False, "outcome": "failed", "message": message, "rows_attempted": sink.rows})
         if json_path is not None:
@@ -353,23 +358,18 @@ def simulate(
 
 def _check_start(x0, u0, prm, envelope):
     """Refuse a start outside the envelope (one line saying which limit and what to do)."""
-    xd, dg = np.empty(NX), np.empty(NDIAG)
-    u = np.zeros(NU_GUST)
-    u[:NU] = u0[:NU]
-    x = as_core_array(x0)
-    derivatives_state(0.0, x, u, prm, xd, dg)
-    code = envelope_check(x, dg, prm, envelope.array())
-    if code == INSIDE:
+    ended = violation(0.0, x0, u0[:NU], prm, envelope)
+    if ended is None:
         return
-    if code == GROUND_IMPACT:
-        depth = float(lowest_point_depth(x, prm))
+    if ended[0] == "ground impact":
+        depth = float(lowest_point_depth(as_core_array(x0), prm))
         raise ValueError(
             f"the start at altitude {-x0[X_ZD]:.1f} ft has the helicopter's lowest point {depth:.1f} ft below the "
             f"terrain at {prm[P_GROUND_ELEV]:.1f} ft: start higher (e.g. --altitude 500ft), lower the terrain "
             "(--terrain; in Python ground_elevation=) or run without a ground (--terrain none; in Python "
             "envelope=Envelope(ground=False))"
         )
-    raise ValueError("the start is outside the flight envelope: " + describe_violation(code, 0.0, x, dg, prm, envelope))
+    raise ValueError(f"the start is outside the flight envelope: {ended[1]}")
 
 
 def _run_compiled(

@@ -105,4 +105,6 @@ def run(args) -> int:
         if not oc.stats_error:
             print(f"stats: {oc.stats_file}")
         print(f"recorded: {record} (replay: helidyn replay {record})")
+    if loop.stats.outcome == "interrupted" and not (loop.fault or oc.failed):
+        return 130
     return 1 if loop.fault or oc.failed else 0

@@ -23,7 +23,8 @@ def add_parser(subparsers):
         epilog="example: helidyn simulate --speed 60kt --duration 10s "
         "--input lon=doublet,amplitude=0.5,start=1,width=1\n"
         "input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), "
-        "csv (path); amplitude in in or %",
+        "csv (path); amplitude in in or %; controls lon, col, lat, ped, throttle (a fraction of the "
+        "engine's switch: throttle=step,amplitude=-1,start=2 is --engine-failure 2s)",
     )
     add_common_options(p, formats=("csv", "parquet"))  # the history's file: CSV, or Parquet (needs pyarrow)
     add_condition_options(p)
@@ -43,6 +44,12 @@ def add_parser(subparsers):
         help="a limit of the flight envelope that ends the run: rotor_speed_max=130%%, rotor_speed_min=50%%, "
         "airspeed_max=300kt, load_factor_max=8g, load_factor_min=-4g, angular_rate_max=360deg/s (the "
         "defaults); repeatable",
+    )
+    p.add_argument(
+        "--engine-failure",
+        dest="engine_failure",
+        metavar="TIME",
+        help="the engine fails (throttle switch to 0) at this time, e.g. 2s: an autorotation entry",
     )
     p.add_argument("--duration", default="10s", help="simulated time, e.g. 10s")
     p.add_argument("--dt", default="0.01s", help="integration step (RK4), e.g. 0.01s")
@@ -160,6 +167,15 @@ def run(args) -> int:
     for s in args.input or ():
         ctl, inp = parse_input(s, travel)
         specs[ctl] = specs[ctl] + inp if ctl in specs else inp
+    if args.engine_failure is not None:
+        from helidyn.sim.inputs import engine_failure
+
+        t_fail = quantity(args.engine_failure, "time", "s", "--engine-failure")
+        if not 0.0 <= t_fail:
+            raise CliError(f"--engine-failure {args.engine_failure}: must be a time >= 0 s")
+        specs["throttle"] = (
+            specs["throttle"] + engine_failure(t_fail) if "throttle" in specs else engine_failure(t_fail)
+        )
     inputs = ControlInputs(**specs) if specs else None
     res = trim_from_args(args, heli)
 

@@ -70,6 +70,7 @@ __all__ = [
     "CsvInput",
     "ControlInputs",
     "CONTROL_NAMES",
+    "engine_failure",
 ]
 
 CONTROL_NAMES = COCKPIT_CONTROLS
@@ -727,32 +728,53 @@ def _read_csv_columns(
 
 
 class ControlInputs:
-    """Inputs for the four cockpit controls, evaluated together.
+    """Inputs for the four cockpit controls and the engine throttle, evaluated together.
 
     Parameters
     ----------
     lon, col, lat, ped : Input or None
         Increments for the longitudinal cyclic, collective, lateral cyclic and pedals,
         in. None means no input (zero).
+    throttle : Input or None
+        Increment of the engine's throttle switch (TM-84281 App. G: 1 in flight, 0 off), added to
+        the trim's 1 and held within 0 to 1 by the run: ``Step(5.0, -1.0)`` (or
+        :func:`engine_failure`) shuts the engine down at t = 5 s.
 
     Calling ``inputs(t)`` returns ``array([lon, col, lat, ped])`` in inches: shape (4,)
-    for a scalar ``t``, or ``(4,) + t.shape`` for an array of times.
+    for a scalar ``t``, or ``(4,) + t.shape`` for an array of times; :meth:`throttle_increment`
+    gives the throttle's.
     """
 
     def __init__(
-        self, lon: Input | None = None, col: Input | None = None, lat: Input | None = None, ped: Input | None = None
+        self,
+        lon: Input | None = None,
+        col: Input | None = None,
+        lat: Input | None = None,
+        ped: Input | None = None,
+        throttle: Input | None = None,
     ) -> None:
         self._inputs: dict[str, Input | None] = {}
-        for name, inp in zip(CONTROL_NAMES, (lon, col, lat, ped), strict=False):
+        for name, inp in zip((*CONTROL_NAMES, "throttle"), (lon, col, lat, ped, throttle), strict=True):
             if inp is not None and not isinstance(inp, Input):
                 raise ValueError(f"ControlInputs: {name} = {inp!r} is invalid; it must be an Input or None")
             self._inputs[name] = inp
 
     def __getitem__(self, name: str) -> Input | None:
-        """The input of control ``name`` ('lon', 'col', 'lat' or 'ped'), or None."""
+        """The input of control ``name`` ('lon', 'col', 'lat', 'ped' or 'throttle'), or None."""
         if name not in self._inputs:
-            raise KeyError(f"unknown control {name!r}; controls are {list(CONTROL_NAMES)}")
+            raise KeyError(f"unknown control {name!r}; controls are {[*CONTROL_NAMES, 'throttle']}")
         return self._inputs[name]
+
+    @property
+    def throttle(self) -> Input | None:
+        """Throttle switch input (a fraction of the switch's 0 to 1)."""
+        return self._inputs["throttle"]
+
+    def throttle_increment(self, t) -> np.ndarray:
+        """The throttle switch increment at time(s) ``t`` (zeros without a throttle input)."""
+        arr = _times(t)
+        inp = self._inputs["throttle"]
+        return np.zeros(arr.shape) if inp is None else np.asarray(inp._evaluate(arr), dtype=float)
 
     @property
     def lon(self) -> Input | None:
@@ -793,3 +815,10 @@ class ControlInputs:
     def __repr__(self) -> str:
         inner = ", ".join(f"{k}={v!r}" for k, v in self._inputs.items() if v is not None)
         return f"ControlInputs({inner})"
+
+
+def engine_failure(t: float) -> Input:
+    """The throttle input of an engine failure at time ``t`` (s): the switch from 1 to 0, so the
+    delivered power decays with the throttle's time constant (TM-84281 App. G).  For
+    ``ControlInputs(throttle=engine_failure(5.0))``."""
+    return Step(start=t, amplitude=-1.0)

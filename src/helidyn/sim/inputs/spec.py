@@ -98,7 +98,8 @@ def required(kind: str) -> list[str]:
 def parse_control_input(text: str, travel: dict[str, float]) -> tuple[str, Input]:
     """``"lon=doublet,amplitude=0.5,start=1,width=1"`` -> ``("lon", Doublet(...))``.
 
-    ``travel`` maps each control name to its full travel (in), for percentage amplitudes.  Numbers
+    ``travel`` maps each control name to its full travel (in), for percentage amplitudes; the
+    ``throttle`` (the engine's switch, 0 off to 1 in flight) takes a fraction or a percentage of it.  Numbers
     may carry the units the signals use (``1s``, ``0.5in``, ``2Hz``).  Raises ``ValueError`` naming
     the part of ``text`` that is wrong.
     """
@@ -106,8 +107,8 @@ def parse_control_input(text: str, travel: dict[str, float]) -> tuple[str, Input
         raise ValueError("write CONTROL=KIND,key=value,... e.g. lon=doublet,amplitude=0.5,start=1,width=1")
     ctl, rest = text.split("=", 1)
     ctl = ctl.strip()
-    if ctl not in CONTROL_NAMES:
-        raise ValueError(f"control {ctl!r} is not one of {', '.join(CONTROL_NAMES)}")
+    if ctl not in CONTROL_NAMES and ctl != "throttle":
+        raise ValueError(f"control {ctl!r} is not one of {', '.join(CONTROL_NAMES)}, throttle")
     parts = [part for part in rest.split(",") if part]
     if not parts:
         raise ValueError(f"no input kind after {ctl}=; kinds are {', '.join(KINDS)}")
@@ -122,11 +123,19 @@ def parse_control_input(text: str, travel: dict[str, float]) -> tuple[str, Input
         k, v = k.strip(), v.strip()
         if k == "amplitude" and v.endswith("%"):
             kw[k] = v
+        elif k == "amplitude" and ctl == "throttle":  # the switch's fraction, or % of it: no unit
+            try:
+                kw[k] = float(v)
+            except ValueError:
+                raise ValueError(
+                    f"amplitude = {v!r}: the throttle's amplitude is a fraction of its switch (0 off, 1 in flight), "
+                    "e.g. amplitude=-1 or amplitude=-100%"
+                ) from None
         elif k in TEXT_PARAMETERS.get(kind, ()):
             kw[k] = v
         else:
             kw[k] = _number_with_unit(k, v)
-    return ctl, from_spec(kind, kw, travel[ctl])
+    return ctl, from_spec(kind, kw, 1.0 if ctl == "throttle" else travel[ctl])
 
 
 def _number_with_unit(key: str, text: str) -> Any:
