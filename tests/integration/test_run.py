@@ -5,6 +5,7 @@ import functools
 import json
 import math
 import os
+import resource
 import signal
 import subprocess
 import sys
@@ -148,3 +149,38 @@ def test_history_as_a_pandas_dataframe(tr60):
     df = h.to_dataframe()
     assert isinstance(df, pd.DataFrame) and list(df.columns) == list(h.columns) and len(df) == 51
     assert np.array_equal(df["q"].to_numpy(), h["q"])
+
+
+def _file_size_limit(limit):
+    def apply():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # writes past the limit fail with EFBIG instead
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return apply
+
+
+@pytest.mark.subprocess
+def test_a_full_disk_ends_a_simulation_with_one_line(tmp_path):
+    """A history file that reaches a file-size limit (as a full disk): one line naming the file and
+    the system's reason, exit 1; the CSV ends with its last complete block (no torn row) and the
+    JSON file says the run failed and why."""
+    out = tmp_path / "full"
+    r = subprocess.run(
+        [sys.executable, "-m", "helidyn", "simulate", "--duration", "60s", "--output", str(out), "--quiet"],
+        preexec_fn=_file_size_limit(10_000_000),  # the first block of 2000 rows (5 MB) fits
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert r.returncode == 1, r.stderr
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"helidyn: error: writing {out / 'simulation.csv'} failed: File too large; the run stopped")
+    assert "Traceback" not in r.stderr and "Error:" not in r.stderr.replace("helidyn: error:", "")
+    text = (out / "simulation.csv").read_text()
+    assert text.endswith("\n")
+    rows = list(csv.reader(text.splitlines()))
+    assert len(rows) > 1 and all(len(row) == len(rows[0]) for row in rows)
+    t = np.array([float(row[0]) for row in rows[1:]])
+    assert np.all(np.diff(t) > 0) and t[-1] < 60.0
+    meta = json.load(open(out / "simulation.json"))
+    assert meta["outcome"] == "failed" and meta["success"] is False and "File too large" in meta["message"]

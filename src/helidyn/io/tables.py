@@ -25,20 +25,34 @@ def encode_rows(values):
 
 
 class BlockCsvWriter:
-    """A CSV file written a block of rows at a time: ``write_block(2-D float array)``, flushed after
-    each block, so the file is valid up to the last block whatever stops the writer."""
+    """A CSV file written a block of rows at a time: ``write_block(2-D float array)``, each block
+    written through to the file, so the file is valid up to the last block whatever stops the
+    writer.  A block the system cannot take whole (a full disk, a file-size limit) is cut back off
+    the file before the error is raised: the file then ends with the last complete block."""
 
     def __init__(self, path: str, columns: Sequence[str]) -> None:
         self.path = str(path)
         self.columns = list(columns)
-        self._f = open(self.path, "wb")
-        self._f.write((",".join(self.columns) + "\n").encode())
-        self._f.flush()
+        self._f = open(self.path, "wb", buffering=0)  # unbuffered: what write() took is in the file
+        self._size = 0
+        self._write((",".join(self.columns) + "\n").encode())
+
+    def _write(self, data: bytes) -> None:
+        view = memoryview(data)
+        try:
+            while view:
+                n = self._f.write(view)
+                view = view[n:]
+        except OSError:
+            try:
+                self._f.truncate(self._size)
+            finally:
+                raise
+        self._size += len(data)
 
     def write_block(self, rows) -> None:
         if len(rows):
-            self._f.write(encode_rows(rows))
-            self._f.flush()
+            self._write(encode_rows(rows))
 
     def close(self) -> None:
         if not self._f.closed:
