@@ -482,7 +482,8 @@ def test_a_failed_trim_is_a_run_failure_exit_1(run, args):
     r = run(*args, "--speed", "300kt")
     assert r.returncode == 1
     line = _one_line(r)
-    assert line.startswith("helidyn: error: trim failed at 300.0 kt, altitude 0 ft: no equilibrium found"), line
+    altitude = "500 ft" if args[0] == "simulate" else "0 ft"  # simulate trims above its ground at 0 ft
+    assert line.startswith(f"helidyn: error: trim failed at 300.0 kt, altitude {altitude}: no equilibrium found"), line
     r = run(args[0], "--speed", "60kt", "--climb", "6000fpm")
     assert r.returncode == 1 and "power required" in _one_line(r)
 
@@ -695,9 +696,10 @@ def test_a_sweep_without_one_trimmed_point_is_a_run_failure(run, tmp_path):
             "--turn-rate 3deg/s, --bank 10deg: give either turn_rate or bank, not both",
         ),
         (
-            ("modes", "--climb", "1e5fpm"),
-            "--climb 1e5fpm, --speed 0kt: climb rate 1667 ft/s exceeds the airspeed 0 ft/s: "
-            "the airspeed includes the vertical component",
+            ("modes", "--speed", "10kt", "--climb", "1e5fpm"),
+            "--climb 1e5fpm, --speed 10kt: climb rate 1667 ft/s exceeds the airspeed 16.88 ft/s: "
+            "the airspeed includes the vertical component "
+            "(a vertical climb or descent: airspeed 0 with the climb rate)",
         ),
         (
             ("trim", "--lateral", "wings_level", "--bank", "5deg"),
