@@ -421,3 +421,22 @@ def test_vertical_descent_at_zero_airspeed_is_the_90_degree_flight_path():
     assert main(["trim", "--speed", "0kt", "--climb", "-1000fpm", "--quiet"]) == 0
     with pytest.raises(ValueError, match=r"exceeds the airspeed .* \(a vertical climb or descent: airspeed 0"):
         TrimCondition(airspeed=5.0, climb_rate=-10.0).validate()
+
+
+def test_the_issue_hover_in_turbulence_hits_the_ground(tmp_path, capsys):
+    """The first case of the issue: a hover at 500 ft in light turbulence with the example SCAS, an
+    hour asked for; it used to end "completed" at -214,002 ft.  Now it ends at the ground, exit 1,
+    with the time, and the file keeps the history up to there."""
+    from helidyn.cli.main import main
+
+    out = tmp_path / "h"
+    args = ["simulate", "--speed", "0kt", "--altitude", "500ft", "--duration", "3600s", "--turbulence", "light"]
+    code = main(
+        [*args, "--seed", "3", "--scas", "ah1g_example", "--output", str(out), "--quiet", "--output-rate", "1Hz"]
+    )
+    assert code == 1
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert last.startswith("helidyn: ground impact: hit the ground at t = ")
+    t_end = float(last.split("t = ")[1].split(" s")[0])
+    meta = json.loads((out / "simulation.json").read_text())
+    assert meta["outcome"] == "ground impact" and 10.0 < t_end < 3600.0 and meta["t_end_s"] == pytest.approx(t_end)

@@ -62,6 +62,9 @@ def run(args) -> int:
             print(f"note: {note}")
     if not ok or not args.quiet:  # a failed check is reported even with --quiet
         print(f"replayed {res.rows} frames of {args.file}: {text}")
+    flown = (rec.header.get("loop_stats") or {}).get("outcome")
+    if flown not in (None, "completed") and not args.quiet:  # how the recorded flight itself ended
+        print(f"the recorded flight ended: {(rec.header['loop_stats'].get('last_error') or flown)}")
     if args.plot:
         from helidyn.io.plots import plot_replay
 
