@@ -327,7 +327,8 @@ def test_real_time_loop_pauses_where_a_flight_crashes(ah1g):
     frames after it are paused (a reset would fly on)."""
     from helidyn.analysis.ground import on_ground
     from helidyn.integrate.envelope import violation
-    from helidyn.realtime.loop import ManualClock, RealtimeLoop
+    from helidyn.realtime.clock import ManualClock
+    from helidyn.realtime.loop import RealtimeLoop
 
     h = Helicopter(ah1g, ground_contact=True, ground_effect=True)
     g = on_ground(h)

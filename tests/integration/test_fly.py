@@ -11,9 +11,9 @@ import pytest
 
 from helidyn import load_helicopter
 from helidyn.model.indices import X_R, X_U
+from helidyn.realtime.clock import ManualClock
 from helidyn.realtime.fly import fdm_state, fly
-from helidyn.realtime.loop import ManualClock
-from helidyn.realtime.recording import read_recording, replay
+from helidyn.realtime.replay import read_recording, replay
 
 
 def test_fly_from_the_ground_records_and_replays_bit_for_bit(tmp_path):

@@ -16,8 +16,9 @@ from helidyn.cli.main import main
 from helidyn.io import pilot_json as pj
 from helidyn.realtime import fly as F
 from helidyn.realtime import recording as R
-from helidyn.realtime.loop import ManualClock
-from helidyn.realtime.recording import header_path, read_recording, replay
+from helidyn.realtime.clock import ManualClock
+from helidyn.realtime.recording import header_path
+from helidyn.realtime.replay import read_recording, replay
 
 RATE_LINE = (
     "helidyn: error: --rate {}: allowed 25 to 1000 Hz (below 25 Hz the RK4 step is unstable on the rotor "

@@ -11,7 +11,8 @@ from helidyn.analysis.trim import trim
 from helidyn.integrate.rk4 import rk4
 from helidyn.model import state
 from helidyn.model.indices import NX, X_A1S, X_A1SDOT, X_P, X_Q
-from helidyn.realtime.loop import DEFAULT_RATE_HZ, ManualClock, RealtimeLoop, SystemClock, every, rk4_step
+from helidyn.realtime.clock import ManualClock, SystemClock
+from helidyn.realtime.loop import DEFAULT_RATE_HZ, RealtimeLoop, every, rk4_step
 from helidyn.sim.inputs import Doublet
 
 

@@ -9,15 +9,10 @@ import helidyn
 from helidyn import load_helicopter
 from helidyn.analysis.trim import trim
 from helidyn.model.indices import CONTROL_NAMES, GUST_NAMES, NX, STATE_NAMES, X_A1SDOT, X_Q
-from helidyn.realtime.loop import ManualClock, RealtimeLoop
-from helidyn.realtime.recording import (
-    FlightRecorder,
-    Recording,
-    header_path,
-    helicopter_from_header,
-    read_recording,
-    replay,
-)
+from helidyn.realtime.clock import ManualClock
+from helidyn.realtime.loop import RealtimeLoop
+from helidyn.realtime.recording import FlightRecorder, header_path
+from helidyn.realtime.replay import Recording, helicopter_from_header, read_recording, replay
 from helidyn.sim.inputs import Doublet
 
 

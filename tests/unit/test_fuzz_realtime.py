@@ -17,15 +17,8 @@ from hypothesis import strategies as st
 from helidyn.io.flightgear import CTRLS_SIZE, PacketError, decode_ctrls
 from helidyn.io.flightgear.net_ctrls import FGControls
 from helidyn.io.pilot_json import JSON_ERROR_KINDS, JsonDecodeResult, PilotCommand, TravelLimits, decode_pilot_json
-from helidyn.realtime.recording import (
-    FlightRecorder,
-    Recording,
-    RecordingError,
-    ReplayResult,
-    header_path,
-    read_recording,
-    replay,
-)
+from helidyn.realtime.recording import FlightRecorder, RecordingError, header_path
+from helidyn.realtime.replay import Recording, ReplayResult, read_recording, replay
 
 FUZZ = settings(
     max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture]
@@ -140,7 +133,8 @@ def small_recording(tmp_path_factory):
     """A valid 20-row recording of the real model (flown from a hover trim with a pulse of stick)."""
     from helidyn import load_helicopter
     from helidyn.analysis.trim import trim
-    from helidyn.realtime.loop import ManualClock, RealtimeLoop
+    from helidyn.realtime.clock import ManualClock
+    from helidyn.realtime.loop import RealtimeLoop
 
     tr = trim(load_helicopter(), airspeed=0.0, altitude=100.0)
     pulse = np.array([0.3, 0.0, 0.0, 0.0, 0.0])

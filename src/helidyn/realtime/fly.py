@@ -7,7 +7,7 @@ keyboard, FlightGear's controls, the JSON protocol, or none), the
 :class:`~helidyn.realtime.loop.RealtimeLoop` at 100 Hz, FlightGear visuals
 through its native FDM protocol (:mod:`helidyn.io.flightgear`), a live status
 line, and a recording of every frame (:mod:`helidyn.realtime.recording`) that
-``helidyn replay`` re-simulates bit for bit.
+``helidyn replay`` re-simulates bit for bit (:mod:`helidyn.realtime.replay`).
 
 FlightGear, on the same machine, started as an external-FDM image generator::
 

@@ -39,11 +39,13 @@ it runs the due frame plus at most ``max_catchup`` catch-up frames back to back.
 older slots beyond that are **dropped**: the simulation does not step for them, so
 simulated time falls behind wall time by ``dropped_frames * dt`` instead of the loop
 racing to catch up (which would make the aircraft move in fast motion, and could spiral
-if frames are slow).  Dropped frames and the dropped time are counted.
+if frames are slow).  Dropped frames and the dropped time are counted
+(:class:`~helidyn.realtime.stats.LoopStats`).
 
 The clock is injected: any object with ``now() -> float`` (s, monotonic) and
-``sleep(seconds)``.  :class:`SystemClock` uses :func:`time.perf_counter` and
-:func:`time.sleep`; tests use a fake clock, so no test depends on wall time.
+``sleep(seconds)`` (:mod:`helidyn.realtime.clock`).  :class:`~helidyn.realtime.clock.SystemClock`
+uses :func:`time.perf_counter` and :func:`time.sleep`; tests use a fake clock
+(:class:`~helidyn.realtime.clock.ManualClock`), so no test depends on wall time.
 :meth:`RealtimeLoop.step_frame` runs one frame without pacing, for deterministic
 drivers and for external schedulers.
 
@@ -84,24 +86,22 @@ from __future__ import annotations
 import collections
 import logging
 import math
-import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
-from typing import Any, Protocol
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from helidyn.integrate.rk4 import check_state, rk4_step
 from helidyn.model import state
 from helidyn.model.indices import NX, STATE_NAMES
+from helidyn.realtime.clock import Clock, SystemClock
+from helidyn.realtime.stats import LoopStats
 
 __all__ = [
     "DEFAULT_RATE_HZ",
-    "Clock",
-    "SystemClock",
     "rk4_step",
     "Frame",
-    "LoopStats",
     "RealtimeLoop",
     "every",
 ]
@@ -115,57 +115,6 @@ DEFAULT_RATE_HZ = 100.0
 # rounding of ``start + j * dt`` so that a clock that lands exactly on a slot boundary
 # counts that slot as due.  1e-6 frames is 10 ns at 100 Hz, far below any clock jitter.
 _SLOT_TOL = 1e-6
-
-
-class Clock(Protocol):
-    """What the loop needs from a clock: monotonic seconds and a way to wait."""
-
-    def now(self) -> float:  # pragma: no cover - protocol
-        ...
-
-    def sleep(self, seconds: float) -> None:  # pragma: no cover - protocol
-        ...
-
-
-class SystemClock:
-    """The real clock: :func:`time.perf_counter` (s) and :func:`time.sleep`.
-
-    ``perf_counter`` is monotonic and has sub-microsecond resolution on all major
-    platforms.  ``time.sleep`` overshoots by up to about a millisecond on a desktop OS
-    (Python 3.11 uses high-resolution timers on Windows as well); the loop tolerates
-    that because it schedules from absolute slot times, so overshoot never accumulates.
-    """
-
-    def now(self) -> float:
-        return time.perf_counter()
-
-    def sleep(self, seconds: float) -> None:
-        if seconds > 0.0:
-            time.sleep(seconds)
-
-
-class ManualClock:
-    """A clock whose time moves only when the loop sleeps or the caller advances it.
-
-    For running the real-time loop deterministically and as fast as the
-    computer allows (offline runs of piloted scripts, tests): the loop sees
-    every frame on time.  ``sleeps`` lists the waits the loop asked for.
-    """
-
-    def __init__(self, t: float = 0.0):
-        self.t = float(t)
-        self.sleeps: list[float] = []
-
-    def now(self) -> float:
-        return self.t
-
-    def sleep(self, seconds: float) -> None:
-        self.sleeps.append(seconds)
-        self.t += max(seconds, 0.0)
-
-    def advance(self, seconds: float) -> None:
-        """Let time pass without the loop (a stall, a slow frame)."""
-        self.t += seconds
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -206,85 +155,6 @@ class Frame:
     segment: int
     paused: bool
     wall: float
-
-
-@dataclass
-class LoopStats:
-    """Counters and timing of a :class:`RealtimeLoop` (times in s, from the loop's clock)."""
-
-    frames: int = 0  #: frames processed (stepped + paused)
-    steps: int = 0  #: integration steps taken
-    paused_frames: int = 0  #: frames processed while paused
-    deadline_misses: int = 0  #: frames that finished after their deadline (paced runs only)
-    catchup_frames: int = 0  #: extra frames run back to back because the loop was behind
-    dropped_frames: int = 0  #: due frames skipped by the catch-up policy
-    dropped_time: float = 0.0  #: simulated time given up, s (= dropped_frames * dt)
-    max_lateness: float = 0.0  #: worst start of a frame after its slot time, s
-    step_time_total: float = 0.0  #: sum of integration times, s
-    step_time_max: float = 0.0  #: slowest integration step, s
-    frame_time_total: float = 0.0  #: sum of whole-frame work times (input + step + outputs), s
-    frame_time_max: float = 0.0  #: slowest frame, s
-    input_errors: int = 0  #: input-source exceptions or invalid control vectors
-    #: input the source rejected, by reason (a source's ``rejected`` mapping, e.g. network
-    #: packets of the wrong size or with non-finite values; the loop holds its controls)
-    input_rejected: dict[str, int] = field(default_factory=dict)
-    input_clamped: int = 0  #: input values the source accepted after clamping them to the travel
-    recorder_errors: int = 0  #: recorder exceptions
-    faults: int = 0  #: divergences, envelope stops or model exceptions (each pauses the loop)
-    #: how the flight ended: completed, or the latest fault's kind (ground impact, envelope exceeded,
-    #: diverged, model error); the caller sets interrupted
-    outcome: str = "completed"
-    resets: int = 0  #: resets applied
-    sink_errors: collections.Counter = field(default_factory=collections.Counter)  #: by sink name
-    last_error: str | None = None  #: text of the latest counted error of any kind
-
-    @property
-    def step_time_mean(self) -> float:
-        """Mean integration time per step, s (0 before the first step)."""
-        return self.step_time_total / self.steps if self.steps else 0.0
-
-    @property
-    def frame_time_mean(self) -> float:
-        """Mean work time per frame, s (0 before the first frame)."""
-        return self.frame_time_total / self.frames if self.frames else 0.0
-
-    @property
-    def total_sink_errors(self) -> int:
-        return sum(self.sink_errors.values())
-
-    @property
-    def total_input_rejected(self) -> int:
-        """Input rejected by the source, all reasons together."""
-        return sum(self.input_rejected.values())
-
-    def rejected_text(self) -> str:
-        """``3 (wrong_size 2, non_finite 1)``: the rejected input, with the count of each reason."""
-        n = self.total_input_rejected
-        if not n:
-            return "0"
-        return f"{n} (" + ", ".join(f"{k} {v}" for k, v in sorted(self.input_rejected.items()) if v) + ")"
-
-    def as_dict(self) -> dict[str, Any]:
-        """Plain dict of every counter and timing (for logs and recording headers)."""
-        d = {k: getattr(self, k) for k in self.__dataclass_fields__ if k not in ("sink_errors", "input_rejected")}
-        d["sink_errors"] = dict(self.sink_errors)
-        d["input_rejected"] = dict(self.input_rejected)
-        d["input_rejected_total"] = self.total_input_rejected
-        d["step_time_mean"] = self.step_time_mean
-        d["frame_time_mean"] = self.frame_time_mean
-        return d
-
-    def summary(self) -> str:
-        return (
-            f"{self.steps} steps in {self.frames} frames ({self.paused_frames} paused); "
-            f"step {1e6 * self.step_time_mean:.1f} us mean / {1e6 * self.step_time_max:.1f} us max; "
-            f"frame {1e6 * self.frame_time_mean:.1f} us mean / {1e6 * self.frame_time_max:.1f} us max; "
-            f"{self.deadline_misses} deadline misses, {self.catchup_frames} catch-up frames, "
-            f"{self.dropped_frames} dropped ({self.dropped_time:.3f} s); "
-            f"errors: input {self.input_errors}, sinks {self.total_sink_errors}, "
-            f"recorder {self.recorder_errors}, faults {self.faults}; "
-            f"input rejected {self.rejected_text()}, clamped {self.input_clamped}"
-        )
 
 
 class _Sink:
@@ -340,7 +210,7 @@ class RealtimeLoop:
     sinks : iterable of callables, optional
         Each is called as ``sink(frame)`` with a :class:`Frame` after every frame.
     clock : Clock, optional
-        Default :class:`SystemClock`.
+        Default :class:`~helidyn.realtime.clock.SystemClock`.
     max_catchup : int
         Most catch-up frames run back to back after a late wake-up (default 2); older
         due frames are dropped and counted.

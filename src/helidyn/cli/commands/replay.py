@@ -29,7 +29,7 @@ def add_parser(subparsers):
 
 
 def verdict(res) -> tuple[bool, str]:
-    """(ok, the one-line verdict) of a :class:`~helidyn.realtime.recording.ReplayResult`."""
+    """(ok, the one-line verdict) of a :class:`~helidyn.realtime.replay.ReplayResult`."""
     if res.truncated:
         text = res.truncated
     elif res.damaged:
@@ -48,7 +48,8 @@ def verdict(res) -> tuple[bool, str]:
 
 
 def run(args) -> int:
-    from helidyn.realtime.recording import RecordingDamaged, damage_text, read_recording, replay
+    from helidyn.realtime.recording import RecordingDamaged, damage_text
+    from helidyn.realtime.replay import read_recording, replay
 
     try:
         rec = read_recording(args.file)
@@ -78,7 +79,7 @@ def _send_to_flightgear(rec, res, host, port):
 
     from helidyn.io.flightgear import FlightGearSender
     from helidyn.realtime.fly import fdm_state
-    from helidyn.realtime.recording import helicopter_from_header
+    from helidyn.realtime.replay import helicopter_from_header
 
     h = helicopter_from_header(rec.header)
     with FlightGearSender(host=host, port=port) as snd:
