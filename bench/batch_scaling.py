@@ -32,8 +32,8 @@ MEMORY_SCRIPT = textwrap.dedent(
         return batch_simulate(heli.prm, np.broadcast_to(r.x, (n, r.x.size)), ctl, 0.01, outputs=False)
     run(1)  # compiled code loaded, allocator warm
     before = rss()
-    xs, _, done = run(n_veh)
-    assert done.min() == steps
+    xs, _, done, codes = run(n_veh)
+    assert done.min() == steps and not codes.any()  # every vehicle flew its steps inside the envelope
     print(rss() - before)
     """
 )

@@ -18,6 +18,10 @@ import time
 from pathlib import Path
 
 SIM_SECONDS = 2000.0
+#: the turbulence rows fly 300 s: an unpiloted helicopter does not survive 2000 s of moderate turbulence
+#: (the flight envelope stops the bare AH-1G at the ground after 75 s from 500 ft; with the example
+#: SCAS it flies 381 s), and a row must time a run that completes
+TURB_SECONDS = 300.0
 JSB_SCRIPT = textwrap.dedent(
     """
     import sys, jsbsim
@@ -104,32 +108,35 @@ def bench_processes(rows, details, reps, Row, rate_row, time_row, section):
         # warm the cache and the file system once (untimed)
         _timed(helidyn + ["simulate", "--speed", "60kt", "--duration", "1s", "--quiet"], work)
 
-        def sim_rows(key, extra_args, jsb_mode, target, floor):
-            cmd = helidyn + ["simulate", "--speed", "60kt", "--duration", f"{SIM_SECONDS:g}s", "--quiet"] + extra_args
+        def sim_rows(key, extra_args, jsb_mode, target, floor, seconds=SIM_SECONDS):
+            cmd = helidyn + ["simulate", "--speed", "60kt", "--duration", f"{seconds:g}s", "--quiet"] + extra_args
             times, runs = _repeat(cmd, work, n)
             codes = {r[1] for r in runs}
+            completed = codes == {0}  # a run that ended early (ground, envelope) times the wrong thing
             csv = work / "out" / "simulate" / "simulation.csv"
             size = csv.stat().st_size / 1e6 if csv.exists() else 0.0
             h = rate_row(
                 f"proc_{key}_helidyn",
-                "`" + " ".join(["helidyn simulate --speed 60kt --duration 2000s --quiet"] + extra_args) + "`",
+                "`" + " ".join([f"helidyn simulate --speed 60kt --duration {seconds:g}s --quiet"] + extra_args) + "`",
                 times,
-                SIM_SECONDS,
+                seconds,
                 "sim s / wall s",
-                note=f"whole process, exit {sorted(codes)}; CSV {size:.0f} MB (every step, all columns)",
+                note=f"whole process, exit {sorted(codes)}"
+                + ("" if completed else " (NOT completed: the run ended early, the row is invalid)")
+                + f"; CSV {size:.0f} MB (every step, all columns)",
             )
             rows.append(h)
             info[key] = {"helidyn_seconds": times, "csv_mb": size}
             if not have_jsb:
                 return
-            jt, jruns = _repeat([sys.executable, "-c", JSB_SCRIPT, f"{SIM_SECONDS:g}", jsb_mode], work, n)
+            jt, jruns = _repeat([sys.executable, "-c", JSB_SCRIPT, f"{seconds:g}", jsb_mode], work, n)
             j = rate_row(
                 f"proc_{key}_jsbsim",
-                f"  JSBSim ah1s {SIM_SECONDS:g} s"
+                f"  JSBSim ah1s {seconds:g} s"
                 + (" with Milspec Dryden turbulence" if jsb_mode != "plain" else "")
                 + ", whole process",
                 jt,
-                SIM_SECONDS,
+                seconds,
                 "sim s / wall s",
                 note=f"python -c: load_model('ah1s'), run_ic(), fdm.run() loop; exit {sorted({r[1] for r in jruns})}",
             )
@@ -144,13 +151,20 @@ def bench_processes(rows, details, reps, Row, rate_row, time_row, section):
                     best,
                     n,
                     target,
-                    med >= floor,
+                    completed and med >= floor,
                 )
             )
             info[key]["jsbsim_seconds"] = jt
 
         sim_rows("simulate", [], "plain", ">= 3", 3.0)
-        sim_rows("simulate_turbulence", ["--turbulence", "moderate", "--seed", "1"], "turbulence", ">= 2", 2.0)
+        sim_rows(
+            "simulate_turbulence",
+            ["--turbulence", "moderate", "--seed", "1", "--scas", "ah1g_example"],
+            "turbulence",
+            ">= 2",
+            2.0,
+            TURB_SECONDS,
+        )
 
         # trim, whole process, against JSBSim's load_model + run_ic
         ht, hruns = _repeat(helidyn + ["trim", "--speed", "60kt"], work, n)

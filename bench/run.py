@@ -439,7 +439,9 @@ def bench_simulation(rows, details, reps, tr100):
         nb = 200
         x0s = np.tile(x0, (nveh, 1))
         ub = np.tile(u0, (nveh, nb + 1, 1))
-        batch_simulate(h.prm, x0s[:1], ub[:1, :3], 0.01, outputs=False)
+        _, _, done, codes = batch_simulate(h.prm, x0s[:1], ub, 0.01, outputs=False)
+        # a row must time vehicles that fly every step (inside the flight envelope, not diverged)
+        assert done[0] == nb and codes[0] == 0, (done, codes)
         # Three untimed full-size runs first: the first runs after a large allocation pay for the
         # operating system's first touch of fresh memory (and the thread pool's start), up to 40 %
         # at N = 1000 here; a long study runs in the steady state measured after them.
