@@ -441,3 +441,36 @@ def test_the_issue_hover_in_turbulence_hits_the_ground(tmp_path, capsys):
     t_end = float(last.split("t = ")[1].split(" s")[0])
     meta = json.loads((out / "simulation.json").read_text())
     assert meta["outcome"] == "ground impact" and 10.0 < t_end < 3600.0 and meta["t_end_s"] == pytest.approx(t_end)
+
+
+def test_a_recorded_crash_replays_bit_for_bit_and_says_how_it_ended(ah1g, tmp_path, capsys):
+    """A flight that crashes is recorded up to the crash; replay reproduces it bit for bit and names
+    how the recorded flight ended (the real-time loop's outcome in the recording's header)."""
+    from helidyn.analysis.ground import on_ground
+    from helidyn.cli.main import main
+    from helidyn.integrate.envelope import violation
+    from helidyn.realtime.clock import ManualClock
+    from helidyn.realtime.loop import RealtimeLoop
+    from helidyn.realtime.recording import FlightRecorder
+    from helidyn.realtime.replay import read_recording, replay
+
+    h = Helicopter(ah1g, ground_contact=True, ground_effect=True)
+    g = on_ground(h)
+    x0 = g.x.copy()
+    x0[X_ZD] -= 60.0
+    path = tmp_path / "crash.csv"
+    rec = FlightRecorder(path, x0=x0, dt=0.01, u0=g.u, helicopter=h)
+    env = Envelope()
+    loop = RealtimeLoop(
+        h.derivatives, x0, g.u, clock=ManualClock(), recorder=rec, check=lambda t, x, u: violation(t, x, u, h.prm, env)
+    )
+    loop.run(4.0)
+    rec.close(loop.stats)
+    assert loop.stats.outcome == "ground impact"
+    r = read_recording(path)
+    assert r.header["loop_stats"]["outcome"] == "ground impact"
+    assert replay(r).identical
+    assert main(["replay", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "identical to the recording, bit for bit" in out
+    assert "the recorded flight ended: ground impact: hit the ground at t = " in out
