@@ -84,3 +84,21 @@ def warm_cache():
 
     warm()
     return True
+
+
+@pytest.fixture
+def file_size_limit():
+    """``file_size_limit(bytes)``: a ``preexec_fn`` for a helidyn subprocess whose files may grow to
+    ``bytes`` (as a full disk): writes past it fail with EFBIG (SIGXFSZ ignored) instead of killing it."""
+
+    def limit(size):
+        def apply():
+            import resource
+            import signal
+
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (size, size))
+
+        return apply
+
+    return limit

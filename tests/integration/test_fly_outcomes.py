@@ -2,8 +2,6 @@
 dropped frames and rejected network input are each said plainly, with the right exit code."""
 
 import json
-import resource
-import signal
 import socket
 import struct
 import subprocess
@@ -106,17 +104,9 @@ def test_a_permission_error_on_the_record_path_is_one_line(tmp_path, monkeypatch
     assert not path.exists() and not header_path(path).exists()
 
 
-def _file_size_limit(limit):
-    def apply():
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # writes past the limit fail with EFBIG instead
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
-
-    return apply
-
-
 @pytest.mark.subprocess
 @pytest.mark.realtime
-def test_a_full_disk_ends_the_flight_cleanly(tmp_path):
+def test_a_full_disk_ends_the_flight_cleanly(tmp_path, file_size_limit):
     """A recording that hits a file-size limit (about 58 rows of 680 bytes after the 14 kB header):
     one line naming the file and the OS error, exit 1, the rows kept up to the last complete one,
     the header and stats still written, and --quiet does not hide it."""
@@ -134,7 +124,7 @@ def test_a_full_disk_ends_the_flight_cleanly(tmp_path):
             str(rec),
             "--quiet",
         ],
-        preexec_fn=_file_size_limit(40_000),
+        preexec_fn=file_size_limit(40_000),
         capture_output=True,
         text=True,
         timeout=120,

@@ -5,7 +5,6 @@ import functools
 import json
 import math
 import os
-import resource
 import signal
 import subprocess
 import sys
@@ -151,23 +150,15 @@ def test_history_as_a_pandas_dataframe(tr60):
     assert np.array_equal(df["q"].to_numpy(), h["q"])
 
 
-def _file_size_limit(limit):
-    def apply():
-        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # writes past the limit fail with EFBIG instead
-        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
-
-    return apply
-
-
 @pytest.mark.subprocess
-def test_a_full_disk_ends_a_simulation_with_one_line(tmp_path):
+def test_a_full_disk_ends_a_simulation_with_one_line(tmp_path, file_size_limit):
     """A history file that reaches a file-size limit (as a full disk): one line naming the file and
     the system's reason, exit 1; the CSV ends with its last complete block (no torn row) and the
     JSON file says the run failed and why."""
     out = tmp_path / "full"
     r = subprocess.run(
         [sys.executable, "-m", "helidyn", "simulate", "--duration", "60s", "--output", str(out), "--quiet"],
-        preexec_fn=_file_size_limit(10_000_000),  # the first block of 2000 rows (5 MB) fits
+        preexec_fn=file_size_limit(10_000_000),  # the first block of 2000 rows (5 MB) fits
         capture_output=True,
         text=True,
         timeout=300,

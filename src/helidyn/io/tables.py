@@ -154,23 +154,25 @@ class SweepWriter:
         self.rows: list[dict] = []
         self._csv = DictCsvStream(self.csv_path, columns)
 
-    def __call__(self, row: dict, heli: Any) -> None:
+    def payload(self, heli: Any, rows: list[dict] | None = None, **extra: Any) -> dict:
+        """The JSON document of the sweep: metadata, ``extra`` entries and the points."""
         from helidyn import __version__
 
+        return {
+            "helidyn_version": __version__,
+            "aircraft": heli.aircraft.name,
+            "aircraft_source": heli.aircraft.source_file,
+            "options": heli.options,
+            "variable": self.variable,
+            "values": self.values,
+            **extra,
+            "points": self.rows if rows is None else rows,
+        }
+
+    def __call__(self, row: dict, heli: Any) -> None:
         self.rows.append(row)
         self._csv.write(row)
-        write_json(
-            self.json_path,
-            {
-                "helidyn_version": __version__,
-                "aircraft": heli.aircraft.name,
-                "aircraft_source": heli.aircraft.source_file,
-                "options": heli.options,
-                "variable": self.variable,
-                "values": self.values,
-                "points": self.rows,
-            },
-        )
+        write_json(self.json_path, self.payload(heli))
 
     def close(self) -> None:
         self._csv.close()

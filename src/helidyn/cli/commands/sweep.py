@@ -158,8 +158,6 @@ class _SweepFiles(SweepWriter):
         self.columns = list(columns)
 
     def finish(self, heli, interrupted: bool) -> None:
-        from helidyn import __version__
-
         with _NoSigint():
             self.close()
             rows = list(self.rows)
@@ -167,20 +165,7 @@ class _SweepFiles(SweepWriter):
                 tmp = self.csv_path + ".tmp"
                 write_dict_rows_csv(tmp, rows, self.columns)
                 os.replace(tmp, self.csv_path)
-            write_json(
-                self.json_path,
-                {
-                    "helidyn_version": __version__,
-                    "aircraft": heli.aircraft.name,
-                    "aircraft_source": heli.aircraft.source_file,
-                    "options": heli.options,
-                    "variable": self.variable,
-                    "values": self.values,
-                    "interrupted": interrupted,
-                    "n_points": len(rows),
-                    "points": rows,
-                },
-            )
+            write_json(self.json_path, self.payload(heli, rows, interrupted=interrupted, n_points=len(rows)))
 
 
 class _NoSigint:
