@@ -757,6 +757,11 @@ ONE = "[study]\nname = 'v'\n[[group]]\nname = 'g'\n"
             "group.g.simulate.dt = '1Hz': a time in s: unknown time unit 'Hz' in '1Hz'; allowed: s",
         ),
         (
+            BASE + "[group.simulate]\nterrain = '5kt'\n",
+            "group.g.simulate.terrain = '5kt': a terrain elevation in ft (or 'none'): unknown length unit 'kt' in "
+            "'5kt'; allowed: ft, in, m",
+        ),
+        (
             BASE + "[inputs.d]\nlon = {kind = 'step', start = '1Hz', amplitude = 0.5}\n",
             "inputs.d.lon = {'kind': 'step', 'start': '1Hz', 'amplitude': 0.5}: not a valid step input: "
             "start='1Hz': unit 'Hz' not allowed; the unit of start is s (e.g. start=1s)",
@@ -874,3 +879,26 @@ def test_sigterm_while_the_summary_is_written_is_an_interruption(tmp_path, capsy
         signal.signal(signal.SIGTERM, old)
     assert (out / "summary" / "summary.txt").read_text() == before
     assert not (out / "summary.partial").exists()
+
+
+def test_a_case_has_the_ground_of_its_simulate_table(warm):
+    """Cases fly above a terrain (0 ft unless the simulate table says; "none": no ground): a sea-level
+    case is refused with the start's message, the same case without a ground completes (its
+    ``sim_outcome`` says so), and a terrain under a 500 ft case is flown above."""
+
+    def case(simulate, fixed):
+        st = S.load_study(
+            {
+                "study": {"name": "t"},
+                "group": [{"name": "t", "compute": ["trim", "simulate"], "fixed": fixed, "simulate": simulate}],
+            }
+        )
+        row, _ = S.compute_case(st.spec, st.cases()[0].to_dict())
+        return row
+
+    low = case({"duration": 0.2}, {"airspeed": 60})
+    assert not low["success"] and "below the terrain at 0.0 ft" in low["message"]
+    free = case({"duration": 0.2, "terrain": "none"}, {"airspeed": 60})
+    assert free["success"] and free["sim_outcome"] == "completed"
+    high = case({"duration": 0.2, "terrain": "450ft"}, {"airspeed": 60, "altitude": 500})
+    assert high["sim_outcome"] == "completed"

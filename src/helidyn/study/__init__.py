@@ -48,6 +48,8 @@ Study file format
     [group.simulate]
     duration = 10.0               # s (or "10s"; default 10 s)
     dt = 0.01                     # s, RK4 step (default 0.01 s)
+    terrain = 0.0                 # ft (or "0ft"): the ground that ends a run, "none" for no ground (default 0 ft;
+                                  # a case starting below it fails with that message; sim_outcome says how runs end)
     metrics = ["nz", "q", "theta_deg"]    # history columns reduced to min, max, mean, std, final
                                           # (default nz, airspeed_kt, altitude_ft, theta_deg, phi_deg, p, q, r)
     history = ["t", "q", "nz"]            # columns kept as a time-history file per case (patterns;
