@@ -1,6 +1,11 @@
 """Tables to files: streaming CSV (every value exactly: it reads back to the same double), Parquet
 blocks and JSON metadata.
 
+Every JSON document helidyn writes is strict JSON (RFC 8259): :func:`jsonable` turns what JSON
+cannot hold into what it can (a non-finite float, NaN or an infinity, becomes ``null``; NumPy
+scalars and arrays become numbers and lists; anything else its ``str``), and :func:`dumps_json`
+and :func:`write_json` never write ``NaN`` or ``Infinity``.
+
 Long runs write as they go: :class:`BlockCsvWriter` and :class:`ParquetBlockWriter` write whole
 blocks of a simulation history, so an interrupted run leaves a valid file up to its last block.
 :func:`write_json` replaces a file atomically (a reader never sees half a document).
@@ -10,9 +15,37 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
+
+
+def jsonable(obj: Any) -> Any:
+    """``obj`` as values strict JSON can hold: non-finite floats (NaN, +-inf) become None (``null``),
+    NumPy scalars and arrays Python numbers and lists, tuples and sets lists, mapping keys strings,
+    anything else its ``str``."""
+    if obj is None or isinstance(obj, (bool, str)):
+        return obj
+    if isinstance(obj, int):
+        return int(obj)
+    if isinstance(obj, float):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, Mapping):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple, set, frozenset)):
+        return [jsonable(v) for v in obj]
+    tolist = getattr(obj, "tolist", None)  # NumPy arrays and scalars
+    if tolist is not None and type(obj).__module__ == "numpy":
+        return jsonable(tolist())
+    if isinstance(obj, complex):
+        return {"real": jsonable(obj.real), "imag": jsonable(obj.imag)}
+    return str(obj)
+
+
+def dumps_json(obj: Any, *, indent: int | None = None) -> str:
+    """``obj`` as one strict JSON document (:func:`jsonable`): no ``NaN``, no ``Infinity``."""
+    return json.dumps(jsonable(obj), indent=indent, allow_nan=False)
 
 
 def encode_rows(values):
@@ -75,7 +108,7 @@ class ParquetBlockWriter:
         self._pa = pa
         self.path = str(path)
         self.columns = list(columns)
-        meta = {"helidyn": json.dumps(metadata, default=str)} if metadata else None
+        meta = {"helidyn": dumps_json(metadata)} if metadata else None
         self._schema = pa.schema([(c, pa.float64()) for c in self.columns], metadata=meta)
         self._w = pq.ParquetWriter(self.path, self._schema)
 
@@ -91,13 +124,14 @@ class ParquetBlockWriter:
 
 
 class DictCsvStream:
-    """A CSV file of dict rows with fixed columns (missing keys left empty), flushed after each row."""
+    """A CSV file of dict rows with fixed columns (missing keys left empty), flushed after each row;
+    lines end with ``\\n``, as every CSV file helidyn writes."""
 
     def __init__(self, path: str, columns: Sequence[str]) -> None:
         self.path = str(path)
         self.columns = list(columns)
         self._f = open(self.path, "w", newline="")
-        self._w = csv.DictWriter(self._f, fieldnames=self.columns)
+        self._w = csv.DictWriter(self._f, fieldnames=self.columns, lineterminator="\n")
         self._w.writeheader()
         self._f.flush()
 
@@ -114,18 +148,20 @@ def write_dict_rows_csv(path: str, rows: Sequence[dict], columns: Sequence[str] 
     """Write dict rows (columns: those of the first row unless given); returns ``path``."""
     cols = list(columns) if columns is not None else list(rows[0])
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=cols)
+        w = csv.DictWriter(f, fieldnames=cols, lineterminator="\n")
         w.writeheader()
         w.writerows(rows)
     return str(path)
 
 
 def write_json(path: str, obj: Any, *, indent: int = 1) -> str:
-    """Write ``obj`` as JSON (values JSON cannot hold written with ``str``), replacing ``path`` atomically."""
+    """Write ``obj`` as strict JSON (:func:`dumps_json`: non-finite numbers as ``null``, other values
+    JSON cannot hold as their ``str``), replacing ``path`` atomically; returns ``path``."""
     path = str(path)
+    text = dumps_json(obj, indent=indent)
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
-        json.dump(obj, f, indent=indent, default=str)
+        f.write(text + "\n")
     os.replace(tmp, path)
     return path
 
