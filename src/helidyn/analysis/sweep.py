@@ -59,10 +59,13 @@ COLUMNS = (
     "max_residual",
     "nfev",
     "ms",
+    "cg_waterline_in",  # appended: the columns before it keep their positions
 )
 
 
-def row_of(res: TrimResult, weight, cg_station):
+def row_of(res: TrimResult, weight, cg_station, cg_waterline=math.nan):
+    """The flat row (:data:`COLUMNS`, each name ending with its unit) of a trim result; weight in lb,
+    the c.g. station and waterline in inches."""
     c = res.condition
     r = {
         "airspeed_kt": c.airspeed / FPS_PER_KT,
@@ -72,6 +75,7 @@ def row_of(res: TrimResult, weight, cg_station):
         "turn_rate_deg_s": res.turn_rate * DEG_PER_RAD,
         "weight_lb": weight,
         "cg_station_in": cg_station,
+        "cg_waterline_in": cg_waterline,
         "success": res.success,
         "message": res.message,
         "max_residual": res.max_residual,
@@ -153,7 +157,8 @@ def sweep(
         if not res.success and prev is not None and res.max_residual > 1.0:
             res = trim(h, cond)  # continuation failed: start afresh
         results.append(res)
-        row = row_of(res, h.aircraft.mass.weight, h.aircraft.mass.cg_station)
+        m = h.aircraft.mass
+        row = row_of(res, m.weight, m.cg_station, m.cg_waterline)
         rows.append(row)
         if on_point is not None:
             on_point(row, h)
