@@ -7,9 +7,10 @@ need it, so building the parser (``helidyn --help``) stays fast.
 
 from __future__ import annotations
 
+import argparse
 import errno
-import json
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -25,9 +26,40 @@ class RunFailed(Exception):
     exit code 1.  Not a ValueError: the command line itself was fine."""
 
 
+# ----------------------------------------------------------------------------- help
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """The help of every parser: descriptions and epilogs keep their line breaks (examples one a
+    line) and every option's help ends with its default, ``(default: 0kt)``, unless the help says
+    it already or there is none to show (a flag, an option that is off unless given)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        default = action.default
+        if (
+            "%(default)" in text
+            or "default" in text.lower()
+            or default in (None, False, argparse.SUPPRESS)
+            or not action.option_strings
+        ):
+            return text
+        return f"{text} (default: %(default)s)"
+
+    def _split_lines(self, text, width):  # words are not broken at their hyphens (10-DOF, --output-format)
+        import textwrap
+
+        return textwrap.wrap(" ".join(text.split()), width, break_on_hyphens=False, break_long_words=False)
+
+
 # ----------------------------------------------------------------------------- options
-def add_common_options(p, formats=("csv", "json")):
-    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``, ``--output``, ``--format`` (``formats``)."""
+#: what ``--format`` prints on stdout: the human-readable summary, or the result as one strict JSON
+#: document, as CSV, or as JSON Lines (a line per sweep point)
+STDOUT_FORMATS = ("text", "json", "csv")
+
+
+def add_common_options(p, formats=STDOUT_FORMATS, file_formats=("csv", "json"), output=True, meaning=None):
+    """``--aircraft``, ``--set``, ``--rpm``, ``--scas``, ``--quiet``; ``--format`` (what stdout gets:
+    ``formats``; none without them); with ``output``, ``--output`` and ``--output-format`` (the
+    files: ``file_formats``)."""
     p.add_argument(
         "--aircraft", metavar="FILE", default=None, help="aircraft TOML file or built-in name (default: ah1g)"
     )
@@ -41,17 +73,51 @@ def add_common_options(p, formats=("csv", "json")):
         "--rpm",
         choices=("governed", "constant"),
         default="governed",
-        help="rotor-speed model: governed (10-DOF, default) or constant (9-DOF)",
+        help="rotor-speed model: governed (10-DOF) or constant (9-DOF)",
     )
     p.add_argument("--scas", metavar="FILE", help="SCAS configuration (TOML) or built-in name, e.g. ah1g_example")
-    p.add_argument("--quiet", action="store_true", help="print less")
-    p.add_argument("--output", metavar="DIR", help="write results into DIR")
-    p.add_argument("--format", choices=formats, default="csv", help="output file format (default csv)")
+    if formats:
+        add_format_option(p, formats, **(meaning or {}))
+    p.add_argument("--quiet", action="store_true", help="no status lines on stderr, no text on stdout")
+    if output:
+        add_output_options(p, file_formats)
+
+
+def add_format_option(p, formats=STDOUT_FORMATS, **meaning):
+    """``--format``: what stdout gets (docs/cli.md, "Output formats"); ``meaning``: the words for
+    some formats where they differ from the usual ones (``csv="the time history"``)."""
+    words = {
+        "text": "text: the human-readable summary",
+        "json": "json: one strict JSON document",
+        "jsonl": "jsonl: JSON Lines, one object a line as the run goes",
+        "csv": "csv: the result as CSV",
+    } | {k: f"{k}: {v}" for k, v in meaning.items()}
+    p.add_argument(
+        "--format",
+        choices=formats,
+        default="text",
+        help="what stdout gets: " + "; ".join(words[f] for f in formats if f in words) + " (default: text; "
+        "status lines always go to stderr)",
+    )
+
+
+def add_output_options(p, file_formats=("csv", "json"), metavar="DIR", help="write the result files into DIR"):
+    """``--output DIR`` and ``--output-format`` (the format of the files written there)."""
+    p.add_argument("--output", metavar=metavar, help=help)
+    p.add_argument(
+        "--output-format",
+        dest="output_format",
+        choices=file_formats,
+        default=None,
+        help=f"format of the files in --output: {', '.join(file_formats)} (default: --format when it is one "
+        f"of these, else {file_formats[0]})",
+    )
+    p.set_defaults(file_formats=tuple(file_formats))
 
 
 def add_condition_options(p):
     """The flight condition of a trim: ``--speed``, ``--altitude``, ``--climb`` ... ``--lateral``."""
-    p.add_argument("--speed", default="0kt", help="true airspeed, e.g. 60kt, 100fps (default 0kt: hover)")
+    p.add_argument("--speed", default="0kt", help="true airspeed, e.g. 60kt, 100fps (default: 0kt, hover)")
     p.add_argument("--altitude", default="0ft", help="altitude above sea level, e.g. 2000ft")
     p.add_argument("--climb", help="climb rate, e.g. 500fpm (negative: descent)")
     p.add_argument("--gamma", help="flight-path angle, e.g. -6deg")
@@ -65,7 +131,7 @@ def add_condition_options(p):
         "--lateral",
         choices=("sideslip", "wings_level", "ball_centred"),
         default="sideslip",
-        help="lateral trim option (default: given sideslip)",
+        help="lateral trim option: sideslip (the given --sideslip), wings_level or ball_centred",
     )
 
 
@@ -252,22 +318,90 @@ def _reason(exc: OSError) -> str:
     return (exc.strerror or "input/output error").lower()
 
 
+def file_format(args) -> str:
+    """The format of the files of ``--output``: ``--output-format``, else ``--format`` when the
+    command writes files of that format, else the first file format (CSV)."""
+    chosen = getattr(args, "output_format", None)
+    if chosen:
+        return chosen
+    formats = getattr(args, "file_formats", ("csv",))
+    fmt = getattr(args, "format", None)
+    return fmt if fmt in formats else formats[0]
+
+
+def stdout_format(args) -> str:
+    """What stdout gets: ``text`` (the default), ``json``, ``jsonl`` or ``csv``."""
+    return getattr(args, "format", None) or "text"
+
+
+def status(args, *text, end="\n", flush=False):
+    """A status line (progress, ``written: ...``) on stderr, unless ``--quiet``."""
+    if not getattr(args, "quiet", False):
+        print(*text, end=end, flush=flush, file=sys.stderr)
+
+
+def emit_json(obj) -> None:
+    """The result as one strict JSON document on stdout (non-finite numbers as ``null``)."""
+    from helidyn.io.tables import dumps_json
+
+    sys.stdout.write(dumps_json(obj, indent=1) + "\n")
+    sys.stdout.flush()
+
+
+def emit_jsonl(obj) -> None:
+    """One JSON Lines record (strict JSON on one line) on stdout, flushed."""
+    from helidyn.io.tables import dumps_json
+
+    sys.stdout.write(dumps_json(obj) + "\n")
+    sys.stdout.flush()
+
+
+def csv_text(rows) -> str:
+    """Rows (sequences) as CSV text, one line a row ending in a newline."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    for row in rows:
+        w.writerow(row)
+    return buf.getvalue()
+
+
+def emit_csv(rows) -> None:
+    """Rows (the first the header) as CSV on stdout."""
+    sys.stdout.write(csv_text(rows))
+    sys.stdout.flush()
+
+
+def emit(args, text_lines, rows, document) -> None:
+    """The result on stdout in ``--format``: ``text_lines`` (an iterable of str, not printed with
+    ``--quiet``), ``rows`` as CSV (header first) or ``document`` as JSON."""
+    fmt = stdout_format(args)
+    if fmt == "json":
+        emit_json(document)
+    elif fmt == "csv":
+        emit_csv(rows)
+    elif not getattr(args, "quiet", False):
+        for line in text_lines:
+            print(line)
+
+
 def write_output(args, name, payload_rows, json_payload):
-    """Write ``name.csv`` (rows) or ``name.json`` (``--format json``) into ``--output``; the path, or None."""
+    """Write ``name.csv`` (rows) or ``name.json`` (strict JSON) into ``--output`` in :func:`file_format`;
+    the path, or None without ``--output``.  Says ``written: PATH`` on stderr."""
     if not args.output:
         return None
-    out = output_dir(args)
-    path = out / f"{name}.{'json' if args.format == 'json' else 'csv'}"
-    try:
-        if args.format == "json":
-            path.write_text(json.dumps(json_payload, indent=1, default=str))
-        else:
-            import csv
+    from helidyn.io.tables import write_json
 
-            with open(path, "w", newline="") as f:
-                w = csv.writer(f)
-                for row in payload_rows:
-                    w.writerow(row)
+    out = output_dir(args)
+    fmt = file_format(args)
+    path = out / f"{name}.{fmt}"
+    try:
+        if fmt == "json":
+            write_json(path, json_payload)
+        else:
+            path.write_text(csv_text(payload_rows))
     except OSError as exc:
         raise CliError(f"--output {args.output}: cannot write {path.name}: {_reason(exc)}") from None
     return path

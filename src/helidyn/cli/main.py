@@ -21,11 +21,12 @@ import os
 import sys
 
 from helidyn.cli.commands import fly, info, linearize, modes, replay, report, simulate, study, sweep, trim, validate
-from helidyn.cli.common import CliError, RunFailed
+from helidyn.cli.common import CliError, HelpFormatter, RunFailed
 
 EPILOG = """examples:
   helidyn info
   helidyn trim --speed 60kt
+  helidyn trim --speed 60kt --format json | jq .power_hp.total
   helidyn trim --speed 80kt --bank 30deg --altitude 2000ft
   helidyn sweep --from 0kt --to 150kt --step 10kt --output out/sweep
   helidyn linearize --speed 100kt --output out/lin --format json
@@ -34,25 +35,79 @@ EPILOG = """examples:
   helidyn simulate --speed 80kt --altitude 500ft --turbulence moderate --seed 1 --scas ah1g_example
   helidyn report --output out/report
   helidyn study run example --output out/study      (Dask; helidyn study --help)
+
+output: --format text|json|csv (jsonl for sweep) chooses what stdout gets; status lines go to stderr.
+exit codes: 0 success, 1 run failed (no trim, ground impact, envelope, diverged), 2 usage error,
+  3 internal error, 130 interrupted, 141 stdout closed (docs/cli.md, docs/howto/errors.md)
+shell completion: helidyn --print-completion bash > ~/.local/share/bash-completion/completions/helidyn
 """
 
-# the verbs of the main parser, in the order of ``helidyn --help``; ``study`` has its own parser
-COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, validate, replay)
+# the verbs of the main parser, in the order of ``helidyn --help``; ``study`` is parsed by its own
+# parser (helidyn.study.cli), but is registered here too for the help and the shell completion
+COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, validate, replay, study)
 
 __all__ = ["CliError", "RunFailed", "COMMANDS", "EPILOG", "announcer", "build_parser", "main", "program"]
 
 
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose help keeps the line breaks of its texts and shows the defaults
+    (:class:`helidyn.cli.common.HelpFormatter`); the parsers of the verbs are of this class too."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        description = kwargs.get("description")
+        if description and "\n" not in description:  # one paragraph: wrapped here, the epilog is kept as written
+            import textwrap
+
+            kwargs["description"] = textwrap.fill(description, 100)
+        super().__init__(*args, **kwargs)
+
+
+class _PrintCompletion(argparse.Action):
+    """``--print-completion bash|zsh``: the shell completion script (by shtab) on stdout, then exit 0."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            import shtab
+        except ImportError:
+            parser.error("--print-completion needs shtab: pip install shtab")
+        _mark_paths(parser, shtab)
+        sys.stdout.write(shtab.complete(parser, shell=values))
+        sys.stdout.flush()
+        parser.exit(0)
+
+
+def _mark_paths(parser, shtab):
+    """Let the shell complete file names for the options and arguments that take a file, and directory
+    names for those that take a directory (by their metavar)."""
+    for action in parser._actions:
+        metavar = action.metavar if isinstance(action.metavar, str) else None
+        if metavar in ("FILE", "PNG") or action.dest == "file":
+            action.complete = shtab.FILE
+        elif metavar == "DIR" or action.dest == "dir":
+            action.complete = shtab.DIRECTORY
+        if isinstance(action, argparse._SubParsersAction):
+            for child in dict.fromkeys(action.choices.values()):
+                _mark_paths(child, shtab)
+
+
 def build_parser():
-    ap = argparse.ArgumentParser(
+    ap = Parser(
         prog="helidyn",
         description="NASA TM-84281 helicopter model (AH-1G built in).",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog=EPILOG,
     )
     from helidyn import __version__
 
     ap.add_argument("--version", action="version", version=f"helidyn {__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    ap.add_argument(
+        "--print-completion",
+        action=_PrintCompletion,
+        choices=("bash", "zsh"),
+        metavar="{bash,zsh}",
+        help='print the shell completion script for bash or zsh and exit (docs/cli.md, "Shell completion")',
+    )
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=Parser)
     for command in COMMANDS:
         command.add_parser(sub)
     return ap

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 import errno
 import sys
 from pathlib import Path
 
-from helidyn.cli.common import writable_directory
+from helidyn.cli.common import emit_json, writable_directory
 from helidyn.study.errors import StudyError
 from helidyn.study.executors import _check_where
 from helidyn.study.run import StudyRun, _SigTerm, resume_study, run_study
@@ -16,54 +15,36 @@ from helidyn.study.summary import summarize
 
 
 def _parser():
-    ap = argparse.ArgumentParser(
-        prog="helidyn study",
-        description="Large studies: grids and Monte Carlo of trims, "
-        "linear models and simulations, run with Dask, results in Parquet.",
-        epilog="examples:\n  helidyn study run example --output out/study/example\n"
-        "  helidyn study run my_study.toml --workers 2\n"
-        "  helidyn study run my_study.toml --scheduler tcp://127.0.0.1:8786\n"
-        "  helidyn study resume out/study/example\n  helidyn study summary out/study/example",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    sub = ap.add_subparsers(dest="action", required=True, metavar="ACTION")
+    from helidyn.cli.commands.study import parser  # the options, shared with the main parser
 
-    def where(p):
-        p.add_argument(
-            "--scheduler",
-            metavar="ADDR",
-            help="Dask scheduler address (tcp://host:port), 'local' for a "
-            "LocalCluster or 'inprocess' (default: chosen from the amount of work)",
-        )
-        p.add_argument(
-            "--workers",
-            type=int,
-            metavar="N",
-            help="LocalCluster worker processes (default: one per core; 0: in-process)",
-        )
-        p.add_argument("--batch-size", dest="batch_size", type=int, metavar="N", help="cases per Dask task")
-        p.add_argument(
-            "--max-cases",
-            dest="max_cases",
-            type=int,
-            metavar="N",
-            help="compute at most N missing cases, then stop (resume later)",
-        )
-        p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return parser()
 
-    p = sub.add_parser("run", help="run a study file (or the built-in 'example')")
-    p.add_argument("file", metavar="FILE")
-    p.add_argument("--output", metavar="DIR", help="output directory (default out/study/<name>)")
-    p.add_argument("--overwrite", action="store_true", help="replace another study in DIR")
-    where(p)
-    p = sub.add_parser("resume", help="continue an interrupted study: compute only the missing cases")
-    p.add_argument("dir", metavar="DIR")
-    p.add_argument("--retry-failed", dest="retry_failed", action="store_true", help="compute failed cases again")
-    where(p)
-    p = sub.add_parser("summary", help="plots and Monte Carlo statistics of a study directory")
-    p.add_argument("dir", metavar="DIR")
-    p.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    return ap
+
+def _summary_document(s):
+    """The JSON document of a :class:`~helidyn.study.summary.Summary`."""
+    return {"output_dir": str(s.output_dir), "files": list(s.files), "statistics": s.statistics}
+
+
+def _run_document(run: StudyRun):
+    """The JSON document of a :class:`~helidyn.study.run.StudyRun` (``helidyn study run|resume --format json``)."""
+    return {
+        "name": run.name,
+        "output_dir": str(run.output_dir),
+        "complete": run.complete,
+        "n_cases": run.n_cases,
+        "n_done": run.n_done,
+        "n_failed": run.n_failed,
+        "n_missing": run.n_missing,
+        "n_done_before": run.n_done_before,
+        "n_computed": run.n_computed,
+        "seconds": run.seconds,
+        "cases_per_s": run.rate,
+        "executor": run.executor,
+        "batch_size": run.batch_size,
+        "results_path": run.results_path,
+        "failures": [{"case_id": cid, "stage": stage, "message": msg} for cid, stage, msg in run.failures],
+        "summary": None if run.summary is None else _summary_document(run.summary),
+    }
 
 
 def _print_run(run: StudyRun):
@@ -92,7 +73,9 @@ def main(argv=None) -> int:
         if args.action == "summary":
             with _SigTerm():
                 s = summarize(args.dir)
-            if not args.quiet:
+            if args.format == "json":
+                emit_json(_summary_document(s))
+            elif not args.quiet:
                 print(s.text)
                 print("summary files: " + ", ".join(s.files))
             return 0
@@ -112,16 +95,20 @@ def main(argv=None) -> int:
             st = load_study(args.file)
             out_dir = args.output or str(Path("out") / "study" / st.name)
             writable_directory(out_dir, "--output")  # before any case runs
-            if not args.quiet:
+            if not args.quiet:  # a status line: on stderr when stdout holds the JSON document
+                groups = len(st.spec["groups"])
                 print(
-                    f"study {st.name!r}: {st.n_cases} cases in {len(st.spec['groups'])} group"
-                    f"{'s' if len(st.spec['groups']) != 1 else ''}; output {out_dir}"
+                    f"study {st.name!r}: {st.n_cases} cases in {groups} group{'s' if groups != 1 else ''}; "
+                    f"output {out_dir}",
+                    file=sys.stderr if args.format == "json" else sys.stdout,
                 )
             run = run_study(st, out_dir, overwrite=args.overwrite, **kw)
         else:
             out_dir = args.dir
             run = resume_study(args.dir, retry_failed=args.retry_failed, **kw)
-        if not args.quiet:
+        if args.format == "json":
+            emit_json(_run_document(run))
+        elif not args.quiet:
             _print_run(run)
         return 0
     except KeyboardInterrupt:

@@ -13,14 +13,17 @@ def add_parser(subparsers):
     p = subparsers.add_parser(
         "fly",
         help="real-time piloted flight (ground contact and ground effect on), FlightGear visuals",
-        epilog="example: helidyn fly --input keyboard\n"
-        "FlightGear: fgfs --aircraft=ufo --fdm=external "
-        "--native-fdm=socket,in,60,,5550,udp --lat=37.6189 --lon=-122.3750\n"
-        "record: every frame is written to --record "
-        "(default out/flights/flight-<time>.csv)",
+        description="Fly the model in real time with a pilot's inputs; every frame is recorded for helidyn replay.",
+        epilog="""examples:
+  helidyn fly --input keyboard
+  helidyn fly --start trim --speed 60kt --input joystick --duration 60s
+FlightGear: fgfs --aircraft=ufo --fdm=external --native-fdm=socket,in,60,,5550,udp --lat=37.6189 --lon=-122.3750
+record: every frame is written to --record (default out/flights/flight-<time>.csv)
+""",
     )
-    add_common_options(p)
-    p.add_argument("--start", choices=("ground", "trim"), default="ground", help="on the skids, or from a trim")
+    add_common_options(p, formats=None, output=False)
+    p.add_argument("--output", metavar="DIR", help="directory of the default recording (default: out/flights)")
+    p.add_argument("--start", choices=("ground", "trim"), default="ground", help="start on the skids, or from a trim")
     p.add_argument("--speed", default="0kt", help="trim airspeed with --start trim")
     p.add_argument("--altitude", default="500ft", help="trim altitude with --start trim")
     p.add_argument(
@@ -36,7 +39,7 @@ def add_parser(subparsers):
     p.add_argument("--fg-port", dest="fg_port", type=int, default=5550, help="FlightGear --native-fdm port")
     p.add_argument("--no-flightgear", action="store_true", help="do not send FDM packets")
     p.add_argument("--origin", help="geodetic origin of the local frame LAT,LON,ALT_FT (deg, deg, ft)")
-    p.add_argument("--rate", default="100", help="frame and integration rate, Hz, 25 to 1000 (default 100)")
+    p.add_argument("--rate", default="100", help="frame and integration rate, Hz, 25 to 1000")
     p.add_argument("--duration", help="stop after this time, e.g. 60s (default: until Ctrl-C)")
     p.add_argument("--record", metavar="FILE", help="flight recording CSV (a JSON header is written beside it)")
     p.set_defaults(func=run)
@@ -101,10 +104,10 @@ def run(args) -> int:
     for problem in (oc.header_error, oc.stats_error):
         if problem:
             print(f"helidyn: error: {problem}", file=sys.stderr)
-    if not args.quiet:
+    if not args.quiet:  # where the files went: status lines, on stderr
         if not oc.stats_error:
-            print(f"stats: {oc.stats_file}")
-        print(f"recorded: {record} (replay: helidyn replay {record})")
+            print(f"stats: {oc.stats_file}", file=sys.stderr)
+        print(f"recorded: {record} (replay: helidyn replay {record})", file=sys.stderr)
     if loop.stats.outcome == "interrupted" and not (loop.fault or oc.failed):
         return 130
     return 1 if loop.fault or oc.failed else 0

@@ -11,19 +11,28 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from helidyn.cli.common import add_format_option, emit_json, status
+
 
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "replay",
         help="re-simulate a recorded flight bit for bit; plot or send to FlightGear",
-        epilog="example: helidyn replay out/flights/flight-20261212-101500.csv --plot replay.png",
+        description="Re-simulate a flight recorded by helidyn fly and check it bit for bit: exit 0 when "
+        "the replay is identical to the recording, 1 when it is not (or the file is truncated, damaged "
+        "or incomplete), 2 when it cannot be read.",
+        epilog="""examples:
+  helidyn replay out/flights/flight-20261212-101500.csv --plot replay.png
+  helidyn replay out/flights/flight-20261212-101500.csv --format json | jq .ok
+""",
     )
     p.add_argument("file", help="flight recording CSV")
     p.add_argument("--plot", metavar="PNG", help="write a plot of the replayed flight")
     p.add_argument("--flightgear", action="store_true", help="send the replayed flight to FlightGear in real time")
-    p.add_argument("--fg-host", dest="fg_host", default="127.0.0.1")
-    p.add_argument("--fg-port", dest="fg_port", type=int, default=5550)
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--fg-host", dest="fg_host", default="127.0.0.1", help="FlightGear host for --flightgear")
+    p.add_argument("--fg-port", dest="fg_port", type=int, default=5550, help="FlightGear --native-fdm port")
+    add_format_option(p, ("text", "json"))
+    p.add_argument("--quiet", action="store_true", help="print only a failed check (and errors)")
     p.set_defaults(func=run)
     return p
 
@@ -50,27 +59,54 @@ def verdict(res) -> tuple[bool, str]:
 def run(args) -> int:
     from helidyn.realtime.recording import RecordingDamaged, damage_text, read_recording, replay
 
+    as_json = args.format == "json"
     try:
         rec = read_recording(args.file)
     except RecordingDamaged as exc:  # the file is there but a row cannot be read: a failed replay
-        print(f"replayed 0 frames of {args.file}: {damage_text(exc.row, exc.column, exc.what)}")
+        text = damage_text(exc.row, exc.column, exc.what)
+        if as_json:
+            emit_json({"file": str(args.file), "ok": False, "frames": 0, "verdict": text})
+        else:
+            print(f"replayed 0 frames of {args.file}: {text}")
         return 1
     res = replay(rec)
     ok, text = verdict(res)
-    if not args.quiet:
-        for note in res.notes:
-            print(f"note: {note}")
-    if not ok or not args.quiet:  # a failed check is reported even with --quiet
-        print(f"replayed {res.rows} frames of {args.file}: {text}")
     flown = (rec.header.get("loop_stats") or {}).get("outcome")
-    if flown not in (None, "completed") and not args.quiet:  # how the recorded flight itself ended
-        print(f"the recorded flight ended: {(rec.header['loop_stats'].get('last_error') or flown)}")
+    ended = None if flown in (None, "completed") else (rec.header["loop_stats"].get("last_error") or flown)
+    if as_json:
+        emit_json(
+            {
+                "file": str(args.file),
+                "ok": ok,
+                "frames": res.rows,
+                "verdict": text,
+                "identical": bool(res.identical),
+                "complete": bool(res.complete),
+                "checksum": res.checksum,
+                "n_mismatched_rows": res.n_mismatched_rows,
+                "max_abs_diff": res.max_abs_diff,
+                "first_mismatch": res.first_mismatch,
+                "truncated": res.truncated,
+                "damaged": res.damaged,
+                "write_error": res.write_error,
+                "notes": list(res.notes),
+                "recorded_outcome": flown,
+                "recorded_end": ended,
+            }
+        )
+    else:
+        if not args.quiet:
+            for note in res.notes:
+                print(f"note: {note}")
+        if not ok or not args.quiet:  # a failed check is reported even with --quiet
+            print(f"replayed {res.rows} frames of {args.file}: {text}")
+        if ended is not None and not args.quiet:  # how the recorded flight itself ended
+            print(f"the recorded flight ended: {ended}")
     if args.plot:
         from helidyn.io.plots import plot_replay
 
         png = plot_replay(rec.t, res.x, Path(args.plot))
-        if not args.quiet:
-            print(f"plot: {png}")
+        status(args, f"plot: {png}")
     if args.flightgear:
         _send_to_flightgear(rec, res, args.fg_host, args.fg_port)
     return 0 if ok else 1

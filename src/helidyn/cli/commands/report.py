@@ -13,15 +13,23 @@ def add_parser(subparsers):
     p = subparsers.add_parser(
         "report",
         help="the main job: trim sweep, modes, derivatives, responses in one HTML report",
-        epilog="example: helidyn report --output out/report",
+        description="Trim sweep, modes, derivatives and responses of the aircraft in one HTML report, "
+        "with the tables as CSV and summary.json beside it.",
+        epilog="""examples:
+  helidyn report --output out/report
+  helidyn report --aircraft bo105 --max-speed 120kt --speed-step 10kt --output out/bo105
+""",
     )
-    add_common_options(p)
+    add_common_options(p, formats=None, output=False)
     p.add_argument(
-        "--max-speed", dest="max_speed", help="highest sweep speed (default 200kt; stops at the first failure)"
+        "--output", metavar="DIR", help=f"write report.html and its files into DIR (default: {DEFAULT_OUTPUT})"
     )
-    p.add_argument("--speed-step", dest="speed_step", help="sweep step (default 5kt)")
+    p.add_argument(
+        "--max-speed", dest="max_speed", help="highest sweep speed (default: 200kt; stops at the first failure)"
+    )
+    p.add_argument("--speed-step", dest="speed_step", help="sweep step (default: 5kt)")
     p.add_argument("--duration", default="8s", help="length of each response run")
-    p.set_defaults(func=run, output=None)
+    p.set_defaults(func=run)
     return p
 
 

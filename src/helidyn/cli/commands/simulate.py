@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import sys
 from pathlib import Path
 
@@ -9,24 +10,54 @@ from helidyn.cli.common import (
     CliError,
     add_common_options,
     add_condition_options,
+    add_output_options,
+    emit_json,
+    file_format,
     helicopter,
     output_dir,
     quantity,
+    status,
     trim_from_args,
 )
+
+#: what stdout gets: text (a summary), json (the summary as one document), csv (the history as
+#: written, which needs --output-format csv); parquet: the old spelling of --output-format parquet
+FORMATS = ("text", "json", "csv", "parquet")
 
 
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "simulate",
         help="nonlinear simulation from a trim with pilot inputs",
-        epilog="example: helidyn simulate --speed 60kt --duration 10s "
-        "--input lon=doublet,amplitude=0.5,start=1,width=1\n"
-        "input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), "
-        "csv (path); amplitude in in or %; controls lon, col, lat, ped, throttle (a fraction of the "
-        "engine's switch: throttle=step,amplitude=-1,start=2 is --engine-failure 2s)",
+        description="A nonlinear simulation from a trim: pilot inputs, turbulence, wind, SCAS; the time "
+        "history is written to simulation.csv (or .parquet) and its metadata to simulation.json.",
+        epilog="""examples:
+  helidyn simulate --speed 60kt --duration 10s --input lon=doublet,amplitude=0.5,start=1,width=1
+  helidyn simulate --speed 80kt --turbulence moderate --seed 1 --scas ah1g_example --plot
+  helidyn simulate --speed 60kt --duration 5s --format json | jq .outcome
+  helidyn simulate --speed 60kt --duration 5s --output-rate 10Hz --format csv > history.csv
+input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), csv (path);
+  amplitude in in or %; controls lon, col, lat, ped, throttle (a fraction of the engine's switch:
+  throttle=step,amplitude=-1,start=2 is --engine-failure 2s)
+files: simulation.csv (or .parquet), simulation.json, simulation.png in --output (default out/simulate)
+""",
     )
-    add_common_options(p, formats=("csv", "parquet"))  # the history's file: CSV, or Parquet (needs pyarrow)
+    # stdout: text (a summary), json (the summary as a document) or csv (the history); the history's
+    # file: CSV, or Parquet (needs pyarrow); ``--format parquet``, the old spelling of
+    # ``--output-format parquet``, is still understood
+    add_common_options(
+        p,
+        formats=FORMATS,
+        output=False,
+        meaning={
+            "json": "the summary as one strict JSON document",
+            "csv": "the time history as written (needs --output-format csv)",
+            "parquet": "the old spelling of --output-format parquet",
+        },
+    )
+    add_output_options(
+        p, ("csv", "parquet"), help="write the history and its metadata into DIR (default: out/simulate)"
+    )
     add_condition_options(p)
     # a run has a ground (the terrain, 0 ft unless --terrain): it starts above it by default
     p.set_defaults(altitude="500ft")
@@ -34,7 +65,7 @@ def add_parser(subparsers):
         "--terrain",
         default="0ft",
         metavar="ELEVATION|none",
-        help="terrain elevation, e.g. 0ft (the default); the run ends when the skids reach it; "
+        help="terrain elevation, e.g. 100ft; the run ends when the skids reach it; "
         "none: no ground (flight far from any ground)",
     )
     p.add_argument(
@@ -129,12 +160,19 @@ def run(args) -> int:
     from helidyn.sim.run import simulate
     from helidyn.units import DEG_PER_RAD
 
+    if args.format == "parquet":  # the old spelling of --output-format parquet
+        args.format, args.output_format = "text", args.output_format or "parquet"
+    if args.format == "csv" and file_format(args) != "csv":
+        raise CliError("--format csv prints the history's CSV: it needs --output-format csv")
     if args.list_columns:
-        for group, names in COLUMN_GROUPS.items():
-            if names is not None:
-                print(f"{group}: {', '.join(names)}")
         grouped = {c for g in COLUMN_GROUPS.values() if g for c in g}
-        print(f"other: {', '.join(c for c in select_columns(None) if c not in grouped)}")
+        groups = {group: list(names) for group, names in COLUMN_GROUPS.items() if names is not None}
+        groups["other"] = [c for c in select_columns(None) if c not in grouped]
+        if args.format == "json":
+            emit_json(groups)
+        else:
+            for group, names in groups.items():
+                print(f"{group}: {', '.join(names)}")
         return 0
     try:
         cols = select_columns(args.columns)
@@ -180,8 +218,7 @@ def run(args) -> int:
     res = trim_from_args(args, heli)
 
     def progress(t, total):
-        if not args.quiet:
-            print(f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True, file=sys.stderr)
+        status(args, f"\r  t = {t:6.2f} / {total:.2f} s", end="", flush=True)
 
     turb = None
     if args.turbulence != "off":
@@ -203,19 +240,16 @@ def run(args) -> int:
             output_every=args.output_every,
             output_rate_hz=rate,
             columns=cols,
-            output_format=args.format,
+            output_format=file_format(args),
             in_memory=False if not args.plot else None,
             envelope=envelope,
             ground_elevation=terrain,
         )
     except ValueError as exc:
         raise CliError(str(exc)) from None
-    if not args.quiet:
-        print(file=sys.stderr)
-        print(f"simulation from {res.condition.describe()}: {hist.message}; {hist.meta['rows']} rows")
-        print(f"written: {hist.output_path}, {hist.json_path}")
-    elif not hist.success:  # --quiet still says when a run did not complete
-        print(f"helidyn: {hist.outcome}: {hist.message}", file=sys.stderr)
+    status(args)  # ends the progress line
+    summary = f"simulation from {res.condition.describe()}: {hist.message}; {hist.meta['rows']} rows"
+    png = None
     if args.plot:
         from helidyn.analysis.linearize import linearize_full
         from helidyn.io.plots import plot_comparison
@@ -223,6 +257,35 @@ def run(args) -> int:
 
         lin = linear_response(linearize_full(res), hist, inputs) if args.linear else None
         png = plot_comparison(hist, lin, Path(out) / "simulation.png", res.condition.describe())
-        if not args.quiet:
-            print(f"plot: {png}")
+    if args.format == "json":
+        emit_json(document(res, hist, png))
+    elif args.format == "csv":
+        with open(hist.output_path) as f:
+            shutil.copyfileobj(f, sys.stdout)
+        sys.stdout.flush()
+    elif not args.quiet:
+        print(summary)
+    if args.quiet and not hist.success:  # --quiet still says when a run did not complete
+        print(f"helidyn: {hist.outcome}: {hist.message}", file=sys.stderr)
+    status(args, f"written: {hist.output_path}, {hist.json_path}")
+    if png:
+        status(args, f"plot: {png}")
     return OUTCOME_EXIT_CODES[hist.outcome]
+
+
+def document(res, hist, png=None) -> dict:
+    """The JSON document of a simulation (``--format json``): how it ended, the files and the
+    metadata written to simulation.json."""
+    return {
+        "condition": res.condition.describe(),
+        "outcome": hist.outcome,
+        "success": bool(hist.success),
+        "message": hist.message,
+        "rows": hist.meta.get("rows"),
+        "files": {
+            "history": str(hist.output_path),
+            "metadata": str(hist.json_path),
+            "plot": None if png is None else str(png),
+        },
+        "metadata": hist.meta,
+    }

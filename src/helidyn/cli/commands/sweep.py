@@ -13,9 +13,13 @@ from helidyn.cli.common import (
     add_common_options,
     add_condition_options,
     condition,
+    csv_text,
+    emit_json,
+    emit_jsonl,
     helicopter,
     output_dir,
     quantity,
+    status,
 )
 from helidyn.io.tables import SweepWriter, write_dict_rows_csv, write_json
 
@@ -34,22 +38,57 @@ KINDS = {
 MAX_POINTS = 10_001
 
 
+EPILOG = """examples:
+  helidyn sweep --from 0kt --to 150kt --step 5kt
+  helidyn sweep --variable weight --from 7000lb --to 9500lb --step 500lb --speed 60kt
+  helidyn sweep --from 0kt --to 150kt --step 10kt --format jsonl | jq -c '[.airspeed_kt, .power_hp]'
+  helidyn sweep --from 0kt --to 150kt --step 10kt --format csv > sweep.csv
+files: sweep.csv, sweep.json and sweep.png in --output (default out/sweep), written as the sweep goes
+"""
+
+#: the stdout formats of a sweep: text (a table at the end), json (one document at the end),
+#: jsonl (a line per point as it is trimmed) and csv (a header, then a row per point as it is trimmed)
+FORMATS = ("text", "json", "jsonl", "csv")
+
+#: the x column of the plot for each variable
+XCOL = {
+    "airspeed": "airspeed_kt",
+    "altitude": "altitude_ft",
+    "climb_rate": "climb_rate_fpm",
+    "weight": "weight_lb",
+    "cg_station": "cg_station_in",
+    "cg_waterline": "cg_waterline_in",
+}
+
+
 def add_parser(subparsers):
     p = subparsers.add_parser(
         "sweep",
         help="trim sweep (airspeed, altitude, climb rate, weight or c.g.)",
-        epilog="example: helidyn sweep --from 0kt --to 150kt --step 5kt",
+        description="Trims over a range of one variable, each point starting from its neighbour; the "
+        "points are written to sweep.csv and sweep.json as they come.",
+        epilog=EPILOG,
     )
-    add_common_options(p)
+    add_common_options(p, formats=FORMATS, output=False)
+    p.add_argument(
+        "--output", metavar="DIR", help="write sweep.csv, sweep.json and sweep.png into DIR (default: out/sweep)"
+    )
     add_condition_options(p)
     p.add_argument(
         "--variable",
         default="airspeed",
-        help="airspeed (default), altitude, climb_rate, weight, cg_station, cg_waterline",
+        help="the swept variable: airspeed, altitude, climb_rate, weight, cg_station, cg_waterline",
     )
-    p.add_argument("--from", dest="from_", required=True, help="first value, with unit (e.g. 0kt, 7000lb, 190in)")
-    p.add_argument("--to", required=True, help="last value")
-    p.add_argument("--step", required=True, help="step")
+    p.add_argument(
+        "--from", dest="from_", metavar="VALUE", required=True, help="first value, with unit (e.g. 0kt, 7000lb, 190in)"
+    )
+    p.add_argument("--to", metavar="VALUE", required=True, help="last value, with unit")
+    p.add_argument(
+        "--step",
+        metavar="VALUE",
+        required=True,
+        help="step, with unit (> 0; the sweep runs downwards when --to < --from)",
+    )
     p.set_defaults(func=run)
     return p
 
@@ -102,48 +141,91 @@ def run(args) -> int:
     # a sweep may run either way (continuation from the neighbour works both ways)
     values = np.arange(lo, hi + 0.5 * st, st) if hi >= lo else np.arange(lo, hi - 0.5 * st, -st)
     n = len(values)
+    fmt = args.format
 
     def progress(i, total, res):
-        if not args.quiet:
-            print(f"\r  {i}/{total} {'ok ' if res.success else 'FAIL'}", end="", flush=True, file=sys.stderr)
+        status(args, f"\r  {i}/{total} {'ok ' if res.success else 'FAIL'}", end="", flush=True)
 
     writer = _SweepFiles(out, COLUMNS, var, values, name="sweep")
+    if fmt == "csv":
+        sys.stdout.write(csv_text([COLUMNS]))
+        sys.stdout.flush()
+
+    def on_point(row, h):
+        writer(row, h)
+        if fmt == "jsonl":
+            emit_jsonl(row)
+        elif fmt == "csv":
+            sys.stdout.write(csv_text([[_csv_value(row.get(k, "")) for k in COLUMNS]]))
+            sys.stdout.flush()
+
     try:
-        res = sweep(heli, var, values, base=base, progress=progress, on_point=writer)
+        res = sweep(heli, var, values, base=base, progress=progress, on_point=on_point)
     except KeyboardInterrupt:
         writer.finish(heli, interrupted=True)
-        if not args.quiet:
-            print(file=sys.stderr)
-            print(
-                f"sweep of {var} interrupted after {len(writer.rows)}/{n} points; "
-                f"written {writer.csv_path}, {writer.json_path}"
-            )
+        status(args)
+        status(
+            args,
+            f"sweep of {var} interrupted after {len(writer.rows)}/{n} points; "
+            f"written: {writer.csv_path}, {writer.json_path}",
+        )
+        if fmt == "json":  # the points so far, as the document says
+            emit_json(writer.document)
         raise
     finally:
         writer.close()
     writer.finish(heli, interrupted=False)
     fails = [r for r in res.results if not r.success]
-    if not args.quiet:
-        print(file=sys.stderr)
-        print(f"sweep of {var}: {n - len(fails)}/{n} points trimmed; written {writer.csv_path}, {writer.json_path}")
+    status(args)
+    summary = f"sweep of {var}: {n - len(fails)}/{n} points trimmed"
+    if fmt == "json":
+        emit_json(writer.document)
+    elif fmt == "text" and not args.quiet:
+        for line in text(res.rows, var):
+            print(line)
+        print(summary)
         for r in fails[:5]:
             print(f"  {r.summary()}")
+    status(args, f"written: {writer.csv_path}, {writer.json_path}")
     if len(fails) == n:
         raise RunFailed(f"sweep of {var}: none of the {n} points trimmed (first: {fails[0].summary()})")
     ok = [r for r in res.rows if r["success"]]
     if ok:
         sub = type(res)(res.variable, res.values, [r for r in res.results if r.success], ok)
-        xcol = {
-            "airspeed": "airspeed_kt",
-            "altitude": "altitude_ft",
-            "climb_rate": "climb_rate_fpm",
-            "weight": "weight_lb",
-            "cg_station": "cg_station_in",
-        }.get(var, "airspeed_kt")
+        xcol = XCOL.get(var, "airspeed_kt")
         png = plot_sweep(sub, out / "sweep.png", xcol=xcol, xlabel=xcol)
-        if not args.quiet:
-            print(f"plot: {png}")
+        status(args, f"plot: {png}")
     return 0
+
+
+def _csv_value(v):
+    return repr(float(v)) if isinstance(v, float) else v
+
+
+#: the columns of the text table: (column, heading, format)
+TEXT_COLUMNS = (
+    ("lon_pct", "lon %", "{:7.2f}"),
+    ("col_pct", "col %", "{:7.2f}"),
+    ("lat_pct", "lat %", "{:7.2f}"),
+    ("ped_pct", "ped %", "{:7.2f}"),
+    ("theta_deg", "theta deg", "{:9.2f}"),
+    ("phi_deg", "phi deg", "{:8.2f}"),
+    ("power_hp", "power hp", "{:8.1f}"),
+)
+
+
+def text(rows, var) -> list:
+    """The human-readable table of the points: the variable, whether it trimmed, controls, attitude, power."""
+    x = XCOL.get(var, "airspeed_kt")
+    head = f"{x:>15} {'trim':>4} " + " ".join(f"{h:>{len(f.format(0.0))}}" for _, h, f in TEXT_COLUMNS)
+    lines = [head]
+    for r in rows:
+        if r["success"]:
+            cells = " ".join(f.format(r[k]) for k, _, f in TEXT_COLUMNS)
+        else:
+            cells = "  " + str(r["message"])[:60]
+        lines.append(f"{r[x]:15.6g} {'ok' if r['success'] else 'FAIL':>4} {cells}")
+    return lines
 
 
 class _SweepFiles(SweepWriter):
@@ -167,20 +249,19 @@ class _SweepFiles(SweepWriter):
                 tmp = self.csv_path + ".tmp"
                 write_dict_rows_csv(tmp, rows, self.columns)
                 os.replace(tmp, self.csv_path)
-            write_json(
-                self.json_path,
-                {
-                    "helidyn_version": __version__,
-                    "aircraft": heli.aircraft.name,
-                    "aircraft_source": heli.aircraft.source_file,
-                    "options": heli.options,
-                    "variable": self.variable,
-                    "values": self.values,
-                    "interrupted": interrupted,
-                    "n_points": len(rows),
-                    "points": rows,
-                },
-            )
+            #: what sweep.json holds, and ``--format json`` prints
+            self.document = {
+                "helidyn_version": __version__,
+                "aircraft": heli.aircraft.name,
+                "aircraft_source": heli.aircraft.source_file,
+                "options": heli.options,
+                "variable": self.variable,
+                "values": self.values,
+                "interrupted": interrupted,
+                "n_points": len(rows),
+                "points": rows,
+            }
+            write_json(self.json_path, self.document)
 
 
 class _NoSigint:
