@@ -53,7 +53,8 @@ def test_info_and_help(run):
 def test_trim_with_units_and_output(run, tmp_path):
     r = run("trim", "--speed", "60kt", "--climb", "500fpm", "--output", str(tmp_path), "--format", "json")
     assert r.returncode == 0, r.stderr
-    assert "60.0 kt, climb 500 ft/min" in r.stdout
+    # --format json: the document on stdout, and (no --output-format) trim.json in --output
+    assert json.loads(r.stdout)["condition"] == "60.0 kt, climb 500 ft/min, altitude 0 ft"
     d = json.loads((tmp_path / "trim.json").read_text())
     assert set(d["controls_in"]) == {"lon", "col", "lat", "ped"} and d["power_hp"]["total"] > 400
     r = run("trim", "--speed", "30.87fps", "--quiet", "--output", str(tmp_path))
@@ -66,6 +67,8 @@ def test_sweep_linearize_modes(run, tmp_path):
     assert len((tmp_path / "s" / "sweep.csv").read_text().splitlines()) == 4
     assert (tmp_path / "s" / "sweep.png").exists()
     r = run("linearize", "--speed", "100kt", "--output", str(tmp_path / "l"), "--format", "json")
+    assert r.returncode == 0 and "Mq" in json.loads(r.stdout)["derivatives"]
+    r = run("linearize", "--speed", "100kt")
     assert r.returncode == 0 and "F =" in r.stdout and "Mq" in r.stdout
     d = json.loads((tmp_path / "l" / "linear_model.json").read_text())
     assert d["states"] == ["u", "w", "q", "theta", "v", "p", "phi", "r"] and len(d["F"]) == 8
@@ -644,7 +647,7 @@ def test_an_interrupted_sweep_leaves_the_same_points_in_its_csv_and_json(run, tm
     out = tmp_path / "s"
     r = run("sweep", "--from", "0kt", "--to", "100kt", "--step", "20kt", "--output", str(out))
     assert r.returncode == 130 and r.stderr.splitlines()[-1] == "helidyn: interrupted"  # after the progress
-    assert "sweep of airspeed interrupted after 3/6 points" in r.stdout
+    assert "sweep of airspeed interrupted after 3/6 points" in r.stderr  # a status line
     rows = (out / "sweep.csv").read_text().splitlines()[1:]
     meta = json.loads((out / "sweep.json").read_text())
     assert meta["interrupted"] is True and meta["n_points"] == 3 == len(meta["points"]) == len(rows)
