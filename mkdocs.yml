@@ -14,6 +14,7 @@ nav:
   - Installation: installation.md
   - Quick start: quickstart.md
   - Concepts: concepts.md
+  - Command-line reference: cli.md
   - How-to guides:
       - Trim: howto/trim.md
       - Sweeps: howto/sweep.md
@@ -24,6 +25,7 @@ nav:
       - Flying with FlightGear and a joystick: howto/fly.md
       - Large studies (Dask): howto/study.md
       - Errors and exit codes: howto/errors.md
+      - Output files: howto/outputs.md
   - Configuration:
       - Configuration reference: configuration.md
       - Example aircraft: aircraft.md
