@@ -36,7 +36,9 @@ def _atomic_write_bytes(path: Path, data: bytes):
 
 
 def _write_json(path: Path, obj):
-    _atomic_write_bytes(path, (json.dumps(obj, indent=1, default=str) + "\n").encode())
+    from helidyn.io.tables import dumps_json  # strict JSON: non-finite numbers as null
+
+    _atomic_write_bytes(path, (dumps_json(obj, indent=1) + "\n").encode())
 
 
 def _write_parquet(path: Path, table):
