@@ -16,19 +16,26 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
 from helidyn.io import pilot_json as pj  # noqa: E402
 from helidyn.realtime.pilots import (  # noqa: E402
+    BUILTIN_MAPPINGS,
     CONTROL_NAMES,
     FlightGearPilot,
+    GamepadDevice,
     JoystickMapping,
     JoystickPilot,
     JsonPilot,
     KeyboardPilot,
     MappingError,
+    PilotDeviceError,
     PilotSource,
+    builtin_mapping,
     control_travel,
     lever_axis,
     load_joystick_mapping,
+    mapping_for_device,
+    resolve_mapping,
     shape_axis,
 )
+from helidyn.realtime.pilots.builtin import builtin_text, choose_mapping, devices  # noqa: E402
 
 TRAVEL = np.array([(-5.0, 5.0), (0.0, 9.0), (-5.0, 5.0), (-3.0, 3.0), (0.0, 1.0)])  # AH-1G file values
 TRIM = np.array([1.4273587875391935, 3.127120583933237, -1.2191771709649797, -0.5776726796456307, 1.0])
@@ -145,6 +152,7 @@ def test_load_good_mapping(tmp_path):
         ("[stick]\nx = 1", "stick", "unknown section"),
         ("[trim]\nrecentre = 1.0", "trim.recentre", "outside (0, 1)"),
         ("[axes.lon\naxis = 1", "(syntax)", "not valid TOML"),
+        ('[device]\nlayout = "xbox"', "device.layout", "not one of joystick, gamepad"),
     ],
 )
 def test_bad_mapping_errors_name_file_key_and_problem(tmp_path, text, key, message):
@@ -320,8 +328,124 @@ def test_no_joystick_is_a_clear_error(pg):
     pg.joystick.init()
     if pg.joystick.get_count():
         pytest.skip("a real joystick is attached")
-    with pytest.raises(RuntimeError, match="no joystick found"):
+    with pytest.raises(PilotDeviceError, match="no joystick found"):
         JoystickPilot(JoystickMapping.from_dict(PLAIN))
+    with pytest.raises(PilotDeviceError, match="no joystick found.*--input keyboard"):
+        JoystickPilot()  # no mapping: the built-in one for the device, but there is none
+
+
+# ------------------------------------------------------------------ built-in mappings (SDL virtual devices)
+
+# (device name, axes, buttons, hats, game controller) -> the built-in mapping chosen
+DEVICES = [
+    (("Logitech Extreme 3D Pro", 4, 12, 1, False), "logitech_extreme_3d_pro"),
+    (("Logitech Logitech Extreme 3D", 4, 12, 1, False), "logitech_extreme_3d_pro"),  # as Linux names it
+    (("Thrustmaster T.Flight Hotas X", 5, 12, 1, False), "thrustmaster_tflight_hotas"),
+    (("Thrustmaster T.Flight Hotas 4", 5, 14, 1, False), "thrustmaster_tflight_hotas"),
+    (("Thrustmaster T.16000M", 4, 16, 1, False), "thrustmaster_t16000m"),
+    (("Xbox Series X Controller", 6, 15, 0, True), "gamepad"),
+    (("Cheap USB Joystick", 4, 8, 0, False), "generic_stick"),
+]
+
+
+@pytest.fixture
+def virtual():
+    """Attach SDL virtual joysticks; every one is detached at the end."""
+    from sdl_virtual import VirtualJoystick, sdl_pygame
+
+    pygame = sdl_pygame()
+    pygame.event.clear()
+    if pygame.joystick.get_count():
+        pytest.skip("a real joystick is attached")
+    made = []
+
+    def attach(name, n_axes=4, n_buttons=12, n_hats=0, gamepad=False):
+        made.append(VirtualJoystick(pygame, name, n_axes, n_buttons, n_hats, gamepad))
+        return made[-1]
+
+    yield attach
+    for v in reversed(made):
+        v.detach()
+    pygame.event.clear()
+
+
+def test_every_builtin_mapping_is_valid_and_fits_its_device():
+    assert set(BUILTIN_MAPPINGS) == {key for _, key in DEVICES}
+    for (name, n_axes, n_buttons, _, gamepad), key in DEVICES:
+        assert choose_mapping(name, n_axes, gamepad) == key, name
+        m = builtin_mapping(key)
+        assert m.source == f"built-in mapping {key!r}" and m.device_index == 0
+        assert set(m.axes) == {"lon", "lat", "col", "ped"}, key  # a helicopter needs all four
+        assert m.layout == ("gamepad" if key == "gamepad" else "joystick")
+        n_ax = 6 if gamepad else n_axes
+        assert max(a.axis for a in m.axes.values()) < n_ax
+        assert not m.axes["col"].expo and all(a.dead_zone > 0 for a in m.axes.values())
+        assert m.cyclic_trim_button is not None and m.cyclic_trim_button < n_buttons
+        assert "[axes.lon]" in builtin_text(key)
+    assert choose_mapping("Some Wheel", 3, False) is None  # too few axes for a helicopter
+    with pytest.raises(MappingError, match="no built-in mapping of that name"):
+        builtin_text("joystick")
+
+
+def test_resolve_mapping_takes_a_file_before_a_builtin_name(tmp_path, monkeypatch):
+    assert resolve_mapping("gamepad").source == "built-in mapping 'gamepad'"
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "gamepad").write_text(GOOD)
+    assert resolve_mapping("gamepad").source == "gamepad"
+    with pytest.raises(MappingError, match="cannot read"):
+        resolve_mapping("gamepad.toml")
+
+
+@pytest.mark.parametrize("device, key", DEVICES, ids=[d[0][0] for d in DEVICES])
+def test_default_mapping_chosen_by_the_device_and_flown(virtual, device, key):
+    name, n_axes, n_buttons, n_hats, gamepad = device
+    v = virtual(name, n_axes, n_buttons, n_hats, gamepad)
+    [info] = devices()
+    assert (info.name, info.n_axes, info.n_buttons, info.gamepad) == (name, n_axes, n_buttons, gamepad)
+    pilot = JoystickPilot(initial=TRIM)  # no mapping
+    m = pilot.mapping
+    assert m.source == f"built-in mapping {key!r} for {name!r} (device 0)"
+    assert isinstance(pilot.joystick, GamepadDevice) == gamepad
+    assert pilot()[[0, 2, 3]] == pytest.approx(TRIM[[0, 2, 3]])  # centred stick: the trim
+    # full aft stick, full right, full right pedal, lever fully forward (pad: stick up): the stops
+    v.axis(m.axes["lon"].axis, 1.0)
+    v.axis(m.axes["lat"].axis, 1.0)
+    v.axis(m.axes["ped"].axis, 1.0)
+    v.axis(m.axes["col"].axis, -1.0)
+    # (pygame reads SDL's 32767 as 32767/32768: a hair short of the stop)
+    assert pilot() == pytest.approx([5.0, 9.0, 5.0, 3.0, 1.0], abs=1e-3)
+    v.axis(m.axes["col"].axis, 1.0)
+    assert pilot()[1] == 0.0  # lever back: collective down
+    # a press of the trim button, through SDL's own events, holds the cyclic there
+    v.press(m.cyclic_trim_button)
+    v.axis(m.axes["lon"].axis, 0.0)
+    v.axis(m.axes["lat"].axis, 0.0)
+    assert pilot()[[0, 2]] == pytest.approx([5.0, 5.0], abs=1e-3) and pilot.n_trims == 1
+    if m.throttle_toggle_button is not None:
+        v.press(m.throttle_toggle_button)
+        assert pilot()[4] == 0.0 and pilot.n_throttle_toggles == 1
+    pilot.close()
+
+
+def test_named_stick_preferred_to_a_pad_and_an_unknown_device(virtual):
+    virtual("Cheap USB Joystick", 4, 8)
+    virtual("Xbox Series X Controller", 6, 15, gamepad=True)
+    virtual("Logitech Extreme 3D Pro", 4, 12, 1)
+    m, dev = mapping_for_device()
+    assert (dev.index, dev.name) == (2, "Logitech Extreme 3D Pro") and m.device_index == 2
+    assert m.source.startswith("built-in mapping 'logitech_extreme_3d_pro'")
+
+
+def test_no_builtin_mapping_fits_a_two_axis_device(virtual):
+    virtual("Rudder Pedals", 3, 0)
+    with pytest.raises(PilotDeviceError, match="no built-in mapping fits.*'Rudder Pedals' with 3 axes.*--mapping FILE"):
+        JoystickPilot()
+
+
+def test_gamepad_layout_on_a_plain_joystick_is_a_clear_error(virtual):
+    virtual("Cheap USB Joystick", 4, 8)
+    with pytest.raises(PilotDeviceError, match="does not know 'Cheap USB Joystick' as a game controller"):
+        JoystickPilot(builtin_mapping("gamepad"))
 
 
 # ------------------------------------------------------------------ keyboard

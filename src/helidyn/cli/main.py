@@ -21,6 +21,7 @@ import os
 import sys
 
 from helidyn.cli.commands import fly, info, linearize, modes, replay, report, simulate, study, sweep, trim, validate
+from helidyn.cli.commands import joystick as joystick_command
 from helidyn.cli.common import CliError, RunFailed
 
 EPILOG = """examples:
@@ -37,7 +38,7 @@ EPILOG = """examples:
 """
 
 # the verbs of the main parser, in the order of ``helidyn --help``; ``study`` has its own parser
-COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, validate, replay)
+COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, joystick_command, validate, replay)
 
 __all__ = ["CliError", "RunFailed", "COMMANDS", "EPILOG", "announcer", "build_parser", "main", "program"]
 

@@ -181,9 +181,7 @@ def _pilot(kind, heli, initial, mapping=None, host="127.0.0.1", port=None):
         return lambda t, x: fixed
     if kind == "keyboard":
         return PL.KeyboardPilot(heli.aircraft, initial=initial)
-    if kind == "joystick":
-        if mapping is None:
-            raise ValueError("--input joystick needs --mapping FILE (a TOML axis/button mapping)")
+    if kind == "joystick":  # mapping None: the built-in mapping for the device plugged in
         return PL.JoystickPilot(mapping, heli.aircraft, initial=initial)
     if kind == "flightgear":
         kw = {} if port is None else {"port": port}

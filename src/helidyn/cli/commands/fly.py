@@ -30,7 +30,12 @@ def add_parser(subparsers):
         help="pilot input: none (fixed controls), keyboard/joystick (pygame), FlightGear --native-ctrls, "
         "or the UDP/JSON protocol of helidyn.io.flightgear",
     )
-    p.add_argument("--mapping", metavar="FILE", help="joystick axis/button mapping (TOML), for --input joystick")
+    p.add_argument(
+        "--mapping",
+        metavar="FILE",
+        help="joystick axis/button mapping (TOML) or a built-in one's name, for --input joystick "
+        "(default: the built-in mapping for the device plugged in; helidyn joystick lists them)",
+    )
     p.add_argument("--input-port", dest="input_port", type=int, help="UDP port for --input flightgear/json")
     p.add_argument("--fg-host", dest="fg_host", default="127.0.0.1", help="FlightGear host for the FDM packets")
     p.add_argument("--fg-port", dest="fg_port", type=int, default=5550, help="FlightGear --native-fdm port")
@@ -49,6 +54,7 @@ def run(args) -> int:
 
     from helidyn.io.flightgear import DEFAULT_ORIGIN, GeodeticOrigin
     from helidyn.realtime.fly import check_rate, dropped_warning, fly
+    from helidyn.realtime.pilots.base import PilotDeviceError
     from helidyn.realtime.recording import RecordingError, check_record_path
 
     rate = check_rate(args.rate)  # before anything else: one line saying what is allowed
@@ -66,7 +72,30 @@ def run(args) -> int:
             raise CliError(f"--origin {args.origin!r}: write LAT,LON,ALT_FT in degrees and ft") from None
         origin = GeodeticOrigin(lat, lon, alt)
     dur = quantity(args.duration, "time", "s", "--duration") if args.duration else math.inf
-    loop = fly(
+    mapping = _joystick_mapping(args) if args.input == "joystick" else args.mapping
+    try:
+        loop = _fly(fly, args, heli, dur, rate, mapping, origin, record)
+    except PilotDeviceError as exc:  # no joystick, or pygame cannot start: one line
+        raise CliError(str(exc)) from None
+    return _report(args, loop, rate, record, dropped_warning)
+
+
+def _joystick_mapping(args):
+    """The mapping of ``--mapping`` (a file or a built-in name), or the built-in one for the device."""
+    from helidyn.realtime.pilots.base import PilotDeviceError
+    from helidyn.realtime.pilots.builtin import mapping_for_device, resolve_mapping
+
+    try:
+        mapping = resolve_mapping(args.mapping) if args.mapping else mapping_for_device()[0]
+    except PilotDeviceError as exc:
+        raise CliError(str(exc)) from None
+    if not args.quiet:
+        print(f"joystick: {mapping.source}")
+    return mapping
+
+
+def _fly(fly, args, heli, dur, rate, mapping, origin, record):
+    return fly(
         heli=heli,
         start=args.start,
         speed=quantity(args.speed, "speed", "kt", "--speed") or 0.0,
@@ -74,7 +103,7 @@ def run(args) -> int:
         duration=dur,
         rate_hz=rate,
         input_kind=args.input,
-        mapping=args.mapping,
+        mapping=mapping,
         input_port=args.input_port,
         fg_host=None if args.no_flightgear else args.fg_host,
         fg_port=args.fg_port,
@@ -83,6 +112,9 @@ def run(args) -> int:
         status=not args.quiet,
         out=sys.stdout,
     )
+
+
+def _report(args, loop, rate, record, dropped_warning):
     oc = loop.outcome
     if not args.quiet:
         print(loop.stats.summary())

@@ -15,7 +15,10 @@ Sources
 :class:`JoystickPilot`
     A joystick or HOTAS through pygame (SDL2), configured by a TOML mapping file
     (:func:`load_joystick_mapping`): axis -> control, inversion, dead zone, expo, scale
-    to the control's travel, a cyclic trim button and a throttle toggle button.
+    to the control's travel, a cyclic trim button and a throttle toggle button.  Without
+    a mapping, the built-in one for the device plugged in (:mod:`~helidyn.realtime.pilots.builtin`:
+    a generic 4-axis stick, an Xbox-style gamepad, the Logitech Extreme 3D Pro and the
+    Thrustmaster T.16000M and T.Flight HOTAS).
 :class:`KeyboardPilot`
     Keyboard fallback through pygame key events: arrow keys cyclic, W/S collective,
     A/D pedals, with rate-limited motion and spring centring of cyclic and pedals.
@@ -25,11 +28,12 @@ Sources
     The JSON control protocol (:class:`helidyn.io.pilot_json.PilotJsonReceiver`).
 
 pygame is imported lazily, only by the two pygame sources, so the network sources and
-the rest of helidyn work without it.  Install it with ``pip install pygame``.
+the rest of helidyn work without it.  Install it with ``pip install 'helidyn[pilot]'``.
 
 Modules: :mod:`~helidyn.realtime.pilots.base` (the control vector, its travel and
 :class:`PilotSource`), :mod:`~helidyn.realtime.pilots.shaping` (axis shaping),
 :mod:`~helidyn.realtime.pilots.joystick_mapping` (the TOML mapping file),
+:mod:`~helidyn.realtime.pilots.builtin` (the mappings shipped, and the choice of one),
 :mod:`~helidyn.realtime.pilots.joystick`, :mod:`~helidyn.realtime.pilots.keyboard` and
 :mod:`~helidyn.realtime.pilots.network` (the sources).  The pygame event queue is
 described in :mod:`helidyn.realtime.pilots.base`.
@@ -37,8 +41,16 @@ described in :mod:`helidyn.realtime.pilots.base`.
 
 from __future__ import annotations
 
-from helidyn.realtime.pilots.base import CENTRED_CONTROLS, CONTROL_NAMES, LEVER_CONTROLS, PilotSource, control_travel
-from helidyn.realtime.pilots.joystick import JoystickPilot
+from helidyn.realtime.pilots.base import (
+    CENTRED_CONTROLS,
+    CONTROL_NAMES,
+    LEVER_CONTROLS,
+    PilotDeviceError,
+    PilotSource,
+    control_travel,
+)
+from helidyn.realtime.pilots.builtin import BUILTIN_MAPPINGS, builtin_mapping, mapping_for_device, resolve_mapping
+from helidyn.realtime.pilots.joystick import GamepadDevice, JoystickPilot
 from helidyn.realtime.pilots.joystick_mapping import AxisMapping, JoystickMapping, MappingError, load_joystick_mapping
 from helidyn.realtime.pilots.keyboard import KeyboardPilot
 from helidyn.realtime.pilots.network import FlightGearPilot, JsonPilot
@@ -55,8 +67,14 @@ __all__ = [
     "AxisMapping",
     "JoystickMapping",
     "load_joystick_mapping",
+    "BUILTIN_MAPPINGS",
+    "builtin_mapping",
+    "resolve_mapping",
+    "mapping_for_device",
     "PilotSource",
+    "PilotDeviceError",
     "JoystickPilot",
+    "GamepadDevice",
     "KeyboardPilot",
     "FlightGearPilot",
     "JsonPilot",

@@ -41,6 +41,7 @@ __all__ = [
     "LEVER_CONTROLS",
     "control_travel",
     "PilotSource",
+    "PilotDeviceError",
 ]
 
 CONTROL_NAMES = CONTROL_NAMES
@@ -53,6 +54,10 @@ LEVER_CONTROLS = ("col", "throttle")
 """Controls that stay where they are put: an axis maps -1..1 onto the whole travel."""
 
 _IDX = {n: i for i, n in enumerate(CONTROL_NAMES)}
+
+
+class PilotDeviceError(RuntimeError):
+    """No usable input device: none plugged in, none that a mapping fits, or pygame cannot start."""
 
 
 # ---------------------------------------------------------------------------------------
@@ -187,12 +192,12 @@ def _pygame():
     try:
         import pygame
     except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise ImportError("the joystick and keyboard pilots need pygame: pip install pygame") from exc
+        raise ImportError("the joystick and keyboard pilots need pygame: pip install 'helidyn[pilot]'") from exc
     if not pygame.display.get_init():
         try:
             pygame.display.init()  # the event queue belongs to the video subsystem
         except pygame.error as exc:
-            raise RuntimeError(
+            raise PilotDeviceError(
                 f"pygame cannot start its video subsystem ({exc}); on a machine "
                 "without a display set SDL_VIDEODRIVER=dummy"
             ) from exc

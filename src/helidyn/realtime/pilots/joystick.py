@@ -10,7 +10,7 @@ import os
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
-from helidyn.realtime.pilots.base import _IDX, LEVER_CONTROLS, PilotSource, _event_getter, _pygame
+from helidyn.realtime.pilots.base import _IDX, LEVER_CONTROLS, PilotDeviceError, PilotSource, _event_getter, _pygame
 from helidyn.realtime.pilots.joystick_mapping import (
     _BUTTON_KEYS,
     AxisMapping,
@@ -20,7 +20,7 @@ from helidyn.realtime.pilots.joystick_mapping import (
 )
 from helidyn.realtime.pilots.shaping import lever_axis, shape_axis
 
-__all__ = ["JoystickPilot"]
+__all__ = ["JoystickPilot", "GamepadDevice"]
 
 
 # ---------------------------------------------------------------------------------------
@@ -33,8 +33,10 @@ class JoystickPilot(PilotSource):
 
     Parameters
     ----------
-    mapping : JoystickMapping, path or mapping
-        A parsed mapping, a TOML file path or a dict in the file's layout.
+    mapping : JoystickMapping, path, mapping or None
+        A parsed mapping, a TOML file path, a dict in the file's layout, or None: the
+        built-in mapping for the device plugged in
+        (:func:`helidyn.realtime.pilots.builtin.mapping_for_device`).
     aircraft, initial :
         See :class:`PilotSource`.  The initial cyclic and pedals are the centres.
     joystick : object, optional
@@ -64,7 +66,12 @@ class JoystickPilot(PilotSource):
     If the device is unplugged (``JOYDEVICEREMOVED``), the controls are held and
     :attr:`connected` is False; a device that reappears with a matching name or index
     is reopened.  An axis that reads non-finite or raises is counted in
-    :attr:`n_malformed` and held.
+    :attr:`n_malformed` and held.  No device, or none that fits the mapping, is a
+    :class:`~helidyn.realtime.pilots.base.PilotDeviceError` (a RuntimeError).
+
+    A mapping with ``layout = "gamepad"`` reads the device through SDL's game-controller
+    layout (:class:`GamepadDevice`) and takes its buttons from ``CONTROLLERBUTTONDOWN``
+    events, so one mapping fits every pad on every platform.
     """
 
     _EVENT_NAMES = (
@@ -73,13 +80,14 @@ class JoystickPilot(PilotSource):
         "JOYHATMOTION",
         "JOYBUTTONDOWN",
         "JOYBUTTONUP",
+        "CONTROLLERBUTTONDOWN",
         "JOYDEVICEADDED",
         "JOYDEVICEREMOVED",
     )
 
     def __init__(
         self,
-        mapping: JoystickMapping | str | os.PathLike | Mapping[str, Any],
+        mapping: JoystickMapping | str | os.PathLike | Mapping[str, Any] | None = None,
         aircraft: Any = None,
         *,
         initial=None,
@@ -87,16 +95,24 @@ class JoystickPilot(PilotSource):
         event_source: Callable[[], Iterable[Any]] | None = None,
     ) -> None:
         super().__init__(aircraft, initial)
-        if isinstance(mapping, JoystickMapping):
+        self._pg = _pygame()
+        pg = self._pg
+        if mapping is None:
+            from helidyn.realtime.pilots.builtin import mapping_for_device
+
+            self.mapping, _ = mapping_for_device(pg)
+        elif isinstance(mapping, JoystickMapping):
             self.mapping = mapping
         elif isinstance(mapping, Mapping):
             self.mapping = JoystickMapping.from_dict(mapping)
         else:
             self.mapping = load_joystick_mapping(mapping)
-        self._pg = _pygame()
-        pg = self._pg
         self._types = {name: getattr(pg, name) for name in self._EVENT_NAMES if hasattr(pg, name)}
         self._events = event_source or _event_getter(pg, self._types.values())
+        # which press events carry this mapping's button numbers
+        self._button_event = self._types.get(
+            "CONTROLLERBUTTONDOWN" if self.mapping.layout == "gamepad" else "JOYBUTTONDOWN"
+        )
         self._owns_joystick = joystick is None
         self.joystick = joystick if joystick is not None else self._open()
         self._check_device(self.joystick)
@@ -113,7 +129,7 @@ class JoystickPilot(PilotSource):
         m = self.mapping
         count = pg.joystick.get_count()
         if count == 0:
-            raise RuntimeError(
+            raise PilotDeviceError(
                 f"{m.source}: no joystick found (pygame sees 0 devices); plug one in or use KeyboardPilot"
             )
         if m.device_name:
@@ -123,15 +139,17 @@ class JoystickPilot(PilotSource):
                     js = pg.joystick.Joystick(i)
                     break
             else:
-                raise RuntimeError(f"{m.source}: no joystick name contains {m.device_name!r}; found {names}")
+                raise PilotDeviceError(f"{m.source}: no joystick name contains {m.device_name!r}; found {names}")
         else:
             if m.device_index >= count:
-                raise RuntimeError(
+                raise PilotDeviceError(
                     f"{m.source}: device.index = {m.device_index} but pygame sees only {count} joystick(s)"
                 )
             js = pg.joystick.Joystick(m.device_index)
         if hasattr(js, "init"):
             js.init()
+        if m.layout == "gamepad":
+            return GamepadDevice.open(pg, js, m.source)
         return js
 
     def _check_device(self, js) -> None:
@@ -175,11 +193,11 @@ class JoystickPilot(PilotSource):
                     try:
                         js = self._open()
                         self._check_device(js)
-                    except (RuntimeError, MappingError, self._pg.error):
+                    except (PilotDeviceError, MappingError, self._pg.error):
                         continue
                     self.joystick, self.connected = js, True
                     me = js.get_instance_id()
-            elif et == ty.get("JOYBUTTONDOWN"):
+            elif et is not None and et == self._button_event:
                 if not self.connected or getattr(ev, "instance_id", None) != me:
                     continue  # another device's buttons
                 b = getattr(ev, "button", None)
@@ -245,3 +263,69 @@ class JoystickPilot(PilotSource):
             if self._trim_hold and name in ("lon", "lat"):
                 continue
             self._set(name, self._centred(name, s, m.axes[name].scale))
+
+
+class GamepadDevice:
+    """A game controller read in SDL's game-controller layout, with the joystick interface the
+    pilot polls (``get_axis``, ``get_numaxes``, ``get_numbuttons``, ``get_instance_id``).
+
+    Axes: 0 left X, 1 left Y, 2 right X, 3 right Y (-1..1, right and down/back positive), 4 left
+    and 5 right trigger (-1 released .. +1 pulled, so that a lever maps them onto its travel).
+    Buttons: SDL's order, 0 A, 1 B, 2 X, 3 Y, 4 back, 5 guide, 6 start, 7/8 stick clicks,
+    9/10 shoulders, 11-14 the d-pad.
+    """
+
+    N_AXES = 6
+    N_BUTTONS = 15
+    _TRIGGERS = (4, 5)
+
+    def __init__(self, joystick: Any, controller: Any) -> None:
+        self.joystick, self.controller = joystick, controller
+
+    @classmethod
+    def open(cls, pg: Any, joystick: Any, source: str = "") -> GamepadDevice:
+        """Open the joystick ``joystick`` as a game controller (PilotDeviceError if SDL does not know it as one)."""
+        try:
+            from pygame._sdl2 import controller
+        except ImportError as exc:  # pragma: no cover - a pygame without the SDL2 extras
+            raise PilotDeviceError(f"{source}: layout = 'gamepad' needs pygame's SDL2 game-controller module") from exc
+        if not controller.get_init():
+            controller.init()
+        i = joystick.get_id() if hasattr(joystick, "get_id") else 0
+        if not controller.is_controller(i):
+            raise PilotDeviceError(
+                f"{source}: layout = 'gamepad' but SDL does not know {joystick.get_name()!r} as a game controller; "
+                "use a joystick-layout mapping (helidyn joystick shows its axes)"
+            )
+        return cls(joystick, controller.Controller(i))
+
+    def get_axis(self, i: int) -> float:
+        v = self.controller.get_axis(i) / 32767.0
+        if i in self._TRIGGERS:
+            v = 2.0 * v - 1.0
+        return min(max(v, -1.0), 1.0)
+
+    def get_numaxes(self) -> int:
+        return self.N_AXES
+
+    def get_numbuttons(self) -> int:
+        return self.N_BUTTONS
+
+    def get_button(self, i: int) -> bool:
+        return bool(self.controller.get_button(i))
+
+    def get_numhats(self) -> int:
+        return 0  # the d-pad is buttons 11-14 in this layout
+
+    def get_instance_id(self) -> int:
+        return self.joystick.get_instance_id()
+
+    def get_name(self) -> str:
+        return self.joystick.get_name()
+
+    def quit(self) -> None:
+        for dev in (self.controller, self.joystick):
+            try:
+                dev.quit()
+            except Exception:
+                pass

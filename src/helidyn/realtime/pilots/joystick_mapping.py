@@ -63,6 +63,7 @@ class JoystickMapping:
     throttle_toggle_button: int | None = None
     trim_recentre: float = 0.1
     source: str = "<dict>"
+    layout: str = "joystick"
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], source: str = "<dict>") -> JoystickMapping:
@@ -71,6 +72,9 @@ class JoystickMapping:
 
 
 _AXIS_KEYS = {"axis", "invert", "dead_zone", "expo", "scale"}
+#: how the device's axes and buttons are numbered: as SDL's joystick reports them, or in SDL's
+#: game-controller layout (the same on every platform for every pad SDL knows)
+LAYOUTS = ("joystick", "gamepad")
 _BUTTON_KEYS = {
     "cyclic_trim": "cyclic_trim_button",
     "trim_reset": "trim_reset_button",
@@ -115,9 +119,12 @@ def _parse_mapping(data: Mapping[str, Any], source: str) -> JoystickMapping:
             "unknown section; sections are [device], [axes.<control>], [buttons], [trim]",
         )
     device = _table(source, "[device]", data.get("device", {}))
-    bad = set(device) - {"index", "name"}
+    bad = set(device) - {"index", "name", "layout"}
     if bad:
-        raise MappingError(source, f"device.{sorted(bad)[0]}", "unknown key; keys are index, name")
+        raise MappingError(source, f"device.{sorted(bad)[0]}", "unknown key; keys are index, name, layout")
+    layout = device.get("layout", "joystick")
+    if layout not in LAYOUTS:
+        raise MappingError(source, "device.layout", f"{layout!r} is not one of {', '.join(LAYOUTS)}")
     name = device.get("name")
     if name is not None and (not isinstance(name, str) or not name):
         raise MappingError(source, "device.name", f"{name!r} must be a non-empty string")
@@ -183,7 +190,13 @@ def _parse_mapping(data: Mapping[str, Any], source: str) -> JoystickMapping:
         raise MappingError(source, f"trim.{sorted(bad)[0]}", "unknown key; keys are recentre")
     recentre = _real(source, "trim.recentre", trim.get("recentre", 0.1), 0.0, 1.0, True, True)
     return JoystickMapping(
-        axes=axes, device_index=index, device_name=name, trim_recentre=recentre, source=source, **buttons
+        axes=axes,
+        device_index=index,
+        device_name=name,
+        trim_recentre=recentre,
+        source=source,
+        layout=layout,
+        **buttons,
     )
 
 
@@ -195,6 +208,8 @@ def load_joystick_mapping(path: str | os.PathLike) -> JoystickMapping:
         [device]
         index = 0                  # pygame joystick index, default 0
         # name = "T.16000M"        # or: the first joystick whose name contains this
+        # layout = "gamepad"       # number axes and buttons in SDL's game-controller
+                                   # layout (default "joystick": as the device reports them)
 
         [axes.lon]                 # longitudinal cyclic (centred)
         axis = 1                   # SDL: stick back gives +1, and aft stick is +lon
