@@ -26,6 +26,9 @@ def add_parser(subparsers):
 
 
 def run(args) -> int:
+    from helidyn.io.plots import require_matplotlib
+
+    require_matplotlib()  # the plot extra, before any work: one line naming it
     from helidyn.report import make_report
     from helidyn.units import FPS_PER_KT
 
@@ -47,5 +50,29 @@ def run(args) -> int:
         raise CliError(f"--duration {args.duration}: must be > 0")
     out = output_dir(args, DEFAULT_OUTPUT)  # checked before the work
     heli = helicopter(args)
-    make_report(out, heli, speeds_kt=speeds, duration=duration, quiet=args.quiet)
+    make_report(out, heli, speeds_kt=speeds, duration=duration, quiet=args.quiet, command=_command_line(args, out))
     return 0
+
+
+def _command_line(args, out) -> str:
+    """The command line of this report, as parsed (every option that was given, --output resolved)."""
+    import shlex
+
+    parts = ["helidyn", "report"]
+    for dest, option in (
+        ("aircraft", "--aircraft"),
+        ("rpm", "--rpm"),
+        ("scas", "--scas"),
+        ("max_speed", "--max-speed"),
+        ("speed_step", "--speed-step"),
+        ("duration", "--duration"),
+    ):
+        v = getattr(args, dest, None)
+        if v is not None and not (dest == "rpm" and v == "governed") and not (dest == "duration" and v == "8s"):
+            parts += [option, str(v)]
+    for item in args.set or ():
+        parts += ["--set", item]
+    parts += ["--output", str(out)]
+    if args.quiet:
+        parts.append("--quiet")
+    return shlex.join(parts)
