@@ -1,5 +1,5 @@
 # helidyn — the two commands that work on a fresh machine with Python 3.11+:
-#   make run    create/refresh .venv, install, run the main job on the built-in AH-1G
+#   make run    create/refresh .venv, install (with the plot extra the report needs), run the main job on the built-in AH-1G
 #   make test   create/refresh .venv, install the test extras, run all tests
 # and for maintainers: make lint (ruff, layout/reference staleness, mypy), make format, make docs, make bench
 PYTHON ?= python3
@@ -16,7 +16,7 @@ $(PY):
 	$(PY) -m pip install --quiet --upgrade pip
 
 $(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e .
+	$(PY) -m pip install --quiet -e ".[plot]"
 	touch $@
 
 $(TSTAMP): pyproject.toml | $(PY)

@@ -161,6 +161,10 @@ def run(args) -> int:
         frm = quantity(frm, "angle", "deg", "--wind") * DEG_PER_RAD
         wind = WindProfile(spd, frm, log_profile=args.wind_profile == "log")
     out = output_dir(args, "out/simulate")  # checked before any work
+    if args.plot:
+        from helidyn.io.plots import require_matplotlib
+
+        require_matplotlib()  # the plot extra, before the run
     heli = helicopter(args)
     travel = full_travel(heli.aircraft)
     specs = {}

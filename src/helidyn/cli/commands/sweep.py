@@ -92,7 +92,7 @@ def run(args) -> int:
     import numpy as np
 
     from helidyn.analysis.sweep import COLUMNS, sweep
-    from helidyn.io.plots import plot_sweep
+    from helidyn.io.plots import PLOT_EXTRA, have_matplotlib, plot_sweep
 
     var = args.variable
     lo, hi, st, _ = _range(args)
@@ -140,9 +140,12 @@ def run(args) -> int:
             "weight": "weight_lb",
             "cg_station": "cg_station_in",
         }.get(var, "airspeed_kt")
-        png = plot_sweep(sub, out / "sweep.png", xcol=xcol, xlabel=xcol)
-        if not args.quiet:
-            print(f"plot: {png}")
+        if have_matplotlib():
+            png = plot_sweep(sub, out / "sweep.png", xcol=xcol, xlabel=xcol)
+            if not args.quiet:
+                print(f"plot: {png}")
+        elif not args.quiet:
+            print(f"plot: none ({PLOT_EXTRA})")
     return 0
 
 
