@@ -2,6 +2,7 @@
 joysticks (tests/sdl_virtual.py): the devices exist only in this process, so the commands run in
 process through :func:`helidyn.cli.main.main`."""
 
+import sys
 import time
 from types import SimpleNamespace
 
@@ -144,3 +145,13 @@ def test_fly_without_a_joystick_is_one_line(virtual, run, tmp_path):
     virtual("Rudder Pedals", 3, 0)
     r = run("fly", "--input", "joystick", "--no-flightgear", "--duration", "0.3s", "--record", str(tmp_path / "f.csv"))
     assert r.returncode == 2 and "no built-in mapping fits" in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_joystick_without_pygame_asks_for_the_extra(run, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pygame", None)
+    r = run("joystick", "--once")
+    assert (r.returncode, r.stderr) == (
+        2,
+        "helidyn: error: the joystick and keyboard pilots need pygame: pip install 'helidyn[pilot]'\n",
+    )
+    assert run("joystick", "--builtin").returncode == 0  # the built-in mappings need no pygame

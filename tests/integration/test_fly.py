@@ -108,7 +108,8 @@ def test_cli_fly_and_replay(tmp_path):
         text=True,
         timeout=120,
     )
-    assert r.returncode == 2 and "--mapping" in r.stderr
+    # no --mapping: the built-in mapping for the device plugged in, and here there is none
+    assert r.returncode == 2 and "helidyn: error: no joystick found (pygame sees 0 devices)" in r.stderr
 
 
 def test_keyboard_pause_and_reset_keys_reach_the_loop(tmp_path, monkeypatch):
