@@ -23,6 +23,7 @@ import os
 import sys
 
 from helidyn.cli.commands import fly, info, linearize, modes, replay, report, simulate, study, sweep, trim, validate
+from helidyn.cli.commands import joystick as joystick_command
 from helidyn.cli.common import CliError, HelpFormatter, RunFailed
 
 EPILOG = """examples:
@@ -46,7 +47,7 @@ shell completion: helidyn --print-completion bash > ~/.local/share/bash-completi
 
 # the verbs of the main parser, in the order of ``helidyn --help``; ``study`` is parsed by its own
 # parser (helidyn.study.cli), but is registered here too for the help and the shell completion
-COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, validate, replay, study)
+COMMANDS = (info, trim, sweep, linearize, modes, simulate, report, fly, joystick_command, validate, replay, study)
 
 __all__ = ["CliError", "RunFailed", "COMMANDS", "EPILOG", "announcer", "build_parser", "main", "program"]
 

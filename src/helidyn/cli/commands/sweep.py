@@ -131,7 +131,7 @@ def run(args) -> int:
     import numpy as np
 
     from helidyn.analysis.sweep import COLUMNS, sweep
-    from helidyn.io.plots import plot_sweep
+    from helidyn.io.plots import PLOT_EXTRA, have_matplotlib, plot_sweep
 
     var = args.variable
     lo, hi, st, _ = _range(args)
@@ -193,8 +193,11 @@ def run(args) -> int:
     if ok:
         sub = type(res)(res.variable, res.values, [r for r in res.results if r.success], ok)
         xcol = XCOL.get(var, "airspeed_kt")
-        png = plot_sweep(sub, out / "sweep.png", xcol=xcol, xlabel=xcol)
-        status(args, f"plot: {png}")
+        if have_matplotlib():
+            png = plot_sweep(sub, out / "sweep.png", xcol=xcol, xlabel=xcol)
+            status(args, f"plot: {png}")
+        else:
+            status(args, f"plot: none ({PLOT_EXTRA})")
     return 0
 
 
