@@ -129,7 +129,7 @@ def test_fly_with_a_joystick_and_no_mapping_uses_the_builtin_one(virtual, run, t
     assert "joystick: built-in mapping 'thrustmaster_tflight_hotas' for 'Thrustmaster T.Flight Hotas X' (device 0)" in (
         r.stdout
     )
-    from helidyn.realtime.recording import read_recording
+    from helidyn.realtime.replay import read_recording
 
     rows = read_recording(rec)
     assert len(rows) == 30

@@ -40,7 +40,9 @@ def test_core_commands_work_without_matplotlib(run, tmp_path):
     assert not list((tmp_path / "sim").glob("*.png"))
     r = run("sweep", "--from", "0kt", "--to", "20kt", "--step", "10kt", "--output", str(tmp_path / "sw"))
     assert r.returncode == 0, r.stderr
-    assert "plot: none (plotting needs matplotlib: pip install 'helidyn[plot]')" in r.stdout
+    assert (
+        "plot: none (plotting needs matplotlib: pip install 'helidyn[plot]')" in r.stderr
+    )  # status lines go to stderr
     assert (tmp_path / "sw" / "sweep.csv").exists() and not (tmp_path / "sw" / "sweep.png").exists()
     r = run("fly", "--input", "none", "--no-flightgear", "--duration", "0.2s", "--record", str(tmp_path / "f.csv"))
     assert r.returncode == 0, r.stderr
