@@ -7,6 +7,7 @@ arrays or named values, the per-component breakdown of forces and moments.
 
 from __future__ import annotations
 
+from html import escape
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -42,10 +43,36 @@ from helidyn.model.indices import (
     X_ZD,
 )
 from helidyn.model.layout import COCKPIT_CONTROLS
+from helidyn.units import RPM_PER_RADS, parse_quantity
 
 if TYPE_CHECKING:
     from helidyn.config.loader import Aircraft
     from helidyn.config.scas import ScasConfig
+
+
+#: the options a Helicopter is built with when none are given (its repr names those that differ)
+DEFAULT_OPTIONS: dict[str, Any] = dict(
+    rpm_mode="governed",
+    wind_ned=(0.0, 0.0, 0.0),
+    temperature_deviation=0.0,
+    coriolis_hub_moments=False,
+    smooth_drag=False,
+    printed_downwash_weights=False,
+    ground_contact=False,
+    ground_effect=False,
+    ground_elevation=0.0,
+)
+
+
+def _quantity(name: str, value: Any, kind: str) -> Any:
+    """``value`` as it is, or a string with a unit (``"500ft"``) in the internal unit; a bad string is a
+    ValueError naming the argument."""
+    if not isinstance(value, str):
+        return value
+    try:
+        return parse_quantity(value, kind)
+    except ValueError as e:
+        raise ValueError(f"{name} = {value!r}: {e}") from None
 
 
 class Helicopter:
@@ -66,6 +93,7 @@ class Helicopter:
     rpm_mode : "governed" (10-DOF, App. G) or "constant" (rotor speed held: the 9-DOF model).
     wind_ned : (north, east, down), ft/s: the steady wind, velocity of the air mass.
     temperature_deviation : deg R from the standard atmosphere.
+    ground_elevation : ft (or a string with a unit, ``"500ft"``): the terrain height.
     scas : helidyn.config.scas.ScasConfig or None; engaged when given.
     prm : a parameter vector to use instead of building one (``with_parameters``).
     The other flags select documented extensions and options (docs/model.md).
@@ -97,6 +125,7 @@ class Helicopter:
                 f"scas: a loaded SCAS configuration, not {scas!r}; "
                 "use helidyn.load_helicopter(scas=...) to read a file or a built-in name"
             )
+        ground_elevation = _quantity("ground_elevation", ground_elevation, "length")
         self.aircraft = aircraft
         self.options: dict[str, Any] = dict(
             rpm_mode=rpm_mode,
@@ -160,8 +189,21 @@ class Helicopter:
         omega=None,
         p_gas=None,
     ):
-        """A full state vector from named values (Euler angles in rad, altitude ft)."""
+        """A full state vector from named values (internal units: ft/s, rad/s, rad, ft; Euler angles in rad).
+
+        Each value may also be a string with a unit: ``heli.state(u="60kt", theta="-3deg",
+        altitude="500ft")``.
+        """
         from helidyn.model.rigid_body import quat_from_euler
+
+        u, v, w = (_quantity(n, a, "speed") for n, a in (("u", u), ("v", v), ("w", w)))
+        p, q, r = (_quantity(n, a, "angular_rate") for n, a in (("p", p), ("q", q), ("r", r)))
+        phi, theta, psi = (_quantity(n, a, "angle") for n, a in (("phi", phi), ("theta", theta), ("psi", psi)))
+        a1s, b1s = _quantity("a1s", a1s, "angle"), _quantity("b1s", b1s, "angle")
+        x_n, y_e = _quantity("x_n", x_n, "length"), _quantity("y_e", y_e, "length")
+        altitude = _quantity("altitude", altitude, "length")
+        omega = _quantity("omega", omega, "angular_rate")
+        p_gas = _quantity("p_gas", p_gas, "power")
 
         x = np.zeros(NX)
         x[X_U], x[X_V], x[X_W], x[X_P], x[X_Q], x[X_R] = u, v, w, p, q, r
@@ -218,3 +260,54 @@ class Helicopter:
         for k, name in enumerate(COMPONENTS + ("total",)):
             out[name] = tuple(float(v) for v in dg[6 * k : 6 * k + 6])
         return out
+
+    # ---- display
+    def _facts(self) -> list[tuple[str, str]]:
+        ac = self.aircraft
+        mr = ac.main_rotor
+        facts = [
+            ("aircraft", f"{ac.name}: {ac.description}"),
+            ("source", str(ac.source_file)),
+            (
+                "main rotor",
+                f"{mr.type}, {mr.blades} blades, radius {mr.radius:g} ft, {mr.omega * RPM_PER_RADS:.0f} rpm",
+            ),
+            ("weight", f"{ac.mass.weight:g} lb, c.g. station {ac.mass.cg_station:g} in"),
+            ("engine", f"{ac.engine.power_max:g} hp available"),
+            ("rotor speed", str(self.options["rpm_mode"])),
+        ]
+        changed = self._changed_options()
+        if changed:
+            facts.append(("options", ", ".join(changed)))
+        if self.scas is not None:
+            facts.append(("SCAS", f"{self.scas.name} ({'engaged' if self.scas_engaged else 'disengaged'})"))
+        return facts
+
+    def _changed_options(self) -> list[str]:
+        units = {"wind_ned": " ft/s", "ground_elevation": " ft", "temperature_deviation": " deg R"}
+        out = []
+        for k, v in self.options.items():
+            if k == "rpm_mode" or v == DEFAULT_OPTIONS.get(k):
+                continue
+            out.append(k if v is True else f"{k} {v!r}{units.get(k, '')}")
+        return out
+
+    def __repr__(self) -> str:
+        ac = self.aircraft
+        parts = [
+            f"{ac.main_rotor.type} {ac.main_rotor.blades}-blade rotor",
+            f"{ac.mass.weight:g} lb",
+            f"{self.options['rpm_mode']} rotor speed",
+            *self._changed_options(),
+        ]
+        if self.scas is not None:
+            parts.append(f"SCAS {self.scas.name} ({'engaged' if self.scas_engaged else 'disengaged'})")
+        text = f"<Helicopter {ac.name}: {', '.join(parts)}>"
+        return text if len(text) <= 240 else text[:230] + "...>"
+
+    def _repr_html_(self) -> str:
+        rows = "".join(
+            f"<tr><th style='text-align:left'>{escape(k)}</th><td style='text-align:left'>{escape(v)}</td></tr>"
+            for k, v in self._facts()
+        )
+        return f"<table><caption>Helicopter {escape(self.aircraft.name)}</caption>{rows}</table>"
