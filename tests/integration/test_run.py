@@ -146,8 +146,9 @@ def test_compiled_and_python_run_paths_agree(tr60):
 def test_history_as_a_pandas_dataframe(tr60):
     pd = pytest.importorskip("pandas")
     h = simulate(tr60, 0.5, dt=0.01)
-    df = h.to_dataframe()
-    assert isinstance(df, pd.DataFrame) and list(df.columns) == list(h.columns) and len(df) == 51
+    df = h.to_dataframe()  # indexed by time: every other column is a column of the frame
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == list(h.columns[1:]) and len(df) == 51
+    assert df.index.name == "t" and np.array_equal(df.index.to_numpy(), h["t"])
     assert np.array_equal(df["q"].to_numpy(), h["q"])
 
 

@@ -30,10 +30,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from html import escape
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from helidyn import _display
 from helidyn.model import state
 from helidyn.model.indices import (
     D_TOTAL,
@@ -158,6 +160,70 @@ class LinearModel:
     def eigenvalues(self):
         return np.linalg.eigvals(self.A)
 
+    def derivatives(self) -> dict[str, tuple[float, str]]:
+        """The stability and control derivatives, ``{name: (value, unit)}`` (:func:`derivative_table`)."""
+        return derivative_table(self)
+
+    def frequency_response(self, output: str, control: str, omega: Any) -> np.ndarray:
+        """Complex response of state ``output`` to control ``control`` at the frequencies ``omega``
+        (rad/s), in the state's unit per inch (:func:`frequency_response`)."""
+        return frequency_response(self, output, control, omega)
+
+    def bode(self, output: str, control: str, omega: Any = None) -> dict[str, Any]:
+        """Bode data of ``output`` per ``control``: ``{"omega_rad_s", "magnitude_db", "phase_deg",
+        "unit"}`` (magnitude in dB of the state's unit per inch, e.g. (rad/s)/in for q/lon; phase
+        unwrapped, deg).  ``omega`` (rad/s): default 200 points from 0.01 to 100 rad/s."""
+        self._check_signal(output, control)
+        w = np.logspace(-2, 2, 200) if omega is None else np.asarray(omega, dtype=float).ravel()
+        if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise LinearizationError("omega: frequencies (rad/s) must be finite numbers > 0")
+        h = self.frequency_response(output, control, w)
+        unit = f"({self.state_units[self.states.index(output)]})/{self.control_units[self.controls.index(control)]}"
+        return {
+            "omega_rad_s": w,
+            "magnitude_db": 20.0 * np.log10(np.maximum(np.abs(h), 1e-300)),
+            "phase_deg": np.degrees(np.unwrap(np.angle(h))),
+            "unit": unit,
+        }
+
+    def _check_signal(self, output, control):
+        if output not in self.states:
+            raise LinearizationError(
+                f"output = {output!r}: not a state of this model; states: {', '.join(self.states)}"
+            )
+        if control not in self.controls:
+            raise LinearizationError(f"control = {control!r}: controls are {', '.join(self.controls)}")
+
+    def _about(self) -> str:
+        tr = self.trim
+        cond = getattr(tr, "condition", None)
+        return f" about {cond.describe()}" if cond is not None else ""
+
+    def __repr__(self) -> str:
+        n = len(self.states)
+        lam = np.linalg.eigvals(self.A) if self.A.size and np.all(np.isfinite(self.A)) else np.array([])
+        unstable = int(np.sum(lam.real > 0))
+        shown = ", ".join(self.states[:8]) + (f", ... ({n - 8} more)" if n > 8 else "")
+        stab = "stable" if lam.size and not unstable else f"{unstable} unstable eigenvalue{'s' * (unstable != 1)}"
+        text = (
+            f"<LinearModel {self.kind}: {n} states ({shown}), {len(self.controls)} controls "
+            f"({', '.join(self.controls)}){self._about()}; {stab}>"
+        )
+        return _display.clip(text)
+
+    def _repr_html_(self) -> str:
+        title = repr(self)[1:-1]
+        header = ["", *(f"{c} ({u})" for c, u in zip(self.controls, self.control_units, strict=False))]
+        cols = [f"{s} ({u})" for s, u in zip(self.states, self.state_units, strict=False)]
+        if len(self.states) > 20:  # a large model: the B matrix and the trim values only
+            rows = [[c, *self.B[i]] for i, c in enumerate(cols)]
+            return _display.grid_table(f"{title}; B (A: .A)", header, rows)
+        a = _display.grid_table(
+            "A (state matrix, F of App. I)", ["", *cols], [[c, *self.A[i]] for i, c in enumerate(cols)]
+        )
+        b = _display.grid_table("B (control matrix, G)", header, [[c, *self.B[i]] for i, c in enumerate(cols)])
+        return f"<div><p>{escape(title)}</p>{a}{b}</div>"
+
     def to_statespace(self):
         """A python-control ``StateSpace`` with named signals (needs the ``control`` extra)."""
         try:
@@ -231,6 +297,10 @@ def _aero_loads(heli, x, u):
 
 def _trim_point(tr: TrimResult) -> tuple[Helicopter, np.ndarray, np.ndarray]:
     """The helicopter, state and controls of a successful trim (LinearizationError otherwise)."""
+    if not hasattr(tr, "success") or not hasattr(tr, "helicopter"):
+        raise LinearizationError(
+            f"cannot linearize {_display.clip(repr(tr), 60)}: give a TrimResult (helidyn.trim(...))"
+        )
     if not getattr(tr, "success", False) or tr.helicopter is None or tr.x is None or tr.u is None:
         raise LinearizationError("cannot linearize: the trim did not succeed (" + getattr(tr, "message", "") + ")")
     return tr.helicopter, tr.x, tr.u
@@ -418,11 +488,9 @@ def linearize_full(tr: TrimResult, steps: dict[str, float] | None = None, gusts:
     w_g, p_g, q_g, r_g: air-mass velocity and rotation, body axes) is
     computed too.
     """
-    if not getattr(tr, "success", False):
-        raise LinearizationError("cannot linearize: the trim did not succeed (" + getattr(tr, "message", "") + ")")
+    heli, x_trim, u_trim = _trim_point(tr)
     st = dict(STEP)
     st.update(steps or {})
-    heli, x_trim, u_trim = _trim_point(tr)
     names = full_state_names(heli)
     x_ref = x_trim
     phi0, th0, _ = euler_from_quat(*x_ref[X_Q0 : X_Q3 + 1])
@@ -482,6 +550,27 @@ def linearize_full(tr: TrimResult, steps: dict[str, float] | None = None, gusts:
     )
 
 
+#: the models :func:`linearize` offers
+MODELS = ("full", "6dof")
+
+
+def linearize(
+    tr: TrimResult, model: str = "full", *, steps: dict[str, float] | None = None, gusts: bool = False
+) -> LinearModel:
+    """A linear model about a trim: ``model="full"`` (the default) is :func:`linearize_full`, the
+    Jacobian of the complete model (rigid body, flapping, rotor speed and engine, SCAS states; any
+    trim, turns included); ``model="6dof"`` is :func:`linearize_6dof`, the paper's App. I model
+    (8 rigid-body states, quasi-static rotor; trims without angular rates).  ``gusts`` (full model
+    only) adds the disturbance matrix ``E``."""
+    if model == "full":
+        return linearize_full(tr, steps, gusts=gusts)
+    if model == "6dof":
+        if gusts:
+            raise LinearizationError("gusts=True: only the full model has the disturbance matrix (model='full')")
+        return linearize_6dof(tr, steps)
+    raise LinearizationError(f"model = {model!r}: allowed {', '.join(repr(m) for m in MODELS)}")
+
+
 def residualize(lm: LinearModel, keep=STATES_6DOF):
     """Quasi-static residualization: the states not in ``keep`` have zero derivative."""
     ks = [lm.states.index(k) for k in keep]
@@ -539,6 +628,7 @@ def derivative_table(lm: LinearModel):
 
 def frequency_response(lm: LinearModel, output, control, omega):
     """Complex frequency response of state ``output`` to control ``control`` at ``omega`` (rad/s)."""
+    lm._check_signal(output, control)
     i = lm.states.index(output)
     j = lm.controls.index(control)
     n = lm.A.shape[0]

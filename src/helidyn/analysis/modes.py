@@ -29,8 +29,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+
+from helidyn import _display
+from helidyn.quantity import Quantity, as_optional_quantity
 
 LON = ("u", "w", "q", "theta")
 LAT = ("v", "p", "phi", "r")
@@ -56,6 +60,17 @@ class Mode:
     @property
     def stable(self):
         return self.eigenvalue.real < 0
+
+    def __repr__(self) -> str:
+        lam = self.eigenvalue
+        ev = f"{lam.real:.4g}{'+' if lam.imag >= 0 else '-'}{abs(lam.imag):.4g}j"
+        per = f", period {self.period:.3g} s" if math.isfinite(self.period) else ""
+        return _display.clip(f"Mode({self.name!r}, {ev}, wn {self.wn:.4g} rad/s, zeta {self.zeta:.3g}{per})")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The mode in labelled units: ``name``, ``real``/``imag`` (1/s), ``wn_rad_s``, ``zeta``,
+        ``period_s``, ``time_to_half_s``, ``time_to_double_s`` (inf where there is none)."""
+        return self.as_dict()
 
     def as_dict(self):
         return {
@@ -164,9 +179,76 @@ def _name(lam, content, airspeed, participation):
     return name
 
 
-def modes(lm, airspeed=None):
-    """List of :class:`Mode` for a :class:`~helidyn.analysis.linearize.LinearModel`,
-    one per real root or complex pair (positive imaginary part), slowest first."""
+#: the columns of :meth:`Mode.to_dict` and their units
+MODE_UNITS = {
+    "name": "-",
+    "real": "1/s",
+    "imag": "rad/s",
+    "wn_rad_s": "rad/s",
+    "zeta": "-",
+    "period_s": "s",
+    "time_to_half_s": "s",
+    "time_to_double_s": "s",
+}
+
+
+class ModeList(list):
+    """The modes of a linear model (a list of :class:`Mode`, slowest first) with table views:
+    :meth:`table` (text), :meth:`to_dict` (columns), :meth:`to_dataframe`, and a short repr."""
+
+    def table(self) -> str:
+        """The text table of :func:`mode_table`."""
+        return mode_table(self)
+
+    def named(self, name: str) -> Mode:
+        """The first mode whose name starts with ``name`` ("Dutch roll", "phugoid", ...)."""
+        for m in self:
+            if m.name.startswith(name):
+                return m
+        raise KeyError(f"no mode named {name!r}; the modes are {', '.join(m.name for m in self)}")
+
+    def to_dict(self) -> dict[str, list]:
+        """``{column: [value per mode]}``, the columns of :meth:`Mode.to_dict`."""
+        rows = [m.to_dict() for m in self]
+        return {k: [r[k] for r in rows] for k in MODE_UNITS}
+
+    def to_dataframe(self):
+        """A pandas DataFrame, a row per mode (needs pandas: ``pip install 'helidyn[pandas]'``)."""
+        pd = _display.need_pandas("ModeList.to_dataframe")
+        df = pd.DataFrame(self.to_dict())
+        df.attrs["units"] = dict(MODE_UNITS)
+        return df
+
+    def __repr__(self) -> str:
+        unstable = sum(not m.stable for m in self)
+        head = f"<{len(self)} modes, {unstable} unstable: "
+        items, used = [], len(head) + 2
+        for k, m in enumerate(self):
+            lam = m.eigenvalue
+            item = f"{m.name} {lam.real:.3g}{'+' if lam.imag >= 0 else '-'}{abs(lam.imag):.3g}j"
+            more = f"... {len(self) - k} more"
+            if used + len(item) + 2 > _display.REPR_LIMIT - len(more) - 4:
+                items.append(more)
+                break
+            items.append(item)
+            used += len(item) + 2
+        return head + "; ".join(items) + ">"
+
+    def _repr_html_(self) -> str:
+        header = ["mode", "eigenvalue (1/s)", "wn (rad/s)", "zeta", "period (s)", "t1/2 (s)", "t2 (s)"]
+        rows = [[m.name, m.eigenvalue, m.wn, m.zeta, m.period, m.time_to_half, m.time_to_double] for m in self]
+        return _display.grid_table(f"{len(self)} modes", header, rows)
+
+
+def modes(lm, airspeed: Quantity | None = None) -> ModeList:
+    """The :class:`Mode` s of a :class:`~helidyn.analysis.linearize.LinearModel`, one per real root
+    or complex pair (positive imaginary part), slowest first, as a :class:`ModeList`.
+
+    ``airspeed`` (ft/s or a string with a unit, default the trim's) sets the hover/forward-flight
+    names and the reference speed of the content fractions."""
+    airspeed = as_optional_quantity(airspeed, "speed", "airspeed")
+    if not hasattr(lm, "A") or not hasattr(lm, "states"):
+        raise ValueError(f"modes: give a LinearModel (helidyn.linearize(trim)), not {_display.clip(repr(lm), 60)}")
     lam, vec = np.linalg.eig(lm.A)
     left = np.linalg.inv(vec)
     states = lm.states
@@ -192,7 +274,7 @@ def modes(lm, airspeed=None):
         wn, zeta, period, th, td = _characteristics(lam[k])
         out.append(Mode(complex(lam[k]), _name(lam[k], content, airspeed, part), wn, zeta, period, th, td, content))
     out.sort(key=lambda m: abs(m.eigenvalue))
-    return out
+    return ModeList(out)
 
 
 def mode_table(mode_list):

@@ -25,6 +25,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from helidyn import _display
 from helidyn.config.schema import SECTIONS, Param, all_params, lookup
 from helidyn.constants import RHO_SL
 
@@ -207,6 +208,34 @@ class Aircraft:
     interference: Any
     landing_gear: Any
     derived: Any = dataclasses.field(default=None, compare=False)
+
+    def _facts(self) -> list[tuple[str, str]]:
+        mr, tr, m = self.main_rotor, self.tail_rotor, self.mass
+        return [
+            ("aircraft", f"{self.name}: {self.description}"),
+            ("source", str(self.source_file)),
+            (
+                "main rotor",
+                f"{mr.type}, {mr.blades} blades, radius {mr.radius:g} ft, chord {mr.chord:g} ft, "
+                f"{mr.omega * 60 / (2 * math.pi):.0f} rpm",
+            ),
+            ("tail rotor", f"{tr.blades} blades, radius {tr.radius:g} ft"),
+            ("weight", f"{m.weight:g} lb"),
+            ("c.g.", f"station {m.cg_station:g} in, waterline {m.cg_waterline:g} in, buttline {m.cg_buttline:g} in"),
+            ("inertia", f"Ixx {m.ixx:g}, Iyy {m.iyy:g}, Izz {m.izz:g}, Ixz {m.ixz:g} slug ft^2"),
+            ("engine", f"{self.engine.power_max:g} hp available"),
+        ]
+
+    def __repr__(self) -> str:
+        mr = self.main_rotor
+        text = (
+            f"<Aircraft {self.name}: {mr.type} {mr.blades}-blade rotor, radius {mr.radius:g} ft, "
+            f"{self.mass.weight:g} lb; from {self.source_file}>"
+        )
+        return _display.clip(text)
+
+    def _repr_html_(self) -> str:
+        return _display.facts_table(f"Aircraft {self.name}", self._facts())
 
     def get(self, name: str):
         """Value of a parameter by ``section.key``, alias or mnemonic."""

@@ -11,14 +11,18 @@ import math
 
 import numpy as np
 
+from helidyn import _display
 from helidyn.model.indices import (
     CONTROL_NAMES,
+    CONTROL_UNITS,
     D_TOTAL,
     GUST_NAMES,
+    GUST_UNITS,
     NU,
     NU_GUST,
     OUTPUT_NAMES,
     STATE_NAMES,
+    STATE_UNITS,
     X_A1S,
     X_B1S,
     X_OMEGA,
@@ -55,6 +59,50 @@ OUTPUTS = (
     "vrs_flag",
 )
 COMPONENT_COLUMNS = tuple(OUTPUT_NAMES[: D_TOTAL + 6])
+#: the unit of each derived output (the name ends with it where it is not plain)
+OUTPUT_UNITS = {
+    "airspeed_kt": "kt",
+    "alpha_deg": "deg",
+    "beta_deg": "deg",
+    "nz": "g",
+    "phi_deg": "deg",
+    "theta_deg": "deg",
+    "psi_deg": "deg",
+    "altitude_ft": "ft",
+    "power_hp": "hp",
+    "power_mr_hp": "hp",
+    "torque_mr_ftlb": "ft lb",
+    "thrust_lb": "lb",
+    "tr_thrust_lb": "lb",
+    "rotor_rpm": "rpm",
+    "a1_deg": "deg",
+    "b1_deg": "deg",
+    "a1s_deg": "deg",
+    "b1s_deg": "deg",
+    "theta0_deg": "deg",
+    "A1s_deg": "deg",
+    "B1s_deg": "deg",
+    "theta0_tr_deg": "deg",
+    "inflow_lambda": "-",
+    "mu": "-",
+    "vrs_flag": "-",
+}
+
+
+def column_units() -> dict[str, str]:
+    """The unit of every history column: ``{column: unit}`` (``"-"`` for a pure number)."""
+    units = {"t": "s"}
+    units.update(zip(STATE_NAMES, STATE_UNITS, strict=True))
+    units.update((f"u_{n}", u) for n, u in zip(CONTROL_NAMES, CONTROL_UNITS, strict=True))
+    units.update(zip(GUST_NAMES, GUST_UNITS, strict=True))
+    units.update(OUTPUT_UNITS)
+    units.update((f"d_{n}", "in") for n in ("lon", "col", "lat", "ped"))
+    units.update((n, "lb" if n[-1] in "XYZ" else "lb ft") for n in COMPONENT_COLUMNS)
+    return units
+
+
+#: the columns shown in a history's HTML view (those it has)
+_SHOWN = ("airspeed_kt", "altitude_ft", "theta_deg", "phi_deg", "psi_deg", "power_hp", "rotor_rpm", "nz")
 
 
 class TimeHistory:
@@ -126,11 +174,43 @@ class TimeHistory:
             raise ValueError(f"this history was written without the state columns ({', '.join(missing[:3])}, ...)")
         return np.column_stack([self.data[n] for n in STATE_NAMES])
 
-    def to_dataframe(self):
-        """A pandas DataFrame (pandas is optional)."""
-        import pandas as pd
+    @property
+    def units(self) -> dict[str, str]:
+        """The unit of each column of this history, ``{column: unit}``."""
+        every = column_units()
+        return {n: every.get(n, "-") for n in self.columns}
 
-        return pd.DataFrame({n: self.data[n] for n in self.columns})
+    def to_dataframe(self, columns=None):
+        """The history as a pandas DataFrame indexed by time (index ``"t"``, s), one column per value;
+        ``df.attrs["units"]`` maps each column (and ``"t"``) to its unit.
+
+        ``columns``: None or ``"all"`` for every column, else column names and groups as a list or a
+        comma-separated string (:data:`helidyn.sim.output.COLUMN_GROUPS`): ``"outputs"`` for the
+        derived outputs in labelled units (``airspeed_kt``, ``theta_deg``, ...), ``"states"`` for the
+        model states (internal units), ``"controls"``, ``"gusts"``, ``"commands"``, ``"components"``.
+        Needs pandas (``pip install 'helidyn[pandas]'``)."""
+        pd = _display.need_pandas("TimeHistory.to_dataframe")
+        names = self._selected(columns)
+        d = self.data
+        index = pd.Index(np.asarray(d["t"]), name="t")
+        df = pd.DataFrame({n: np.asarray(d[n]) for n in names}, index=index, columns=list(names))
+        units = self.units
+        df.attrs["units"] = {"t": "s", **{n: units[n] for n in names}}
+        return df
+
+    def _selected(self, columns):
+        """The columns of a selection that this history has (a named column it lacks: ValueError)."""
+        if columns is None or columns == "all":
+            return [n for n in self.columns if n != "t"]
+        from helidyn.sim.output import COLUMN_GROUPS, select_columns
+
+        chosen = select_columns(columns)
+        items = [s.strip() for s in columns.split(",")] if isinstance(columns, str) else list(columns)
+        missing = [n for n in items if n not in COLUMN_GROUPS and n not in self.columns]
+        if missing:
+            raise ValueError(f"columns: this history has no column {missing[0]!r} (it was run with a column selection)")
+        have = set(self.columns)
+        return [n for n in chosen if n != "t" and n in have]
 
     def to_csv(self, path):
         """Write the history to CSV (every value exactly: it reads back to the same double); returns ``path``."""
@@ -144,9 +224,51 @@ class TimeHistory:
             w.close()
         return str(path)
 
-    def __repr__(self):
-        state = f"{len(self._data)} rows" if self._data is not None else f"rows in {self.output_path}"
-        return f"<TimeHistory: {self.message}; {state}>"
+    def _span(self) -> str:
+        if self._data is None:
+            return f"rows in {self.output_path}"
+        n = len(self._data)
+        if not n:
+            return "no rows"
+        t = self._data["t"]
+        return f"{n} rows, t {t[0]:g} to {t[-1]:g} s, {len(self._data.dtype.names)} columns"
+
+    def __repr__(self) -> str:
+        start = (self.meta.get("trim") or {}).get("condition")
+        aircraft = self.meta.get("aircraft")
+        frm = f"; {aircraft or ''} from {start}" if start else (f"; {aircraft}" if aircraft else "")
+        dt = self.meta.get("dt_s")
+        step = f" (dt {dt:g} s)" if isinstance(dt, float) else ""
+        text = f"<TimeHistory {self.outcome}: {self._span()}{step}{frm}"
+        if self.outcome != "completed":
+            text += f"; {self.message}"
+        return _display.clip(text, _display.REPR_LIMIT - 1) + ">"
+
+    def _repr_html_(self) -> str:
+        rows: list[tuple[str, object]] = [("outcome", f"{self.outcome}: {self.message}"), ("rows", self._span())]
+        for key, label in (("aircraft", "aircraft"), ("dt_s", "step (s)"), ("loop", "loop")):
+            if self.meta.get(key) is not None:
+                rows.append((label, self.meta[key]))
+        start = (self.meta.get("trim") or {}).get("condition")
+        if start:
+            rows.append(("start", start))
+        if self.output_path:
+            rows.append(("file", self.output_path))
+        table = _display.facts_table("TimeHistory", rows)
+        if self._data is None or not len(self._data):
+            return table
+        shown = [c for c in _SHOWN if c in self.columns]
+        if not shown:
+            return table
+        units = self.units
+        d = self._data
+        values = [[f"{c} ({units[c]})", d[c][0], d[c][-1], float(np.min(d[c])), float(np.max(d[c]))] for c in shown]
+        grid = _display.grid_table(
+            f"outputs (all {len(self.columns)} columns: .columns, .to_dataframe())",
+            ["", f"t = {d['t'][0]:g} s", f"t = {d['t'][-1]:g} s", "min", "max"],
+            values,
+        )
+        return f"<div>{table}{grid}</div>"
 
 
 def columns():

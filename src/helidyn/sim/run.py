@@ -62,6 +62,7 @@ from helidyn.model.indices import (
     X_ZD,
 )
 from helidyn.model.state import RUNAWAY_LIMITS
+from helidyn.quantity import Quantity, as_optional_quantity, as_quantity
 from helidyn.sim.events import RunContext
 from helidyn.sim.history import TimeHistory
 from helidyn.sim.inputs import ControlInputs, Input
@@ -109,11 +110,11 @@ def _output_every(output_every, output_rate_hz, dt):
 
 def simulate(
     start: Any,
-    duration: float,
+    duration: Quantity,
     *,
     inputs: Any = None,
     helicopter: Helicopter | None = None,
-    dt: float = 0.01,
+    dt: Quantity = 0.01,
     controls: Any = None,
     clamp_to_travel: bool = True,
     output_dir: Any = None,
@@ -123,17 +124,20 @@ def simulate(
     meta: dict | None = None,
     turbulence: Any = None,
     wind: Any = None,
-    ground_elevation: float | None = None,
+    ground_elevation: Quantity | None = None,
     envelope: Envelope | None = None,
     events: Any = (),
     output_every: int | None = None,
-    output_rate_hz: float | None = None,
+    output_rate_hz: Quantity | None = None,
     columns: Any = None,
     output_format: str = "csv",
     in_memory: bool | None = None,
     _force_python: bool = False,
 ) -> TimeHistory:
     """Simulate the nonlinear model.
+
+    ``duration`` and ``dt`` (s), ``ground_elevation`` (ft) and ``output_rate_hz`` (Hz): numbers in
+    those units or strings with a unit (``simulate(tr, "6s", dt="0.01s", ground_elevation="100m")``).
 
     ``start``: a successful :class:`~helidyn.analysis.trim.TrimResult` (state,
     controls and helicopter taken from it) or a state vector (then give
@@ -179,6 +183,10 @@ def simulate(
     lacks data at some height, runs the reference loop in Python (``_force_python`` forces it;
     the tests compare the two).
     """
+    duration = as_quantity(duration, "time", "duration")  # a number (s) or a string with a unit ("6s")
+    dt = as_quantity(dt, "time", "dt")
+    ground_elevation = as_optional_quantity(ground_elevation, "length", "ground_elevation")
+    output_rate_hz = as_optional_quantity(output_rate_hz, "frequency", "output_rate_hz")
     if not (duration > 0 and math.isfinite(duration)):
         raise ValueError(f"duration = {duration!r} s: must be a finite number > 0")
     if not (dt > 0 and math.isfinite(dt) and dt <= duration):
