@@ -13,6 +13,7 @@ nav:
   - Home: index.md
   - Installation: installation.md
   - Quick start: quickstart.md
+  - "Notebook: a tour": notebooks/tour.ipynb
   - Concepts: concepts.md
   - How-to guides:
       - Trim: howto/trim.md
@@ -68,6 +69,13 @@ markdown_extensions:
       generic: true
 plugins:
   - search
+  # docs/notebooks/*.ipynb, executed at every build (a failing cell fails the build)
+  - mkdocs-jupyter:
+      include: ["notebooks/*.ipynb"]
+      execute: true
+      allow_errors: false
+      include_source: true
+      cache: false   # a cached page would hide a notebook broken by a change of the library
   - mkdocstrings:
       default_handler: python
       handlers:

@@ -106,7 +106,8 @@ def test_cli_examples_run(page, tmp_path, monkeypatch, capsys):
 
 
 def _missing_docs_tools():
-    missing = [name for name in ("mkdocs", "mkdocstrings", "material") if importlib.util.find_spec(name) is None]
+    names = ("mkdocs", "mkdocstrings", "material", "mkdocs_jupyter")
+    missing = [name for name in names if importlib.util.find_spec(name) is None]
     if (
         importlib.util.find_spec("mkdocstrings_handlers") is None
         or importlib.util.find_spec("mkdocstrings_handlers.python") is None
@@ -142,6 +143,8 @@ def test_site_builds_strict(tmp_path):
     assert res.returncode == 0, res.stderr[-4000:]
     for page in ("index.html", "configuration/index.html", "api/model/index.html", "howto/fly/index.html"):
         assert (tmp_path / "site" / page).is_file(), page
+    tour = (tmp_path / "site" / "notebooks" / "tour" / "index.html").read_text(encoding="utf-8")
+    assert "TrimResult" in tour and "image/png" in tour  # the notebook page, executed at the build
     for fig in ("body_axes.png", "rotor_azimuth.png", "stations.png"):
         assert (tmp_path / "site" / "figures" / fig).stat().st_size > 10_000, fig
 
