@@ -22,7 +22,8 @@ def load_helicopter(
     TOML file or a built-in name (``"ah1g"``, ``"bo105"``; SCAS ``"ah1g_example"``).
 
     ``aircraft=None`` is the built-in AH-1G of TM-84281 Table J-1.  ``options`` are those of
-    :class:`~helidyn.model.helicopter.Helicopter` (``rpm_mode``, ``wind_ned`` in ft/s, ...).
+    :class:`~helidyn.model.helicopter.Helicopter` (``rpm_mode``, ``wind_ned`` in ft/s,
+    ``ground_elevation`` in ft or as ``"500ft"``, ...).
     Bad files raise :class:`~helidyn.config.loader.ConfigError` or
     :class:`~helidyn.config.scas.ScasError` naming the file, key and value.
     """

@@ -279,12 +279,13 @@ def modes(lm, airspeed: Quantity | None = None) -> ModeList:
 
 def mode_table(mode_list):
     """Text table of modes."""
-    lines = [f"{'mode':<34} {'eigenvalue':>22} {'wn rad/s':>9} {'zeta':>7} {'period s':>9} {'t1/2 s':>8} {'t2 s':>8}"]
+    w = max([34, *(len(m.name) for m in mode_list)])
+    lines = [f"{'mode':<{w}} {'eigenvalue':>22} {'wn rad/s':>9} {'zeta':>7} {'period s':>9} {'t1/2 s':>8} {'t2 s':>8}"]
     for m in mode_list:
         ev = f"{m.eigenvalue.real:9.4f} {'+' if m.eigenvalue.imag >= 0 else '-'} {abs(m.eigenvalue.imag):8.4f}i"
         f = lambda v: f"{v:8.2f}" if math.isfinite(v) else f"{'-':>8}"
         lines.append(
-            f"{m.name:<34} {ev:>22} {m.wn:9.4f} {m.zeta:7.3f} {f(m.period):>9} {f(m.time_to_half)} "
+            f"{m.name:<{w}} {ev:>22} {m.wn:9.4f} {m.zeta:7.3f} {f(m.period):>9} {f(m.time_to_half)} "
             f"{f(m.time_to_double)}"
         )
     return "\n".join(lines)
