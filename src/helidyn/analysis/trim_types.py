@@ -18,7 +18,7 @@ from helidyn import _display
 from helidyn.environment.atmosphere import H_MAX, H_MIN
 from helidyn.model.helicopter import Helicopter
 from helidyn.quantity import Quantity, as_optional_quantity, as_quantity
-from helidyn.units import DEG_PER_RAD, FPS_PER_KT, KT_PER_FPS
+from helidyn.units import DEG_PER_RAD, FPS_PER_KT
 
 
 class TrimError(ValueError):
@@ -173,7 +173,7 @@ class TrimCondition:
 
         climb = self.climb_rate if self.climb_rate is not None else self.airspeed * math.sin(self.gamma)
         return {
-            "airspeed_kt": self.airspeed * KT_PER_FPS,
+            "airspeed_kt": self.airspeed / FPS_PER_KT,
             "altitude_ft": self.altitude,
             "climb_rate_fpm": climb * 60.0,
             "flight_path_deg": self.gamma * DEG_PER_RAD,
@@ -234,7 +234,7 @@ class TrimResult:
         (:data:`helidyn.analysis.sweep.COLUMNS`); NaN where a failed trim has no value."""
         c = self.condition
         r: dict[str, Any] = {
-            "airspeed_kt": c.airspeed * KT_PER_FPS,
+            "airspeed_kt": c.airspeed / FPS_PER_KT,
             "altitude_ft": c.altitude,
             "climb_rate_fpm": c.airspeed * math.sin(c.gamma) * 60.0,
             "sideslip_deg": self.sideslip * DEG_PER_RAD,
