@@ -29,12 +29,21 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from helidyn import _display
+
+# the condition and result live beside the solver; imported from here (helidyn.analysis.trim.TrimResult)
+from helidyn.analysis.trim_types import (  # noqa: F401
+    CONDITION_KINDS,
+    LATERAL_OPTIONS,
+    TrimCondition,
+    TrimError,
+    TrimResult,
+)
 from helidyn.config.loader import load_aircraft
-from helidyn.environment.atmosphere import H_MAX, H_MIN
 from helidyn.model.controls import NAMES as CONTROL_NAMES
 from helidyn.model.controls import check_travel, to_percent
 from helidyn.model.helicopter import Helicopter
@@ -89,7 +98,8 @@ from helidyn.model.indices import (
     X_ZD,
 )
 from helidyn.model.rigid_body import dcm_body_to_ned, quat_from_euler
-from helidyn.units import DEG_PER_RAD, FPS_PER_KT
+from helidyn.quantity import Quantity
+from helidyn.units import DEG_PER_RAD
 
 # Convergence tolerances on the residuals (internal units).  Chosen far below
 # anything observable: 1e-6 ft/s^2 of acceleration is 3e-8 g; 1e-7 rad/s^2 of
@@ -97,146 +107,6 @@ from helidyn.units import DEG_PER_RAD, FPS_PER_KT
 TOL_ACCEL = 1e-6  # ft/s^2
 TOL_ANGULAR = 1e-7  # rad/s^2
 TOL_FLAP = 1e-6  # rad/s^2 (flapping accelerations)
-
-
-class TrimError(ValueError):
-    """A trim request that cannot be met (raised only when asked to)."""
-
-
-@dataclass(frozen=True)
-class TrimCondition:
-    """A steady flight condition (internal units: ft/s, rad, ft).
-
-    ``airspeed`` true airspeed; ``climb_rate`` (ft/s, up positive) or
-    ``flight_path_angle`` (rad) — give one (airspeed 0 with a climb rate: a vertical climb or
-    descent at that rate; :meth:`validate` returns it as airspeed = |climb rate|, +-90 deg); ``sideslip`` angle from the
-    heading to the air-relative horizontal track (rad); ``turn_rate``
-    (rad/s, right positive) or ``bank`` (rad) for a steady turn; ``lateral``
-    one of "sideslip", "wings_level", "ball_centred".
-    """
-
-    airspeed: float = 0.0
-    altitude: float = 0.0
-    climb_rate: float | None = None
-    flight_path_angle: float | None = None
-    sideslip: float = 0.0
-    heading: float = 0.0
-    turn_rate: float | None = None
-    bank: float | None = None
-    lateral: str = "sideslip"
-
-    def validate(self):
-        def finite(name, v):
-            if v is not None and not math.isfinite(float(v)):
-                raise TrimError(f"trim condition {name} = {v!r}: must be a finite number")
-
-        for f in dataclasses.fields(self):
-            if f.name != "lateral":
-                finite(f.name, getattr(self, f.name))
-        if self.airspeed < 0:
-            raise TrimError(
-                f"trim condition airspeed = {self.airspeed!r} ft/s: must be >= 0 "
-                "(use sideslip = 180 deg for rearward flight)"
-            )
-        if self.climb_rate is not None and self.flight_path_angle is not None:
-            raise TrimError("give either climb_rate or flight_path_angle, not both")
-        if self.climb_rate is not None and self.airspeed == 0.0 and self.climb_rate != 0.0:
-            # a vertical climb or descent: no horizontal speed, the airspeed is the climb rate
-            return dataclasses.replace(
-                self,
-                airspeed=abs(float(self.climb_rate)),
-                climb_rate=None,
-                flight_path_angle=math.copysign(math.pi / 2, self.climb_rate),
-            ).validate()
-        if self.climb_rate is not None and abs(self.climb_rate) > self.airspeed + 1e-12:
-            raise TrimError(
-                f"climb rate {self.climb_rate:.4g} ft/s exceeds the airspeed "
-                f"{self.airspeed:.4g} ft/s: the airspeed includes the vertical component "
-                "(a vertical climb or descent: airspeed 0 with the climb rate)"
-            )
-        if self.turn_rate is not None and self.bank is not None:
-            raise TrimError("give either turn_rate or bank, not both")
-        if self.lateral not in ("sideslip", "wings_level", "ball_centred"):
-            raise TrimError(f"lateral = {self.lateral!r}: allowed 'sideslip', 'wings_level', 'ball_centred'")
-        if self.lateral == "wings_level" and self.bank is not None:
-            raise TrimError("a wings-level trim cannot also prescribe a bank angle")
-        if not (math.isfinite(self.altitude) and H_MIN <= self.altitude <= H_MAX):
-            raise TrimError(
-                f"altitude {self.altitude:.6g} ft is outside the standard atmosphere's range "
-                f"[{H_MIN:.0f}, {H_MAX:.0f}] ft"
-            )
-        return self
-
-    @property
-    def gamma(self):
-        if self.flight_path_angle is not None:
-            return float(self.flight_path_angle)
-        if self.climb_rate is not None and self.airspeed > 0:
-            return math.asin(self.climb_rate / self.airspeed)
-        return 0.0
-
-    def describe(self):
-        vertical = abs(abs(self.gamma) - math.pi / 2) < 1e-12
-        if vertical:
-            parts = [f"vertical {'climb' if self.gamma > 0 else 'descent'} {self.airspeed * 60:.0f} ft/min"]
-        else:
-            parts = [f"{self.airspeed / FPS_PER_KT:.1f} kt"]
-        if self.gamma and not vertical:
-            parts.append(f"climb {self.airspeed * math.sin(self.gamma) * 60:.0f} ft/min")
-        if self.sideslip:
-            parts.append(f"track {self.sideslip * DEG_PER_RAD:.1f} deg from heading")
-        if self.turn_rate:
-            parts.append(f"turn {self.turn_rate * DEG_PER_RAD:.2f} deg/s")
-        if self.bank is not None:
-            parts.append(f"bank {self.bank * DEG_PER_RAD:.1f} deg")
-        if self.lateral != "sideslip":
-            parts.append(self.lateral.replace("_", " "))
-        parts.append(f"altitude {self.altitude:.0f} ft")
-        return ", ".join(parts)
-
-
-@dataclass
-class TrimResult:
-    """Outcome of a trim, SciPy style (``success``, ``message``) with the physics.
-
-    ``x``, ``u`` and ``helicopter`` are set only when ``success`` is true
-    (the helicopter's parameter vector carries the trim engine power);
-    ``last_iterate`` keeps the solver's final point for diagnosis.
-    """
-
-    success: bool
-    message: str
-    condition: TrimCondition
-    x: np.ndarray | None = None
-    u: np.ndarray | None = None
-    helicopter: Helicopter | None = None
-    controls_in: dict = field(default_factory=dict)
-    controls_percent: dict = field(default_factory=dict)
-    blade_angles_deg: dict = field(default_factory=dict)
-    flapping_deg: dict = field(default_factory=dict)
-    attitude_deg: dict = field(default_factory=dict)
-    sideslip: float = 0.0
-    turn_rate: float = 0.0
-    power_hp: dict = field(default_factory=dict)
-    torque_ftlb: dict = field(default_factory=dict)
-    residuals: dict = field(default_factory=dict)
-    max_residual: float = math.nan
-    nfev: int = 0
-    seconds: float = 0.0
-    last_iterate: np.ndarray | None = None
-    limits: list = field(default_factory=list)
-    warnings: list = field(default_factory=list)
-
-    def summary(self):
-        if not self.success:
-            return f"trim failed at {self.condition.describe()}: {self.message}"
-        c = self.controls_in
-        a = self.attitude_deg
-        return (
-            f"{self.condition.describe()}: lon {c['lon']:.3f} in, col {c['col']:.3f} in, "
-            f"lat {c['lat']:.3f} in, ped {c['ped']:.3f} in; theta {a['theta']:.2f} deg, "
-            f"phi {a['phi']:.2f} deg; power {self.power_hp['total']:.0f} hp"
-        )
 
 
 def _kinematics(cond, theta, phi, beta_f, psidot):
@@ -475,18 +345,58 @@ def _solve_minpack(prob, z0):
 
 
 def trim(
-    heli: Helicopter | None = None, condition: TrimCondition | None = None, *, guess=None, raise_on_failure=False, **kw
+    heli: Helicopter | None = None,
+    condition: TrimCondition | None = None,
+    *,
+    airspeed: Quantity | None = None,
+    altitude: Quantity | None = None,
+    climb_rate: Quantity | None = None,
+    flight_path_angle: Quantity | None = None,
+    sideslip: Quantity | None = None,
+    heading: Quantity | None = None,
+    turn_rate: Quantity | None = None,
+    bank: Quantity | None = None,
+    lateral: str | None = None,
+    guess: TrimResult | np.ndarray | None = None,
+    raise_on_failure: bool = False,
 ) -> TrimResult:
     """Trim the helicopter at a steady condition.
 
-    ``condition`` or keyword arguments of :class:`TrimCondition` (internal
-    units).  ``guess``: a previous :class:`TrimResult` (continuation) or an
-    unknowns vector.  Returns a :class:`TrimResult`; with
-    ``raise_on_failure`` a failure raises :class:`TrimError`.
+    The condition: a :class:`TrimCondition`, or its fields as keywords, or both (the keywords
+    replace the condition's fields).  Each quantity is a number in the internal unit (ft/s, ft,
+    rad, rad/s) or a string with a unit: ``trim(heli, airspeed="60kt", altitude="500ft",
+    climb_rate="500fpm")``; a keyword left at None keeps the condition's value (the default:
+    hover at sea level).  ``heli`` None is the built-in AH-1G.  ``guess``: a previous
+    :class:`TrimResult` (continuation) or an unknowns vector.  Returns a :class:`TrimResult`;
+    with ``raise_on_failure`` a failure raises :class:`TrimError`.
     """
     t_start = time.perf_counter()
-    heli = heli or Helicopter(load_aircraft())
-    cond = (condition or TrimCondition(**kw)).validate()
+    if heli is None:
+        heli = Helicopter(load_aircraft())
+    elif not isinstance(heli, Helicopter):
+        raise TrimError(
+            f"heli = {_display.clip(repr(heli), 60)}: a Helicopter (helidyn.load_helicopter()) or None "
+            "for the built-in AH-1G"
+        )
+    if condition is not None and not isinstance(condition, TrimCondition):
+        raise TrimError(
+            f"condition = {_display.clip(repr(condition), 60)}: a TrimCondition or None "
+            "(or give the condition as keywords: trim(heli, airspeed='60kt'))"
+        )
+    given = dict(
+        airspeed=airspeed,
+        altitude=altitude,
+        climb_rate=climb_rate,
+        flight_path_angle=flight_path_angle,
+        sideslip=sideslip,
+        heading=heading,
+        turn_rate=turn_rate,
+        bank=bank,
+        lateral=lateral,
+    )
+    kw: dict[str, Any] = {k: v for k, v in given.items() if v is not None}
+    base = condition if condition is not None else TrimCondition()
+    cond = (dataclasses.replace(base, **kw) if kw else base).validate()
     prob = _Problem(heli, cond)
     if isinstance(guess, TrimResult):
         guess = (
