@@ -102,7 +102,7 @@ def test_sweep_takes_a_range_with_units(heli):
 # ----------------------------------------------------------------------------- labelled views
 def test_trim_to_dict_is_the_sweep_row_in_labelled_units(heli, tr500):
     d = tr500.to_dict()
-    assert set(COLUMNS) - set(d) == {"weight_lb", "cg_station_in"}
+    assert set(COLUMNS) - set(d) == {"weight_lb", "cg_station_in", "cg_waterline_in"}  # the aircraft's, not the trim's
     assert d["airspeed_kt"] == 60.0 and d["altitude_ft"] == 500.0  # exact: the report's tables are keyed by it
     assert d["lon_in"] == tr500.controls_in["lon"] and d["theta_deg"] == tr500.attitude_deg["theta"]
     assert d["power_hp"] == tr500.power_hp["total"] and d["success"] is True
