@@ -199,6 +199,24 @@ def test_simulate_csv_prints_the_history_and_refuses_parquet_files(run, tmp_path
     ]
 
 
+def test_simulate_jsonl_prints_the_history_a_row_an_object(run, tmp_path):
+    """``--format jsonl``: an object a row, strict JSON, the same numbers as the history's file (CSV and
+    Parquet); a run that ends early prints the rows it has, and exits 1."""
+    args = ("simulate", "--speed", "60kt", "--duration", "0.5s", "--output-rate", "10Hz", "--columns", "t,u,q")
+    r = run(*args, "--format", "jsonl", "--output", tmp_path / "c")
+    assert r.returncode == 0, r.stderr
+    rows = [strict_loads(line) for line in r.stdout.splitlines()]
+    text = (tmp_path / "c" / "simulation.csv").read_text().splitlines()
+    assert [list(x) for x in rows] == [["t", "u", "q"]] * 6 and len(text) == 7
+    assert [[x["t"], x["u"], x["q"]] for x in rows] == [[float(v) for v in ln.split(",")] for ln in text[1:]]
+    p = run(*args, "--format", "jsonl", "--output-format", "parquet", "--output", tmp_path / "p")
+    assert p.returncode == 0 and p.stdout == r.stdout
+    dive = ("--duration", "30s", "--input", "col=step,amplitude=-100%,start=1", "--output-rate", "1Hz")
+    d = run("simulate", *dive, "--columns", "t,altitude_ft", "--format", "jsonl", "--output", tmp_path / "d")
+    lines = [strict_loads(line) for line in d.stdout.splitlines()]
+    assert d.returncode == 1 and 1 < len(lines) < 31 and lines[-1]["t"] < 30.0
+
+
 # ----------------------------------------------------------------------------- replay, validate, study
 def test_replay_prints_its_verdict_as_json(run, tmp_path):
     rec = tmp_path / "f.csv"

@@ -3,7 +3,7 @@
 Every command accepts ``--aircraft FILE`` (or a built-in name), repeated
 ``--set NAME=VALUE`` overrides and ``--quiet``.  Quantities take units:
 ``--speed 60kt``, ``--climb 500fpm``, ``--bank 30deg``.  stdout holds the result only, in
-``--format text|json|csv`` (``jsonl`` for a sweep; JSON is strict: non-finite numbers are null);
+``--format text|json|csv`` (``jsonl`` for a sweep and a simulation's history; JSON is strict: non-finite numbers are null);
 status lines (progress, ``written: ...``) go to stderr (docs/cli.md).  Errors are one line
 on stderr: exit code 2 for a usage error, 1 for a run that failed (a trim that
 does not converge), 3 for an internal error, 130 when interrupted
@@ -39,7 +39,7 @@ EPILOG = """examples:
   helidyn report --output out/report
   helidyn study run example --output out/study      (Dask; helidyn study --help)
 
-output: --format text|json|csv (jsonl for sweep) chooses what stdout gets; status lines go to stderr.
+output: --format text|json|csv (jsonl for sweep, simulate) chooses what stdout gets; status lines go to stderr.
 exit codes: 0 success, 1 run failed (no trim, ground impact, envelope, diverged), 2 usage error,
   3 internal error, 130 interrupted, 141 stdout closed (docs/cli.md, docs/howto/errors.md)
 shell completion: helidyn --print-completion bash > ~/.local/share/bash-completion/completions/helidyn

@@ -20,9 +20,10 @@ from helidyn.cli.common import (
     trim_from_args,
 )
 
-#: what stdout gets: text (a summary), json (the summary as one document), csv (the history as
-#: written, which needs --output-format csv); parquet: the old spelling of --output-format parquet
-FORMATS = ("text", "json", "csv", "parquet")
+#: what stdout gets: text (a summary), json (the summary as one document), jsonl (the history, an
+#: object a row), csv (the history as written, which needs --output-format csv); parquet: the old
+#: spelling of --output-format parquet
+FORMATS = ("text", "json", "jsonl", "csv", "parquet")
 
 
 def add_parser(subparsers):
@@ -36,6 +37,7 @@ def add_parser(subparsers):
   helidyn simulate --speed 80kt --turbulence moderate --seed 1 --scas ah1g_example --plot
   helidyn simulate --speed 60kt --duration 5s --format json | jq .outcome
   helidyn simulate --speed 60kt --duration 5s --output-rate 10Hz --format csv > history.csv
+  helidyn simulate --speed 60kt --duration 5s --output-rate 1Hz --format jsonl | jq -c '[.t, .q]'
 input kinds: step, pulse, doublet, 3211, ramp, sweep (f0, f1, duration), csv (path);
   amplitude in in or %; controls lon, col, lat, ped, throttle (a fraction of the engine's switch:
   throttle=step,amplitude=-1,start=2 is --engine-failure 2s)
@@ -51,6 +53,7 @@ files: simulation.csv (or .parquet), simulation.json, simulation.png in --output
         output=False,
         meaning={
             "json": "the summary as one strict JSON document",
+            "jsonl": "the time history, one JSON object a row ({column: value}), read back from its file",
             "csv": "the time history as written (needs --output-format csv)",
             "parquet": "the old spelling of --output-format parquet",
         },
@@ -267,6 +270,8 @@ def run(args) -> int:
         with open(hist.output_path) as f:
             shutil.copyfileobj(f, sys.stdout)
         sys.stdout.flush()
+    elif args.format == "jsonl":
+        emit_history_jsonl(hist)
     elif not args.quiet:
         print(summary)
     if args.quiet and not hist.success:  # --quiet still says when a run did not complete
@@ -275,6 +280,26 @@ def run(args) -> int:
     if png:
         status(args, f"plot: {png}")
     return OUTCOME_EXIT_CODES[hist.outcome]
+
+
+def emit_history_jsonl(hist, block_rows=2000) -> None:
+    """The history as JSON Lines on stdout, a row an object ``{column: value}`` (non-finite values as
+    null), read from the run's file a block at a time, so a long run needs no more memory than a block."""
+    from helidyn.cli.common import emit_jsonl
+
+    names = list(hist.columns)
+    if str(hist.output_path).endswith(".parquet"):
+        import pyarrow.parquet as pq
+
+        for batch in pq.ParquetFile(hist.output_path).iter_batches(batch_size=block_rows):
+            cols = [batch.column(i).to_pylist() for i in range(batch.num_columns)]
+            for row in zip(*cols, strict=True):
+                emit_jsonl(dict(zip(names, row, strict=True)))
+        return
+    with open(hist.output_path) as f:
+        f.readline()  # the header: the names are the history's columns
+        for line in f:
+            emit_jsonl(dict(zip(names, (float(v) for v in line.rstrip("\n").split(",")), strict=True)))
 
 
 def document(res, hist, png=None) -> dict:
