@@ -3,7 +3,8 @@
 Every command accepts ``--aircraft FILE`` (or a built-in name), repeated
 ``--set NAME=VALUE`` overrides and ``--quiet``.  Quantities take units:
 ``--speed 60kt``, ``--climb 500fpm``, ``--bank 30deg``.  stdout holds the result only, in
-``--format text|json|csv`` (``jsonl`` for a sweep and a simulation's history; JSON is strict: non-finite numbers are null);
+``--format text|json|csv`` (``jsonl`` for a sweep and a simulation's history; JSON is strict:
+non-finite numbers are null);
 status lines (progress, ``written: ...``) go to stderr (docs/cli.md).  Errors are one line
 on stderr: exit code 2 for a usage error, 1 for a run that failed (a trim that
 does not converge), 3 for an internal error, 130 when interrupted
