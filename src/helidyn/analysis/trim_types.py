@@ -22,7 +22,13 @@ from helidyn.units import DEG_PER_RAD, FPS_PER_KT
 
 
 class TrimError(ValueError):
-    """A trim request that cannot be met (raised only when asked to)."""
+    """A trim request that cannot be met (raised only when asked to), or a condition that cannot be
+    flown; ``fields`` names the :class:`TrimCondition` fields the message is about (the command line
+    names the options they came from)."""
+
+    def __init__(self, message: str, fields: tuple[str, ...] = ()):
+        super().__init__(message)
+        self.fields = tuple(fields)
 
 
 #: the kind of quantity (:mod:`helidyn.quantity`) of each numeric field of :class:`TrimCondition`
@@ -91,13 +97,15 @@ class TrimCondition:
             read = as_optional_quantity if optional else as_quantity
             object.__setattr__(self, name, read(value, CONDITION_KINDS[name], name, error=TrimError))
         if not isinstance(lateral, str) or lateral not in LATERAL_OPTIONS:
-            raise TrimError(f"lateral = {lateral!r}: allowed {', '.join(repr(o) for o in LATERAL_OPTIONS)}")
+            raise TrimError(
+                f"lateral = {lateral!r}: allowed {', '.join(repr(o) for o in LATERAL_OPTIONS)}", ("lateral",)
+            )
         object.__setattr__(self, "lateral", lateral)
 
     def validate(self):
         def finite(name, v):
             if v is not None and not math.isfinite(float(v)):
-                raise TrimError(f"trim condition {name} = {v!r}: must be a finite number")
+                raise TrimError(f"trim condition {name} = {v!r}: must be a finite number", (name,))
 
         for f in dataclasses.fields(self):
             if f.name != "lateral":
@@ -105,10 +113,13 @@ class TrimCondition:
         if self.airspeed < 0:
             raise TrimError(
                 f"trim condition airspeed = {self.airspeed!r} ft/s: must be >= 0 "
-                "(use sideslip = 180 deg for rearward flight)"
+                "(use sideslip = 180 deg for rearward flight)",
+                ("airspeed",),
             )
         if self.climb_rate is not None and self.flight_path_angle is not None:
-            raise TrimError("give either climb_rate or flight_path_angle, not both")
+            raise TrimError(
+                "give either climb_rate or flight_path_angle, not both", ("climb_rate", "flight_path_angle")
+            )
         if self.climb_rate is not None and self.airspeed == 0.0 and self.climb_rate != 0.0:
             # a vertical climb or descent: no horizontal speed, the airspeed is the climb rate
             return dataclasses.replace(
@@ -121,18 +132,22 @@ class TrimCondition:
             raise TrimError(
                 f"climb rate {self.climb_rate:.4g} ft/s exceeds the airspeed "
                 f"{self.airspeed:.4g} ft/s: the airspeed includes the vertical component "
-                "(a vertical climb or descent: airspeed 0 with the climb rate)"
+                "(a vertical climb or descent: airspeed 0 with the climb rate)",
+                ("climb_rate", "airspeed"),
             )
         if self.turn_rate is not None and self.bank is not None:
-            raise TrimError("give either turn_rate or bank, not both")
+            raise TrimError("give either turn_rate or bank, not both", ("turn_rate", "bank"))
         if self.lateral not in LATERAL_OPTIONS:
-            raise TrimError(f"lateral = {self.lateral!r}: allowed {', '.join(repr(o) for o in LATERAL_OPTIONS)}")
+            raise TrimError(
+                f"lateral = {self.lateral!r}: allowed {', '.join(repr(o) for o in LATERAL_OPTIONS)}", ("lateral",)
+            )
         if self.lateral == "wings_level" and self.bank is not None:
-            raise TrimError("a wings-level trim cannot also prescribe a bank angle")
+            raise TrimError("a wings-level trim cannot also prescribe a bank angle", ("lateral", "bank"))
         if not (math.isfinite(self.altitude) and H_MIN <= self.altitude <= H_MAX):
             raise TrimError(
                 f"altitude {self.altitude:.6g} ft is outside the standard atmosphere's range "
-                f"[{H_MIN:.0f}, {H_MAX:.0f}] ft"
+                f"[{H_MIN:.0f}, {H_MAX:.0f}] ft",
+                ("altitude",),
             )
         return self
 

@@ -185,19 +185,18 @@ def helicopter(args, **kwargs):
 
 
 #: the trim condition's words for its fields -> the option that sets them
-_CONDITION_OPTIONS = (
-    ("airspeed", "speed"),
-    ("altitude", "altitude"),
-    ("climb_rate", "climb"),
-    ("climb rate", "climb"),
-    ("flight_path_angle", "gamma"),
-    ("sideslip", "sideslip"),
-    ("heading", "heading"),
-    ("turn_rate", "turn_rate"),
-    ("bank", "bank"),
-    ("wings-level", "lateral"),
-    ("lateral", "lateral"),
-)
+#: the option (its argparse attribute) each TrimCondition field comes from
+_CONDITION_OPTIONS = {
+    "airspeed": "speed",
+    "altitude": "altitude",
+    "climb_rate": "climb",
+    "flight_path_angle": "gamma",
+    "sideslip": "sideslip",
+    "heading": "heading",
+    "turn_rate": "turn_rate",
+    "bank": "bank",
+    "lateral": "lateral",
+}
 
 
 def condition(args):
@@ -210,9 +209,7 @@ def condition(args):
         return cond.validate()
     except ValueError as exc:
         msg = str(exc)
-        head = msg.split(":", 1)[0]
-        found = sorted((head.find(word), attr) for word, attr in _CONDITION_OPTIONS if word in head)
-        names = list(dict.fromkeys(attr for _, attr in found))
+        names = [_CONDITION_OPTIONS[f] for f in getattr(exc, "fields", ()) if f in _CONDITION_OPTIONS]
         given = ", ".join(f"--{a.replace('_', '-')} {getattr(args, a)}" for a in names if getattr(args, a, None))
         raise CliError(f"{given}: {msg}" if given else msg) from None
 
