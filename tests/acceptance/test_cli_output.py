@@ -252,6 +252,19 @@ def test_study_run_and_summary_print_json(run, tmp_path):
     assert strict_loads(r.stdout)["output_dir"] == str(out)
 
 
+def test_study_run_streams_json_lines(run, tmp_path):
+    """``study run --format jsonl``: a progress record as cases are saved, then the outcome; all strict."""
+    pytest.importorskip("pyarrow")
+    out = tmp_path / "sj"
+    r = run("study", "run", "example", "--output", out, "--workers", "0", "--max-cases", "3", "--batch-size", "1",
+            "--format", "jsonl")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    lines = [strict_loads(line) for line in r.stdout.splitlines()]
+    progress = [x for x in lines if x["event"] == "progress"]
+    assert lines[-1]["event"] == "end" and lines[-1]["n_done"] == 3 and len(progress) >= 3
+    assert [x["computed"] for x in progress][:3] == [1, 2, 3] and progress[-1]["total"] == lines[-1]["n_cases"]
+
+
 # ----------------------------------------------------------------------------- one output style
 def test_csv_headers_are_unique_and_carry_their_units(run, tmp_path):
     from helidyn.analysis.sweep import COLUMNS

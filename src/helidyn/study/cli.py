@@ -6,7 +6,7 @@ import errno
 import sys
 from pathlib import Path
 
-from helidyn.cli.common import emit_json, writable_directory
+from helidyn.cli.common import emit_json, emit_jsonl, writable_directory
 from helidyn.study.errors import StudyError
 from helidyn.study.executors import _check_where
 from helidyn.study.run import StudyRun, _SigTerm, resume_study, run_study
@@ -58,6 +58,13 @@ def _print_run(run: StudyRun):
         print("summary files: " + ", ".join(run.summary.files))
 
 
+def _progress_lines(p, final=False):
+    """``--format jsonl``: a progress record on stdout each time the study reports (a batch saved)."""
+    import dataclasses
+
+    emit_jsonl({"event": "progress", **dataclasses.asdict(p)})
+
+
 def main(argv=None) -> int:
     """``helidyn study run FILE | resume DIR | summary DIR``; returns the exit code.
 
@@ -75,6 +82,8 @@ def main(argv=None) -> int:
                 s = summarize(args.dir)
             if args.format == "json":
                 emit_json(_summary_document(s))
+            elif args.format == "jsonl":
+                emit_jsonl(_summary_document(s))
             elif not args.quiet:
                 print(s.text)
                 print("summary files: " + ", ".join(s.files))
@@ -89,7 +98,7 @@ def main(argv=None) -> int:
             workers=args.workers,
             batch_size=args.batch_size,
             max_cases=args.max_cases,
-            progress=not args.quiet,
+            progress=_progress_lines if args.format == "jsonl" else not args.quiet,
         )
         if args.action == "run":
             st = load_study(args.file)
@@ -100,7 +109,7 @@ def main(argv=None) -> int:
                 print(
                     f"study {st.name!r}: {st.n_cases} cases in {groups} group{'s' if groups != 1 else ''}; "
                     f"output {out_dir}",
-                    file=sys.stderr if args.format == "json" else sys.stdout,
+                    file=sys.stderr if args.format in ("json", "jsonl") else sys.stdout,
                 )
             run = run_study(st, out_dir, overwrite=args.overwrite, **kw)
         else:
@@ -108,6 +117,8 @@ def main(argv=None) -> int:
             run = resume_study(args.dir, retry_failed=args.retry_failed, **kw)
         if args.format == "json":
             emit_json(_run_document(run))
+        elif args.format == "jsonl":
+            emit_jsonl({"event": "end", **_run_document(run)})
         elif not args.quiet:
             _print_run(run)
         return 0

@@ -79,9 +79,10 @@ def add_arguments(ap) -> None:
     def common(p):
         p.add_argument(
             "--format",
-            choices=("text", "json"),
+            choices=("text", "json", "jsonl"),
             default="text",
-            help="what stdout gets: text, or the outcome as one strict JSON document (status lines go to stderr)",
+            help="what stdout gets: text, the outcome as one strict JSON document, or jsonl (run, resume: a "
+            "progress line as each batch of cases is saved, then the outcome; status lines go to stderr)",
         )
         p.add_argument("--quiet", action="store_true", help="print nothing but errors")
 
