@@ -223,16 +223,16 @@ class Envelope:
         }
 
 
-@njit
+@njit(inline="always")
 def lowest_point_depth(x, prm):
     """How far (ft, positive down) the lowest contact point is below the terrain at ``P_GROUND_ELEV``
     (negative: its height above it)."""
     q0, q1, q2, q3 = x[X_Q0], x[X_Q1], x[X_Q2], x[X_Q3]
-    nq = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
+    inv = 1.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
     # the last row of the body-to-NED direction cosines (helidyn.model.rigid_body.dcm_elements)
-    c20 = 2.0 * (q1 * q3 - q0 * q2) / nq
-    c21 = 2.0 * (q2 * q3 + q0 * q1) / nq
-    c22 = (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) / nq
+    c20 = 2.0 * (q1 * q3 - q0 * q2) * inv
+    c21 = 2.0 * (q2 * q3 + q0 * q1) * inv
+    c22 = (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * inv
     deepest = -np.inf
     for k in range(4):
         d = c20 * prm[P_CP0_X + 3 * k] + c21 * prm[P_CP0_Y + 3 * k] + c22 * prm[P_CP0_Z + 3 * k]
@@ -241,19 +241,21 @@ def lowest_point_depth(x, prm):
     return x[X_ZD] + deepest + prm[P_GROUND_ELEV]
 
 
-@njit
+@njit(inline="always")  # in every step of every loop: inlined, a few comparisons and one dot product
 def envelope_check(x, diag, prm, lim):
     """0 (:data:`INSIDE`) if state ``x`` is inside the envelope ``lim`` (:meth:`Envelope.array`), else
     the code of the first limit it is beyond.  ``diag`` holds the model's loads at ``x`` (the first
     evaluation of the step: :func:`~helidyn.model.assembly.derivatives_state` fills them), from
     which the shaft-normal load factor is read as the ``nz`` output defines it."""
-    nz = -diag[D_TOTAL + 2] / (prm[P_MASS] * prm[P_G])
+    # the load factor -Z / (m g) against its limits, compared as forces (no division)
+    fz, weight = -diag[D_TOTAL + 2], prm[P_MASS] * prm[P_G]
+    nz_high, nz_low = fz > lim[EV_NZ_MAX] * weight, fz < lim[EV_NZ_MIN] * weight
     if lim[EV_GROUND] > 0.5:
         contact = prm[P_GROUND_ON] > 0.5
         depth = lowest_point_depth(x, prm)
         if depth > (lim[EV_PENETRATION] if contact else 0.0):
             return GROUND_IMPACT
-        if contact and depth > 0.0 and (nz > lim[EV_NZ_MAX] or nz < lim[EV_NZ_MIN]):
+        if contact and depth > 0.0 and (nz_high or nz_low):
             return GROUND_IMPACT  # on the skids beyond the load factor limits: a crash, not a manoeuvre
     h = -x[X_ZD]
     if h < lim[EV_H_MIN]:
@@ -269,9 +271,9 @@ def envelope_check(x, diag, prm, lim):
     if abs(x[X_U]) + abs(x[X_V]) + abs(x[X_W]) > lim[EV_AIRSPEED_MAX]:  # cheap test first
         if mean_air_speed(x, prm) > lim[EV_AIRSPEED_MAX]:
             return AIRSPEED_HIGH
-    if nz > lim[EV_NZ_MAX]:
+    if nz_high:
         return LOAD_FACTOR_HIGH
-    if nz < lim[EV_NZ_MIN]:
+    if nz_low:
         return LOAD_FACTOR_LOW
     rmax = lim[EV_RATE_MAX]
     if abs(x[X_P]) > rmax:
