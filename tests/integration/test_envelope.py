@@ -26,6 +26,7 @@ from helidyn.model.indices import (
     P_MASS,
     P_OMEGA0,
     P_RPM_MODE,
+    P_WIND_N,
     U_COL,
     X_OMEGA,
     X_P,
@@ -92,6 +93,13 @@ def test_each_limit_gives_its_code(tr500):
     x0[X_U + 1 : X_U + 3] = 0.0  # v = w = 0
     assert at(X_U, 300 * FPS_PER_KT * (1 + 1e-6)) == ev.AIRSPEED_HIGH
     assert at(X_U, 300 * FPS_PER_KT * (1 - 1e-6)) == ev.INSIDE
+    # at rest in a 310 kt wind (an air speed of 310 kt, a body velocity of zero): beyond the limit
+    still = x0.copy()
+    still[X_U : X_U + 3] = 0.0
+    windy = prm.copy()
+    windy[P_WIND_N] = 310 * FPS_PER_KT
+    assert _code(still, windy, Envelope(ground=False).array(), u) == ev.AIRSPEED_HIGH
+    assert _code(still, prm, Envelope(ground=False).array(), u) != ev.AIRSPEED_HIGH
     x0 = tr500.x.copy()
     # altitude: the atmosphere's range (ground off for the lower end)
     x = x0.copy()

@@ -51,6 +51,9 @@ from helidyn.model.indices import (
     P_MASS,
     P_OMEGA0,
     P_RPM_MODE,
+    P_WIND_D,
+    P_WIND_E,
+    P_WIND_N,
     X_OMEGA,
     X_P,
     X_Q,
@@ -268,7 +271,10 @@ def envelope_check(x, diag, prm, lim):
             return ROTOR_OVERSPEED
         if ratio < lim[EV_OMEGA_MIN]:
             return ROTOR_UNDERSPEED
-    if abs(x[X_U]) + abs(x[X_V]) + abs(x[X_W]) > lim[EV_AIRSPEED_MAX]:  # cheap test first
+    # a cheap bound first: |V - W| <= the sums of the components' magnitudes (the body velocity and
+    # the mean wind, whose magnitude does not depend on the axes)
+    bound = abs(x[X_U]) + abs(x[X_V]) + abs(x[X_W]) + abs(prm[P_WIND_N]) + abs(prm[P_WIND_E]) + abs(prm[P_WIND_D])
+    if bound > lim[EV_AIRSPEED_MAX]:
         if mean_air_speed(x, prm) > lim[EV_AIRSPEED_MAX]:
             return AIRSPEED_HIGH
     if nz_high:
