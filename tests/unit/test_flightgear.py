@@ -637,3 +637,54 @@ def test_module_documents_flightgear_command_line():
     assert "--native-fdm=socket,in,60,,5550,udp" in doc
     assert "--fdm=external" in doc
     assert f"--native-ctrls=socket,out,60,127.0.0.1,{fg.DEFAULT_CTRLS_PORT},udp" in doc
+
+
+# --- gear units (skid contact), the time fields, the rotor file ------------------------
+
+
+def test_fdm_gear_units_weight_on_wheels():
+    state = fg.FDMState(wow=(True, False), gear_compression=(0.25, 0.0))
+    got = read_fields(FDM_OFFSETS, fg.encode_fdm(state, ORIGIN))
+    assert got["num_wheels"] == 2  # FlightGear copies units i < num_wheels to /gear/gear[i]
+    assert got["wow"] == (1, 0, 0)
+    assert got["gear_pos"] == (1.0, 1.0, 0.0)  # skids: always down
+    assert got["gear_compression"] == (0.25, 0.0, 0.0)
+    # no gear units: FlightGear's /gear is left alone
+    none = read_fields(FDM_OFFSETS, fg.encode_fdm(fg.FDMState(), ORIGIN))
+    assert none["num_wheels"] == 0 and none["wow"] == (0, 0, 0) and none["gear_pos"] == (0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"wow": (True,) * 4}, "at most 3"),
+        ({"wow": (True, True), "gear_compression": (0.1,)}, "1 values for 2 gear units"),
+        ({"wow": (True,), "gear_compression": (float("nan"),)}, "gear_compression"),
+    ],
+)
+def test_fdm_gear_units_refused(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        fg.encode_fdm(fg.FDMState(**kwargs), ORIGIN)
+
+
+def test_fdm_time_fields():
+    got = read_fields(FDM_OFFSETS, fg.encode_fdm(fg.FDMState(cur_time=2**32 - 1, warp=-(2**31)), ORIGIN))
+    assert (got["cur_time"], got["warp"]) == (2**32 - 1, -(2**31))
+
+
+def test_rotor_config_file(tmp_path, capsys):
+    import xml.etree.ElementTree as ET
+
+    from helidyn.io.flightgear import fgconfig
+
+    root = ET.fromstring(fg.rotor_properties_xml())
+    assert root.tag == "PropertyList"
+    script = root.find("nasal/helidyn_rotor/script").text
+    # copies engine 0's rpm (where the packet puts the rotor speed) to the rotor properties
+    assert 'getprop("/engines/engine[0]/rpm")' in script and '"/rpm"' in script and "position-deg" in script
+    assert len(root.findall("nasal")) == 1  # FlightGear loads only /nasal[0]
+    path = tmp_path / "rotor.xml"
+    assert fgconfig.main([str(path)]) == 0 and path.read_text() == fg.rotor_properties_xml()
+    assert fgconfig.main([str(tmp_path / "missing" / "rotor.xml")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and err[-1].startswith("helidyn.io.flightgear.fgconfig: cannot write")

@@ -35,6 +35,9 @@ FlightGear has no standard port for it::
     fgfs --fdm=external --native-fdm=socket,in,60,,5550,udp \\
          --native-ctrls=socket,out,60,127.0.0.1,5551,udp
 
+For a helicopter's rotor tachometer and turning blades add ``--config=FILE`` with the file
+of :mod:`helidyn.io.flightgear.fgconfig` (the packet has no rotor field).
+
 Then, in the simulation::
 
     sender = FlightGearSender(port=5550, origin=GeodeticOrigin(37.6189, -122.3750, 13.0))
@@ -46,12 +49,14 @@ Then, in the simulation::
 
 from __future__ import annotations
 
+from helidyn.io.flightgear.fgconfig import rotor_properties_xml
 from helidyn.io.flightgear.net_ctrls import CTRLS_FORMAT, CTRLS_SIZE, CTRLS_VERSION, FGControls, decode_ctrls
 from helidyn.io.flightgear.net_fdm import (
     AGL_UNKNOWN_M,
     FDM_FORMAT,
     FDM_SIZE,
     FDM_VERSION,
+    MAX_GEAR_UNITS,
     FDMState,
     PacketError,
     decode_fdm,
@@ -70,6 +75,7 @@ __all__ = [
     "DEFAULT_FDM_PORT",
     "DEFAULT_CTRLS_PORT",
     "AGL_UNKNOWN_M",
+    "MAX_GEAR_UNITS",
     "PacketError",
     "GeodeticOrigin",
     "DEFAULT_ORIGIN",
@@ -82,4 +88,5 @@ __all__ = [
     "decode_ctrls",
     "FlightGearSender",
     "ControlsReceiver",
+    "rotor_properties_xml",
 ]

@@ -10,10 +10,24 @@ FlightGear checks the version word of every FDM packet. If it logs "version mism
 read 402653184 need 24", the packet reached it in little-endian order: 402653184 is 24
 with its bytes swapped. Packets from :func:`encode_fdm` are always big-endian.
 
-Limitations: the FDM packet has no rotor fields beyond ``rpm[0]``, so there is no blade
-flapping. Control surfaces (``elevator`` ... ``spoilers``) are sent as zero. Send rate is
-the caller's business: sending every integration step is harmless but wasteful, so
-decimate to about the FlightGear rate.
+Where FlightGear puts the fields (its receiver, ``FGNetFDM2Props``, checked against a running
+FlightGear 2020.3 by ``make test-flightgear``): the position to ``/position/latitude-deg``,
+``longitude-deg`` and ``altitude-ft``; ``agl`` to ``/position/altitude-agl-ft`` unless it is
+:data:`AGL_UNKNOWN_M`; the attitude to ``/orientation/roll-deg``, ``pitch-deg`` and
+``heading-deg``; the velocities to ``/velocities/speed-north-fps`` (``-east-``, ``-down-``),
+``uBody-fps`` (``v``, ``w``) and ``vertical-speed-fps``; the accelerations to
+``/accelerations/pilot/x-accel-fps_sec`` (``y``, ``z``); engine ``i < num_engines`` to
+``/engines/engine[i]/rpm`` and ``running``; gear unit ``i < num_wheels`` to
+``/gear/gear[i]/wow``, ``position-norm`` and ``compression-norm``.  ``cur_time`` and ``warp``
+are read but ignored (the code that would use them is commented out in FlightGear), and so is
+``visibility``.
+
+Limitations: the FDM packet has no rotor fields; nothing in it reaches ``/rotors/main/rpm``,
+which FlightGear's helicopter instruments and rotor animations read, so the rotor speed rides
+in engine 0's ``rpm`` (:mod:`helidyn.io.flightgear.fgconfig` writes the FlightGear file that carries it over).
+There is no blade flapping. Control surfaces (``elevator`` ... ``spoilers``) are sent as zero.
+Send rate is the caller's business: sending every integration step is harmless but wasteful,
+so decimate to about the FlightGear rate.
 """
 
 from __future__ import annotations
@@ -33,6 +47,7 @@ __all__ = [
     "FDM_SIZE",
     "FDM_FORMAT",
     "AGL_UNKNOWN_M",
+    "MAX_GEAR_UNITS",
     "PacketError",
     "FDMState",
     "encode_fdm",
@@ -44,6 +59,10 @@ AGL_UNKNOWN_M = -9999.0
 
 FlightGear's receiver computes AGL from its own terrain when ``agl <= -9000``.
 """
+
+
+MAX_GEAR_UNITS = 3
+"""Gear units the FDM packet can describe (``FG_MAX_WHEELS``); a skid gear uses two."""
 
 
 class PacketError(ValueError):
@@ -202,13 +221,20 @@ class FDMState:
         Specific force (what an accelerometer reads) at the pilot station, body axes,
         ft/s^2. In steady level flight ``az`` is about -32.17.
     rotor_rpm : float
-        Main-rotor speed, rev/min. It is sent as engine 0's ``rpm[0]``, the only rotor
-        field in the packet.
+        Main-rotor speed, rev/min. It is sent as engine 0's ``rpm[0]``
+        (``/engines/engine[0]/rpm`` in FlightGear): the packet has no rotor field.
     climb_rate_fps : float or None
         Rate of climb, ft/s. ``None`` sends ``-v_down_fps``.
     agl_ft : float or None
         Height of the c.g. above ground, ft, sent in m. ``None`` sends
         :data:`AGL_UNKNOWN_M`, so FlightGear computes AGL from its own terrain.
+    wow : tuple of bool
+        Weight on wheels of each gear unit (at most :data:`MAX_GEAR_UNITS`); its length is
+        the packet's ``num_wheels``. Each listed unit is sent as down (``gear_pos`` 1).
+        Empty (the default): no gear in the packet, and FlightGear's ``/gear`` is left alone.
+    gear_compression : tuple of float or None
+        Compression of each gear unit, 0..1 (``compression-norm``); ``None`` sends 0 for
+        every unit of ``wow``.
     engine_running : bool
         Engine 0 state: True sends 2 (running), False sends 0 (off).
     visibility_m : float
@@ -219,9 +245,10 @@ class FDMState:
     slip_deg : float
         Slip-ball deflection, deg.
     cur_time : int
-        Unix time, s, 0..2^32-1. FlightGear ignores it.
+        Unix time of the state, s, 0..2^32-1. FlightGear reads it and ignores it.
     warp : int
-        Time offset, s. FlightGear ignores it.
+        Offset of the simulation's clock from ``cur_time``, s. FlightGear reads it and
+        ignores it.
     """
 
     north_ft: float = 0.0
@@ -252,6 +279,8 @@ class FDMState:
     visibility_m: float = 25000.0
     stall_warning: float = 0.0
     slip_deg: float = 0.0
+    wow: tuple[bool, ...] = ()
+    gear_compression: tuple[float, ...] | None = None
     cur_time: int = 0
     warp: int = 0
 
@@ -259,8 +288,9 @@ class FDMState:
 def encode_fdm(state: FDMState, origin: GeodeticOrigin = DEFAULT_ORIGIN) -> bytes:
     """Encode ``state`` as a 408-byte FGNetFDM v24 packet in network byte order.
 
-    Fields the state does not describe (fuel, gear, surfaces, engines 1-3) are zero.
-    ``num_engines`` is 1, ``num_tanks`` and ``num_wheels`` are 0.
+    Fields the state does not describe (fuel, surfaces, engines 1-3, gear units beyond
+    ``wow``) are zero. ``num_engines`` is 1, ``num_tanks`` 0 and ``num_wheels`` the length
+    of ``wow``.
 
     Raises
     ------
@@ -272,6 +302,15 @@ def encode_fdm(state: FDMState, origin: GeodeticOrigin = DEFAULT_ORIGIN) -> byte
     lon, lat, alt_m = ned_to_geodetic(state.north_ft, state.east_ft, state.down_ft, origin)
     climb = -state.v_down_fps if state.climb_rate_fps is None else state.climb_rate_fps
     agl_m = AGL_UNKNOWN_M if state.agl_ft is None else state.agl_ft * FT_TO_M
+    n_gear = len(state.wow)
+    if n_gear > MAX_GEAR_UNITS:
+        raise ValueError(f"encode_fdm: field 'wow' has {n_gear} gear units; the packet holds at most {MAX_GEAR_UNITS}")
+    comp = (0.0,) * n_gear if state.gear_compression is None else tuple(state.gear_compression)
+    if len(comp) != n_gear:
+        raise ValueError(
+            f"encode_fdm: field 'gear_compression' has {len(comp)} values for {n_gear} gear units in 'wow'"
+        )
+    pad = (0,) * (MAX_GEAR_UNITS - n_gear)
     values: dict[str, Any] = {
         "version": FDM_VERSION,
         "longitude": lon,
@@ -302,6 +341,10 @@ def encode_fdm(state: FDMState, origin: GeodeticOrigin = DEFAULT_ORIGIN) -> byte
         "num_engines": 1,
         "eng_state": (2 if state.engine_running else 0, 0, 0, 0),
         "rpm": (state.rotor_rpm, 0.0, 0.0, 0.0),
+        "num_wheels": n_gear,
+        "wow": tuple(1 if w else 0 for w in state.wow) + pad,
+        "gear_pos": (1.0,) * n_gear + pad,
+        "gear_compression": comp + pad,
         "cur_time": state.cur_time,
         "warp": state.warp,
         "visibility": state.visibility_m,
