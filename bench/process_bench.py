@@ -108,9 +108,20 @@ def bench_processes(rows, details, reps, Row, rate_row, time_row, section):
         # warm the cache and the file system once (untimed)
         _timed(helidyn + ["simulate", "--speed", "60kt", "--duration", "1s", "--quiet"], work)
 
+        from helidyn import _jit
+
+        aot = _jit.aot_path()
+        core = (
+            "the ahead-of-time core"
+            if aot and os.path.exists(aot) and os.environ.get("HELIDYN_AOT", "") != "0"
+            else "the JIT (no ahead-of-time core built)"
+        )
+
         def sim_rows(key, extra_args, jsb_mode, target, floor, seconds=SIM_SECONDS):
             cmd = helidyn + ["simulate", "--speed", "60kt", "--duration", f"{seconds:g}s", "--quiet"] + extra_args
             times, runs = _repeat(cmd, work, n)
+            if core.startswith("the ahead"):  # the same command on the JIT, as before the module existed
+                jit_times, _ = _repeat(cmd, work, n, dict(os.environ, HELIDYN_AOT="0"))
             codes = {r[1] for r in runs}
             completed = codes == {0}  # a run that ended early (ground, envelope) times the wrong thing
             csv = work / "out" / "simulate" / "simulation.csv"
@@ -123,9 +134,19 @@ def bench_processes(rows, details, reps, Row, rate_row, time_row, section):
                 "sim s / wall s",
                 note=f"whole process, exit {sorted(codes)}"
                 + ("" if completed else " (NOT completed: the run ended early, the row is invalid)")
-                + f"; CSV {size:.0f} MB (every step, all columns)",
+                + f"; CSV {size:.0f} MB (every step, all columns); on {core}",
             )
             rows.append(h)
+            if core.startswith("the ahead"):
+                rows.append(
+                    rate_row(
+                        f"proc_{key}_helidyn_jit",
+                        "  (reference) the same with HELIDYN_AOT=0: on the JIT (numba's import and cache load)",
+                        jit_times,
+                        seconds,
+                        "sim s / wall s",
+                    )
+                )
             info[key] = {"helidyn_seconds": times, "csv_mb": size}
             if not have_jsb:
                 return

@@ -21,6 +21,15 @@ the studies or the docs keeps the compiled model (tests/unit/test_architecture.p
 checks that compiled code lives in CORE and imports only from it).
 ``HELIDYN_CACHE_DIR`` overrides the parent directory (default: ``$XDG_CACHE_HOME/helidyn`` or ``~/.cache/helidyn``).
 A compilation (a cache miss) can be announced: :func:`announce_compilation`.
+
+The entry points a single-vehicle command calls from Python (the derivative, the simulation loop,
+the CSV encoder; each marked :func:`entry` with its signature) are also compiled ahead of time into
+one extension module, :mod:`helidyn.aot` (``python -m helidyn.warm`` builds it beside numba's cache,
+in ``aot-<core hash>-np<NumPy version>``).  A command that needs nothing else calls
+:func:`ahead_of_time` before it imports the core: with the module built for this source, the
+process then never imports numba (0.3-0.5 s) nor loads its cache (0.5 s more for four entry
+points): the entry points are the module's functions, bit for bit the same machine code as the
+JIT's, and every other core function runs as plain Python.  ``HELIDYN_AOT=0`` turns it off.
 """
 
 from __future__ import annotations
@@ -63,6 +72,9 @@ def _cache_dir() -> str:
 _cache = ...
 
 _nb = None  # numba, once loaded (see _load_numba)
+_aot = None  # the ahead-of-time compiled entry points (an extension module), once loaded (ahead_of_time)
+#: the entry points marked by :func:`entry` in this process: export name -> (function, signature, serial)
+ENTRY_POINTS: dict = {}
 _compiled = 0  # functions handed to numba so far
 _on_compile = None  # announce_compilation's callback
 _announcer = None  # its numba event listener, once registered
@@ -163,6 +175,83 @@ def interpret() -> bool:
         return False
     DISABLED = True
     return True
+
+
+def export_name(func) -> str:
+    """The name of a core function in the ahead-of-time module: its module and name
+    (``integrate_loop__run_chunk`` for :func:`helidyn.integrate.loop.run_chunk`)."""
+    f = getattr(func, "py_func", func)
+    return f"{f.__module__.removeprefix('helidyn.').replace('.', '_')}__{f.__name__}"
+
+
+def aot_path() -> str | None:
+    """Where the ahead-of-time module for this source, this Python and this NumPy lives (None when
+    the compiler is off).  The directory is named like numba's cache (the hash of the core's source)
+    plus the NumPy version, whose C interface the module was built against."""
+    import sysconfig
+
+    import numpy
+
+    cache = _cache_dir_now()
+    if cache is None:
+        return None
+    base, name = os.path.split(cache)
+    folder = name.replace("numba-", "aot-", 1) + f"-np{numpy.__version__}"
+    return os.path.join(base, folder, "helidyn_core" + (sysconfig.get_config_var("EXT_SUFFIX") or ".so"))
+
+
+def ahead_of_time() -> bool:
+    """Run this process on the ahead-of-time compiled entry points; True if it will.
+
+    Only before the first core module is imported, with ``HELIDYN_AOT`` not ``0`` and the module of
+    :func:`aot_path` built (``python -m helidyn.warm``); otherwise False and nothing changes (the
+    JIT as before).  With it the compiler is off for the rest of the process (numba is never
+    imported): the functions marked :func:`entry` are the module's, the other core functions plain
+    Python.  For commands whose compiled work is these entry points only (``helidyn simulate``,
+    ``helidyn trim``); a batch (``prange`` over vehicles) needs the JIT.
+    """
+    global DISABLED, _aot
+    if _aot is not None:
+        return True
+    if DISABLED or _nb is not None or _compiled or os.environ.get("HELIDYN_AOT", "") == "0":
+        return False
+    path = aot_path()
+    if path is None or not os.path.exists(path):
+        return False
+    import importlib.machinery
+    import importlib.util
+
+    try:
+        loader = importlib.machinery.ExtensionFileLoader("helidyn_core", path)
+        spec = importlib.util.spec_from_file_location("helidyn_core", path, loader=loader)
+        module = importlib.util.module_from_spec(spec)
+        loader.exec_module(module)
+    except (ImportError, OSError):  # a module the loader refuses (another build of Python): the JIT
+        return False
+    _aot = module
+    DISABLED = True
+    return True
+
+
+def entry(signature, *, serial=False):
+    """Mark a compiled core function that Python code calls as an entry point of the ahead-of-time
+    module, with its numba ``signature`` (C-contiguous arrays: ``float64[::1]``).
+
+    Put above ``@njit``.  In a process on the ahead-of-time module (:func:`ahead_of_time`) the name
+    becomes the module's function; otherwise the function is registered in :data:`ENTRY_POINTS`
+    (for :mod:`helidyn.aot`) and returned unchanged.  ``serial``: the function is compiled with
+    ``parallel=True``, which a module compiled ahead of time cannot use: it is built from the plain
+    Python function, where ``prange`` is ``range``.
+    """
+
+    def wrap(f):
+        name = export_name(f)
+        if _aot is not None:
+            return getattr(_aot, name, f)
+        ENTRY_POINTS[name] = (f, signature, serial)
+        return f
+
+    return wrap
 
 
 def announce_compilation(callback):

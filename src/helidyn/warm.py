@@ -8,11 +8,14 @@ this process: the derivative (trims and linear models through the Python API), t
 simulation loop (``helidyn simulate``, the report, with and without turbulence), the CSV encoder of
 the history files, the Dryden generator's own step (the real-time loop), the batch with and without
 outputs (studies), and the RK4 step of the real-time loop (``helidyn fly``).  What is cached
-already is loaded, not compiled again (a second or two).
+already is loaded, not compiled again (a second or two).  Then :mod:`helidyn.aot` builds the
+ahead-of-time module of the single-vehicle entry points from that cache (10-20 s, once per version
+of the core), so that ``helidyn simulate`` and ``helidyn trim`` start without numba.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -64,8 +67,18 @@ def main() -> int:
         return 0
     from helidyn.cli.main import announcer
 
-    seconds = warm(announcer())
+    seconds = warm(announcer(hint=False))
     print(f"helidyn: the compiled model is ready in {_jit.CACHE_DIR} ({seconds:.1f} s)")
+    path = _jit.aot_path()
+    if path is not None and os.path.exists(path) and os.environ.get("HELIDYN_AOT", "") != "0":
+        print(f"helidyn: the ahead-of-time core is ready in {path}")
+    elif os.environ.get("HELIDYN_AOT", "") != "0":
+        from helidyn.aot import build
+
+        t0 = time.perf_counter()
+        built = build(log=lambda msg: print(f"helidyn: ahead-of-time core {msg}; the commands use the JIT"))
+        if built is not None:
+            print(f"helidyn: the ahead-of-time core is ready in {built} ({time.perf_counter() - t0:.1f} s)")
     return 0
 
 

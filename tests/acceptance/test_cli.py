@@ -393,9 +393,15 @@ def test_simulate_loads_no_scipy_matplotlib_pandas_dask_beyond_what_numba_import
         check=True,
     )
     numba_alone = set(json.loads(r.stdout))
-    mods = _program_modules(tmp_path, "simulate", "--speed", "60kt", "--duration", "0.2s", "--quiet")
+    args = ("simulate", "--speed", "60kt", "--duration", "0.2s", "--quiet")
+    mods = _program_modules(tmp_path, *args, env={"HELIDYN_AOT": "0"})  # the JIT
     assert "numba" in mods
     assert not _top(mods - numba_alone, HEAVY)
+    from helidyn import _jit
+
+    aot = _jit.aot_path()
+    if aot is not None and Path(aot).exists():  # on the ahead-of-time core (helidyn.aot): not even numba
+        assert not _top(_program_modules(tmp_path, *args), HEAVY + ("numba",))
 
 
 @pytest.mark.subprocess

@@ -11,7 +11,8 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_matplotlib_is_the_plot_extra_not_a_core_dependency():
     meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     names = [d.split(">")[0].split("[")[0].strip().lower() for d in meta["dependencies"]]
-    assert names == ["numpy", "scipy", "numba", "shtab"]  # shtab: shell completion, pure Python, 40 kB
+    # shtab: shell completion, pure Python, 40 kB; setuptools: numba.pycc builds the ahead-of-time core with it
+    assert names == ["numpy", "scipy", "numba", "shtab", "setuptools"]
     extras = meta["optional-dependencies"]
     assert extras["plot"] == ["matplotlib>=3.7"]
     for extra in ("test", "study"):  # the test suite and the studies' summary plots draw figures

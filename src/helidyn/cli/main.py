@@ -151,10 +151,14 @@ def main(argv=None, *, program=False) -> int:
     is announced on stderr, with the time it took.
 
     ``program=True`` (from :func:`program` only): this process is the ``helidyn`` program and will
-    end with the command, so the command may choose how the model runs in it: a command whose work
-    is a few hundred model evaluations (``interpreted(args)`` of its module true: trim, linearize,
-    modes, a short sweep) runs the model as plain Python, without loading numba, unless
-    ``HELIDYN_NO_JIT`` is set (``0``: compiled, ``1``: plain Python, for every command).
+    end with the command, so the command may choose how the model runs in it.  A command whose
+    compiled work is the single-vehicle entry points only (``ahead_of_time(args)`` of its module
+    true: simulate, trim, linearize, modes, sweep) runs on the module compiled ahead of time
+    (:func:`helidyn._jit.ahead_of_time`) when it is built, without importing numba; otherwise a
+    command whose work is a few hundred model evaluations (``interpreted(args)`` true: trim,
+    linearize, modes, a short sweep) runs the model as plain Python, without loading numba.
+    ``HELIDYN_NO_JIT`` set overrides both (``0``: the JIT, ``1``: plain Python, for every command);
+    ``HELIDYN_AOT=0`` turns the ahead-of-time module off.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     from helidyn import _jit
@@ -184,10 +188,11 @@ def program() -> int:
     return code
 
 
-def announcer(stream=None):
+def announcer(stream=None, hint=True):
     """A callback for :func:`helidyn._jit.announce_compilation` that prints to stderr: one line as the
     first compilation starts, then one per compiled entry point with the time it took, so the wait
-    after an install is never silent (a load from the cache prints nothing)."""
+    after an install is never silent (a load from the cache prints nothing).  ``hint``: the first line
+    names ``python -m helidyn.warm`` (not when warm itself compiles)."""
     started = False
 
     def announce(name, seconds):
@@ -197,7 +202,13 @@ def announcer(stream=None):
             started = True
             print(
                 "helidyn: compiling the model for this machine (the first run after an install or an upgrade, "
-                "about a minute; cached afterwards) ...",
+                "about a minute; cached afterwards"
+                + (
+                    "; `python -m helidyn.warm` compiles it ahead, with the faster-starting ahead-of-time core"
+                    if hint
+                    else ""
+                )
+                + ") ...",
                 file=out,
                 flush=True,
             )
@@ -213,10 +224,13 @@ def _run(argv, program=False):
         return study.run(argv)
     args = build_parser().parse_args(_join_negative_values(argv))
     if program and not os.environ.get("HELIDYN_NO_JIT"):  # unset or empty: the command chooses
-        interpreted = getattr(sys.modules[args.func.__module__], "interpreted", None)
-        if interpreted is not None and interpreted(args):
-            from helidyn import _jit
+        from helidyn import _jit
 
+        command = sys.modules[args.func.__module__]
+        ahead, interpreted = getattr(command, "ahead_of_time", None), getattr(command, "interpreted", None)
+        if ahead is not None and ahead(args) and _jit.ahead_of_time():
+            pass  # the entry points compiled ahead of time; numba is never imported
+        elif interpreted is not None and interpreted(args):
             _jit.interpret()
     from helidyn.config.loader import ConfigError
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from helidyn._jit import njit
+from helidyn._jit import entry, njit
 from helidyn.environment.dryden_filter import (
     dryden_discrete_cholesky,
     dryden_initial_state,
@@ -94,6 +94,18 @@ def _turbulence(v, h, tcfg, trow, ts, Phi, G, C, key, noise, npos, tx, tn, gust)
 
 # fastmath off: the RK4 arithmetic exactly as numpy does it (helidyn.integrate.rk4.rk4); nogil: the
 # history writer (helidyn.sim.output) encodes the previous block meanwhile
+_A1, _A2, _I1 = "float64[::1]", "float64[:, ::1]", "int64[::1]"
+#: run_chunk's signature in the ahead-of-time module (the argument kinds in order)
+_RUN_CHUNK = "UniTuple(int64, 5)({})".format(
+    ", ".join(
+        [_A1, _A2, _A1, "float64"]
+        + ["int64"] * 4
+        + [_A1, _A1, _I1, _I1, _A1, _I1, _A1, _A1, _A1, _A1, _A2, _A2, _A2, _A1, _A2, _A2, _A2, _A2, _I1, _A2, _A1, _A1]
+    )
+)
+
+
+@entry(_RUN_CHUNK)
 @njit(nrt=True, fastmath=False, nogil=True)
 def run_chunk(
     x,

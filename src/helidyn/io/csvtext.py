@@ -57,9 +57,11 @@ value.  With ``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
-from helidyn._jit import DISABLED, _numba, njit
+from helidyn._jit import DISABLED, _numba, entry, njit
 
 prange = range if _numba is None else _numba.prange
 
@@ -365,6 +367,7 @@ def _put_value(buf, p, x):
     return _put_decimal(buf, p, f, e)
 
 
+@entry("int64(uint64[:, ::1], uint8[::1], int64, int64[::1])", serial=True)
 @njit(parallel=True, nogil=True)  # nogil: a history's writer thread encodes while the run computes
 def _encode(bits, out, nblock, ends):
     """The rows of ``bits`` (the doubles' bit patterns) as CSV lines into ``out``; returns their length.
@@ -424,9 +427,57 @@ def encode_block(values) -> np.ndarray:
     if rows == 0:
         return np.empty(0, np.uint8)
     out = np.empty(rows * max(cols * SLOT, 1), np.uint8)
-    nblock = min(rows, 1 if _numba is None or DISABLED else _numba.get_num_threads())
-    ends = np.empty(nblock, np.int64)
-    with np.errstate(over="ignore"):  # the uncompiled core wraps modulo 2^64 like the compiled one
-        n = _encode(a.view(np.uint64), out, nblock, ends)
+    bits = a.view(np.uint64)
+    if _threads() > 1 and rows >= 2 * _THREAD_ROWS:
+        n = _encode_threads(bits, out, min(_threads(), rows // _THREAD_ROWS))
+    else:
+        nblock = min(rows, 1 if _numba is None or DISABLED else _numba.get_num_threads())
+        ends = np.empty(nblock, np.int64)
+        with np.errstate(over="ignore"):  # the uncompiled core wraps modulo 2^64 like the compiled one
+            n = _encode(bits, out, nblock, ends)
     out.resize(n, refcheck=False)  # no view of it exists; gives the unused tail back
     return out
+
+
+#: the fewest rows a thread of :func:`_encode_threads` gets
+_THREAD_ROWS = 64
+
+
+def _threads() -> int:
+    """Threads for the kernel compiled ahead of time (serial, releasing the GIL): the cores this
+    process may use; 1 for the JIT (its kernel is parallel itself) and for plain Python (the GIL)."""
+    if type(_encode).__name__ != "builtin_function_or_method":  # a numba dispatcher or a Python function
+        return 1
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+def _encode_threads(bits, out, nthreads):
+    """:func:`_encode` of the module compiled ahead of time, its blocks in ``nthreads`` Python threads
+    (the kernel releases the GIL): block ``b`` formatted into its own part of ``out``, then the parts
+    moved together, as the parallel kernel does."""
+    import threading
+
+    rows = bits.shape[0]
+    cap = out.size // rows
+    cuts = [b * rows // nthreads for b in range(nthreads + 1)]
+    lengths = [0] * nthreads
+
+    def work(b):
+        r0, r1 = cuts[b], cuts[b + 1]
+        lengths[b] = _encode(bits[r0:r1], out[r0 * cap : r1 * cap], 1, np.empty(1, np.int64))
+
+    pool = [threading.Thread(target=work, args=(b,)) for b in range(1, nthreads)]
+    for t in pool:
+        t.start()
+    work(0)
+    for t in pool:
+        t.join()
+    n = lengths[0]
+    for b in range(1, nthreads):
+        start = cuts[b] * cap
+        out[n : n + lengths[b]] = out[start : start + lengths[b]]  # forwards, as the kernel moves them
+        n += lengths[b]
+    return n

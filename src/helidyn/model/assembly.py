@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from helidyn._jit import njit
+from helidyn._jit import entry, njit
 from helidyn.constants import FTLBS_PER_HP
 from helidyn.environment.atmosphere import atmosphere
 from helidyn.model.controls import blade_angles
@@ -531,12 +531,18 @@ def mean_air_speed(x, prm):
     return math.sqrt(du * du + dv * dv + dw * dw)
 
 
+#: the signature of the two entry points (t, x, u, prm, xdot, diag) in the ahead-of-time module
+_SIGNATURE = "void(float64, float64[::1], float64[::1], float64[::1], float64[::1], float64[::1])"
+
+
+@entry(_SIGNATURE)
 @njit
 def derivatives_core(t, x, u, prm, xdot, diag):
     """State derivative ``xdot`` and diagnostics ``diag`` of the full model (see module doc)."""
     _derivatives(t, x, u, prm, xdot, diag, diag.size > 0)  # a run-time flag: one compilation serves both
 
 
+@entry(_SIGNATURE)
 @njit
 def derivatives_state(t, x, u, prm, xdot, diag):
     """:func:`derivatives_core` without the output block: the same ``xdot``, bit for bit.

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from helidyn._jit import njit
+from helidyn._jit import entry, njit
 from helidyn.constants import G0
 from helidyn.model.arctan import atan2
 
@@ -45,6 +45,7 @@ def quat_from_euler(phi, theta, psi):
     return q
 
 
+@entry("UniTuple(float64, 3)(float64, float64, float64, float64)")  # the linear models call it from Python
 @njit
 def euler_from_quat(q0, q1, q2, q3):
     """Roll, pitch, yaw (rad) from a quaternion; pitch clipped at +-90 deg.

@@ -94,8 +94,9 @@ class HistorySink:
             else:
                 raise ValueError(f"output format {fmt!r}: use one of {', '.join(FORMATS)}")
         self.fmt = fmt
-        # the file is written by a thread of its own, so encoding a block overlaps computing the next
-        # (the compiled loop and the CSV encoder release the GIL); at most two blocks wait
+        # the file is written by a thread of its own, so building and encoding a block's rows overlaps
+        # computing the next (the compiled loop and the CSV encoder release the GIL); at most two
+        # blocks wait, and with a file the thread also builds the rows kept in memory, in order
         self._queue: queue.Queue | None = None
         self._thread = None
         self._error: BaseException | None = None
@@ -118,11 +119,14 @@ class HistorySink:
         while True:
             if self._done and _numba is not None:
                 _numba.set_num_threads(_numba.config.NUMBA_NUM_THREADS)
-            rows = self._queue.get()
-            if rows is None:
+            item = self._queue.get()
+            if item is None:
                 return
             if self._error is None:
                 try:
+                    rows = self._rows(*item)
+                    if self.in_memory:
+                        self._blocks.append(rows)
                     self._writer.write_block(rows)
                 except BaseException as exc:  # reported by the next add() or by close()
                     self._error = exc
@@ -132,19 +136,23 @@ class HistorySink:
             exc, self._error = self._error, None
             raise exc
 
+    def _rows(self, ts, xs, us, dgs):
+        rows = block(ts, xs, us, dgs)
+        return rows if self._all else np.ascontiguousarray(rows[:, self._index])
+
     def add(self, ts, xs, us, dgs):
-        """Rows for the samples at times ``ts`` (states, controls with gusts, model outputs)."""
+        """Rows for the samples at times ``ts`` (states, controls with gusts, model outputs).
+
+        The arrays may be the caller's work buffers: they are copied (to the writer thread) or used
+        at once, never kept."""
         self._raise_writer_error()
         if len(ts) == 0:
             return
-        rows = block(ts, xs, us, dgs)
-        if not self._all:
-            rows = np.ascontiguousarray(rows[:, self._index])
         if self._queue is not None:
-            self._queue.put(rows)
-        if self.in_memory:
-            self._blocks.append(rows)
-        self.rows += len(rows)
+            self._queue.put((np.array(ts), np.array(xs), np.array(us), np.array(dgs)))
+        else:
+            self._blocks.append(self._rows(ts, xs, us, dgs))
+        self.rows += len(ts)
         self.t_last = float(ts[-1])
 
     def close(self):
@@ -160,7 +168,8 @@ class HistorySink:
         self._raise_writer_error()
 
     def data(self):
-        """The rows kept in memory as a structured array (a view: no copy of the joined blocks)."""
+        """The rows kept in memory as a structured array (a view: no copy of the joined blocks); after
+        :meth:`close` when there is a file (its thread builds them)."""
         dtype = np.dtype([(c, "f8") for c in self.names])
         if not self._blocks:
             return np.zeros(0, dtype=dtype)

@@ -76,6 +76,11 @@ def interpreted(args) -> bool:
     return bool(args.linear_only)
 
 
+def ahead_of_time(args) -> bool:
+    """Linear only: the derivative only, an entry point of the ahead-of-time module."""
+    return bool(args.linear_only)
+
+
 def _axes(text):
     if text.strip() == "all":
         return AXES

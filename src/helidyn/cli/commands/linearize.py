@@ -46,6 +46,11 @@ def interpreted(args) -> bool:
     return True
 
 
+def ahead_of_time(args) -> bool:
+    """A trim and difference Jacobians: the derivative only, an entry point of the ahead-of-time module."""
+    return True
+
+
 def unit_suffix(unit: str) -> str:
     """A unit as the end of a column name: ``ft/s`` -> ``ft_s``, ``%`` -> ``pct``, ``-`` -> nothing."""
     return {"-": "", "": "", "%": "pct", "% travel": "pct"}.get(unit, unit.replace("/", "_").replace(" ", ""))

@@ -54,6 +54,11 @@ def interpreted(args) -> bool:
     return True
 
 
+def ahead_of_time(args) -> bool:
+    """A trim and difference Jacobians: the derivative only, an entry point of the ahead-of-time module."""
+    return True
+
+
 def record(m) -> dict:
     """A mode as ``{column: value}`` (:data:`COLUMNS`)."""
     return {

@@ -156,6 +156,13 @@ def envelope_from_args(args):
         raise CliError(f"--limit: {exc}") from None
 
 
+def ahead_of_time(args) -> bool:
+    """The trim, the compiled simulation loop and the history's CSV text: entry points of the
+    ahead-of-time module (a wind or a linear overlay adds model evaluations from Python, which it
+    covers too)."""
+    return True
+
+
 def run(args) -> int:
     from helidyn.model.controls import full_travel
     from helidyn.sim.inputs import ControlInputs

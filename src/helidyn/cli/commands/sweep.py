@@ -127,6 +127,11 @@ def interpreted(args) -> bool:
         return False  # run reports it
 
 
+def ahead_of_time(args) -> bool:
+    """Trims only, at any number of points: the derivative, an entry point of the ahead-of-time module."""
+    return True
+
+
 def run(args) -> int:
     import numpy as np
 

@@ -83,6 +83,11 @@ def interpreted(args) -> bool:
     return True
 
 
+def ahead_of_time(args) -> bool:
+    """Trims evaluate the derivative only: an entry point of the ahead-of-time module."""
+    return True
+
+
 def values(res) -> dict:
     """``{name: value}`` of :data:`QUANTITIES` for a trim result."""
     from helidyn.analysis.sweep import row_of
