@@ -57,6 +57,18 @@ def encode_rows(values):
     return encode_block(values)
 
 
+def _replace_regular_file(path: str) -> None:
+    """Remove an earlier regular file at ``path`` (not a link, a device or a pipe) before it is written
+    anew.  Truncating it in place, as ``open(path, "wb")`` does, makes ext4 write the new file out
+    when it is closed (its ``auto_da_alloc`` guard for files rewritten in place): for a long run's
+    history that close took 0.17-0.3 s here.  A new file is written back by the system in its own time."""
+    try:
+        if os.path.isfile(path) and not os.path.islink(path):
+            os.unlink(path)
+    except OSError:  # not ours to remove: open() reports what matters
+        pass
+
+
 class BlockCsvWriter:
     """A CSV file written a block of rows at a time: ``write_block(2-D float array)``, each block
     written through to the file, so the file is valid up to the last block whatever stops the
@@ -66,6 +78,7 @@ class BlockCsvWriter:
     def __init__(self, path: str, columns: Sequence[str]) -> None:
         self.path = str(path)
         self.columns = list(columns)
+        _replace_regular_file(self.path)
         self._f = open(self.path, "wb", buffering=0)  # unbuffered: what write() took is in the file
         self._size = 0
         self._write((",".join(self.columns) + "\n").encode())
@@ -110,6 +123,7 @@ class ParquetBlockWriter:
         self.columns = list(columns)
         meta = {"helidyn": dumps_json(metadata)} if metadata else None
         self._schema = pa.schema([(c, pa.float64()) for c in self.columns], metadata=meta)
+        _replace_regular_file(self.path)
         self._w = pq.ParquetWriter(self.path, self._schema)
 
     def write_block(self, rows) -> None:
