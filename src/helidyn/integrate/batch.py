@@ -82,13 +82,12 @@ def _rk4_loop(x0, us, prm, dt, n, limits, envlim, xs, diags, k1, k2, k3, k4, xt,
         if code != INSIDE:
             return k, code
         model_rk4(t, x, u, prm, dt, k1, k2, k3, k4, xt, diag, x)  # in place: x[i] is read before it is written
-        bad = False
-        for i in range(nx):
+        ok = True
+        for i in range(nx):  # no branch per state (& does not short-circuit): the check costs next to nothing
             v = x[i]
-            if not np.isfinite(v) or abs(v) > limits[i]:
-                bad = True
+            ok &= np.isfinite(v) & (not abs(v) > limits[i])
             xs[k + 1, i] = v
-        if bad:
+        if not ok:
             return k, INSIDE
     for i in range(nu):  # the last state: its outputs, and the envelope (x holds it already)
         u[i] = us[n, i]

@@ -37,9 +37,14 @@ from helidyn._jit import njit
 from helidyn.constants import FTLBS_PER_HP
 from helidyn.environment.atmosphere import atmosphere
 from helidyn.model.controls import blade_angles
-from helidyn.model.empennage import horizontal_stabilizer, vertical_fin_swept
+from helidyn.model.empennage import (
+    flow_angles,
+    horizontal_stabilizer,
+    horizontal_stabilizer_from_flow,
+    vertical_fin_from_flow,
+)
 from helidyn.model.engine import engine_derivatives, engine_power
-from helidyn.model.fuselage import fuselage_loads
+from helidyn.model.fuselage import fuselage_flow, fuselage_loads_from_flow
 from helidyn.model.ground import ground_effect_factor, skid_contact_loads
 from helidyn.model.indices import (
     D_A1S,
@@ -646,13 +651,20 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         wt -= kd * ci
         tail_rotor(prm, rho, omega_tr, ut, vt, wt, pr, rr, theta0_tr, prm[P_TR_TOP_FWD] > 0.5, diag, P_TR, D_TRO)
         tr_vi = diag[D_TRO + TR_VI]
-    # --- horizontal stabilizer (T5/T6)
+    # --- horizontal stabilizer (T5/T6), vertical fin (T7/T8: main-rotor downwash and tail-rotor sidewash)
+    # and fuselage (T9/T10): the three local winds and their angles first, then the three loads, so that
+    # the processor overlaps the three chains of square roots, divisions and arctangents
     kd = prm[P_HS_KMR] * downwash_ratio(chi, cbw, sbw, prm, K_HS0, K_HS90, K_HS180, pw) * vi
     uh, vh, wh = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RHS_X], prm[P_RHS_Y], prm[P_RHS_Z])
-    fx, fy, fz = horizontal_stabilizer(
-        uh + kd * si,
-        vh,
-        wh - kd * ci,
+    flow_hs = flow_angles(uh + kd * si, wh - kd * ci, vh)  # (u, normal w, spanwise v)
+    kd = downwash_ratio(chi, cbw, sbw, prm, K_VF0, K_VF90, K_VF180, pw) * vi
+    uf, vf, wf = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
+    flow_vf = flow_angles(uf + kd * si, vf + prm[P_VF_KTR] * tr_vi, wf - kd * ci)  # (u, normal v, spanwise w)
+    kd = downwash_ratio(chi, cbw, sbw, prm, K_FUS, K_FUS, K_FUS, pw) * vi
+    ufu, vfu, wfu = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RF_X], prm[P_RF_Y], prm[P_RF_Z])
+    flow_fu = fuselage_flow(ufu + kd * si, vfu, wfu - kd * ci)
+    fx, fy, fz = horizontal_stabilizer_from_flow(
+        flow_hs,
         rho,
         prm[P_HS_AREA],
         prm[P_HS_AR],
@@ -662,13 +674,8 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         prm[P_SMOOTH_DRAG] > 0.5,
     )
     _add_load(diag, D_HS, fx, fy, fz, 0.0, 0.0, 0.0, prm[P_RHS_X], prm[P_RHS_Y], prm[P_RHS_Z])
-    # --- vertical fin (T7/T8): main-rotor downwash and tail-rotor sidewash
-    kd = downwash_ratio(chi, cbw, sbw, prm, K_VF0, K_VF90, K_VF180, pw) * vi
-    uf, vf, wf = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
-    fx, fy, fz = vertical_fin_swept(
-        uf + kd * si,
-        vf + prm[P_VF_KTR] * tr_vi,
-        wf - kd * ci,
+    fx, fy, fz = vertical_fin_from_flow(
+        flow_vf,
         rho,
         prm[P_VF_AREA],
         prm[P_VF_AR],
@@ -680,13 +687,8 @@ def _derivatives(t, x, u, prm, xdot, diag, outputs):
         prm[P_SMOOTH_DRAG] > 0.5,
     )
     _add_load(diag, D_VF, fx, fy, fz, 0.0, 0.0, 0.0, prm[P_RVF_X], prm[P_RVF_Y], prm[P_RVF_Z])
-    # --- fuselage (T9/T10)
-    kd = downwash_ratio(chi, cbw, sbw, prm, K_FUS, K_FUS, K_FUS, pw) * vi
-    ufu, vfu, wfu = _point_velocity(ua, va, wa, pa, qa, ra, prm[P_RF_X], prm[P_RF_Y], prm[P_RF_Z])
-    fl = fuselage_loads(
-        ufu + kd * si,
-        vfu,
-        wfu - kd * ci,
+    fl = fuselage_loads_from_flow(
+        flow_fu,
         rho,
         prm[P_D1],
         prm[P_D2],

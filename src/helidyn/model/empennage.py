@@ -263,7 +263,7 @@ def _faded_coefficients(alpha, cos_beta, a_s, cl_max, aspect_ratio, smooth_drag)
 
 
 @njit(inline="always")
-def _flow_angles(u, v_normal, w_span):
+def flow_angles(u, v_normal, w_span):
     """Local-wind angles of a surface: ``(V^2, alpha_w, sin alpha_w, cos alpha_w, sin beta, cos beta)``.
 
     ``alpha_w = atan2(v_normal, u)`` and the spanwise angle ``beta = asin(w_span/V)``;
@@ -314,7 +314,20 @@ def horizontal_stabilizer(u, v, w, rho, area, aspect_ratio, cl_max, eta, inciden
     Positive alpha (air from below) gives lift up, Z < 0.  The force acts at
     the quarter chord at the centre of area; the caller adds r_HS x F.
     """
-    vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, w, v)
+    return horizontal_stabilizer_from_flow(
+        flow_angles(u, w, v), rho, area, aspect_ratio, cl_max, eta, incidence, smooth_drag
+    )
+
+
+@njit(inline="always")
+def horizontal_stabilizer_from_flow(flow, rho, area, aspect_ratio, cl_max, eta, incidence, smooth_drag):
+    """:func:`horizontal_stabilizer` from its local-wind angles ``flow = flow_angles(u, w, v)`` (App. E, T5/T6).
+
+    The two halves let the assembly form the angles of all the surfaces first (the square roots,
+    divisions and arctangents of the stabilizer, the fin and the fuselage, which do not depend on one
+    another) and their loads afterwards, so that the processor overlaps the three chains.
+    """
+    vsq, alpha_w, sa, ca, sb, cb = flow
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
     a_s = _slope_from_cos(aspect_ratio, cb)  # lift_curve_slope(AR, beta_HS)
@@ -364,7 +377,16 @@ def vertical_fin_swept(u, v, w, rho, area, aspect_ratio, cos_sweep, sin_sweep, c
     from the flow angles' sine and cosine (``cos beta_F >= 0`` for ``beta_F = asin(w / V)``), so no
     trigonometric call is needed.
     """
-    vsq, alpha_w, sa, ca, sb, cb = _flow_angles(u, v, w)
+    return vertical_fin_from_flow(
+        flow_angles(u, v, w), rho, area, aspect_ratio, cos_sweep, sin_sweep, cl_max, eta, incidence, smooth_drag
+    )
+
+
+@njit(inline="always")
+def vertical_fin_from_flow(flow, rho, area, aspect_ratio, cos_sweep, sin_sweep, cl_max, eta, incidence, smooth_drag):
+    """:func:`vertical_fin_swept` from its local-wind angles ``flow = flow_angles(u, v, w)`` (App. E, T7/T8; the
+    two halves as for :func:`horizontal_stabilizer_from_flow`)."""
+    vsq, alpha_w, sa, ca, sb, cb = flow
     if vsq < V_MIN * V_MIN:
         return 0.0, 0.0, 0.0
     a_s = _slope_from_cos(aspect_ratio, cos_sweep * cb - sin_sweep * sb)  # lift_curve_slope(AR, sweep + beta_F)

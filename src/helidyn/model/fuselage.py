@@ -213,21 +213,33 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2,
     V < 1e-6 ft/s; continuous over every wind direction, poles included
     (there psi_f = 90 deg and only the crossflow model acts).
     """
+    flow = fuselage_flow(u, v, w)
+    return fuselage_loads_from_flow(
+        flow, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2, XM1, XM2, XM3, XN1, XN2, lateral_sign
+    )
+
+
+@njit(inline="always")
+def fuselage_flow(u, v, w):
+    """The fuselage's relative-wind quantities (App. F T9; notes 5.1, 5.4), the first half of :func:`fuselage_loads`:
+    ``(V^2, V, u/V, v/V, w/V, blend weight, alpha_f, beta_f, sin alpha_f, cos alpha_f, sin beta_f, cos beta_f)``.
+
+    The angles (and their sines and cosines, from the velocity components) only where the low-angle
+    model has a share (weight below 1; there u > 0, so h = sqrt(u^2 + w^2) > 0, and beta_f = asin(v / V)
+    is taken as atan2(v, h), which the compiler inlines), else zeros; everything zero but V^2 and V
+    below V = 1e-6 ft/s.  Separate from the loads so that the assembly can form the angles of the
+    fuselage, the stabilizer and the fin together (see
+    :func:`helidyn.model.empennage.horizontal_stabilizer_from_flow`).
+    """
     vsq = u * u + v * v + w * w
     speed = math.sqrt(vsq)
     if speed < V_MIN:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    q = 0.5 * rho * vsq
+        return vsq, speed, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     cx = u / speed
     cy = v / speed
     cz = w / speed
     wt = fuselage_blend_weight(cx)
-    x = 0.0
-    y = 0.0
-    z = 0.0
-    l_f = 0.0
-    m_f = 0.0
-    n_f = 0.0
+    alpha = beta = sa = ca = sb = cb = 0.0
     if wt < 1.0:
         # psi_f < 30 deg here, so u > 0 and alpha, beta lie within +-30 deg.
         sb = cy
@@ -235,13 +247,34 @@ def fuselage_loads(u, v, w, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2,
             sb = 1.0
         elif sb < -1.0:
             sb = -1.0
-        # u > 0 here, so h > 0: the angles' sines and cosines from the velocity components, and
-        # beta = asin(v / V) as atan2(v, h) (cos beta = h / V >= 0), which the compiler inlines
         h = math.sqrt(u * u + w * w)
         alpha = atan2(w, u)
         beta = atan2(v, h)
+        sa = w / h
+        ca = u / h
+        cb = h / speed
+    return vsq, speed, cx, cy, cz, wt, alpha, beta, sa, ca, sb, cb
+
+
+@njit(inline="always")
+def fuselage_loads_from_flow(
+    flow, rho, D1, D2, D3, D4, D5, D6, XL0, XL1, Y1, YL1, YL2, XM1, XM2, XM3, XN1, XN2, lateral_sign
+):
+    """:func:`fuselage_loads` from ``flow = fuselage_flow(u, v, w)``: the blend of the low-angle loads
+    (App. F; notes 5.2, 5.5) and the high-angle crossflow loads (notes 5.3) by the weight (notes 5.4)."""
+    vsq, speed, cx, cy, cz, wt, alpha, beta, sa, ca, sb, cb = flow
+    if speed < V_MIN:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    q = 0.5 * rho * vsq
+    x = 0.0
+    y = 0.0
+    z = 0.0
+    l_f = 0.0
+    m_f = 0.0
+    n_f = 0.0
+    if wt < 1.0:
         xl, yl, zl, ll, ml, nl = _low_angle_loads(
-            alpha, beta, w / h, u / h, sb, h / speed, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign
+            alpha, beta, sa, ca, sb, cb, q, D1, D2, D3, D4, XL0, XL1, Y1, YL1, XM1, XM2, XN1, lateral_sign
         )
         k = 1.0 - wt
         x += k * xl
