@@ -473,27 +473,157 @@ def test_rotor_size_length_defaults_to_rotor_diameter():
     assert DrydenTurbulence(0.01, sigmas=SIG, scale_lengths=LEN, rotor_radius_ft=30.0).b_ft == 60.0
 
 
-def test_channel_by_channel_discretisation_is_the_full_one_bit_for_bit():
-    """dryden_discrete_cholesky (the loop's, per noise channel) against the 16 x 16 van Loan
-    exponential and the 8 x 8 Cholesky it replaces, over speeds, lengths and steps, including steps
-    long against the time constants (where the doubling runs)."""
+# The per-step discretisation (dryden_discrete_cholesky: closed forms per channel, the loop's) against
+# the 16 x 16 van Loan exponential _van_loan_exact and psd_cholesky, kept as the oracle.  Tolerances,
+# relative to the largest entry of each channel's block (Phi and Q_d are block diagonal):
+# * Phi and Q_d = G G^T: 1e-14 (45 ulps) over the range of use.  Both sides are exact up to
+#   round-off: the closed forms to a few ulps, the oracle's Taylor series and s squarings to about
+#   2^s ulps, s <= 4 here (measured over the grid and the c ~ a cases: Phi 5.4e-15, Q_d 3.1e-15).
+#   Beyond it (steps of up to hundreds of time constants) the oracle's 2^s grows, so there the
+#   tolerance is 1e-14 + 8 2^s eps (measured in a 3000-case sample: 6e-13 at s = 11, bound 3.6e-12;
+#   there the closed form, math.exp(-a dt) itself, is the accurate side).
+# * G entrywise: the Cholesky factor of a block with correlation matrix R = D^-1 Q_d D^-1
+#   (D = diag(sqrt(Q_jj))) moves by about eps cond(R) sqrt(Q_ii) in row i when Q_d moves by its
+#   round-off.  At small steps the 3-state blocks are badly conditioned (their pivots fall like
+#   dt, dt^3, dt^5), which is the factor's conditioning, not the method's; the bound checked is
+#   16 eps cond(R) sqrt(Q_ii) (measured at most 3.0 over the range of use), and beyond the range
+#   (16 + 8 2^s) eps cond(R) sqrt(Q_ii).  It also covers a pivot at the zero-pivot threshold of
+#   psd_cholesky (1e-12 Q_jj), which one side may zero and the other not: cond(R) > 1e12 there.
+_CHANNELS = ((0, 1), (1, 4), (4, 7), (7, 8))
+
+
+def _oracle_levels(A, B, dt):
+    """The number s of squarings _van_loan_exact does (the 1-norm of its block matrix over 1/2)."""
+    n = A.shape[0]
+    M = np.block([[-A, B @ B.T], [np.zeros((n, n)), A.T]]) * dt
+    norm = np.abs(M).sum(axis=0).max()
+    return int(math.ceil(math.log2(norm / 0.5))) if norm > 0.5 else 0
+
+
+def _check_against_oracle(V, Lu, Lv, Lw, b, dt, tol=1e-14, g_ulps=16.0):
+    """dryden_discrete_cholesky against dryden_discrete + psd_cholesky (tolerances above)."""
+    Phi, G = np.full((8, 8), np.nan), np.full((8, 8), np.nan)
+    filt.dryden_discrete_cholesky(V, Lu, Lv, Lw, b, dt, Phi, G)
+    Phi_ref, Q_ref = filt.dryden_discrete(V, Lu, Lv, Lw, b, dt)
+    G_ref = filt.psd_cholesky(Q_ref)
+    case = (V, Lu, Lv, Lw, b, dt)
+    blocks = np.zeros((8, 8), dtype=bool)
+    for i0, i1 in _CHANNELS:
+        blocks[i0:i1, i0:i1] = True
+    assert np.all(Phi[~blocks] == 0.0) and np.all(G[~blocks] == 0.0), case
+    assert np.array_equal(G, np.tril(G)), case
+    Q = G @ G.T
+    for i0, i1 in _CHANNELS:
+        s = slice(i0, i1)
+        for name, x, ref in (("Phi", Phi, Phi_ref), ("Q_d", Q, Q_ref)):
+            e = np.abs(x[s, s] - ref[s, s]).max() / np.abs(ref[s, s]).max()
+            assert e <= tol, f"{name} of states {i0}..{i1 - 1}: {e:.3g} > {tol:.3g} at {case}"
+        d = np.sqrt(np.diag(Q_ref[s, s]))
+        cond = np.linalg.cond(Q_ref[s, s] / np.outer(d, d))
+        bound = g_ulps * np.finfo(float).eps * cond * d[:, None]
+        assert np.all(np.abs(G[s, s] - G_ref[s, s]) <= bound), (i0, case)
+
+
+def test_per_step_discretisation_matches_van_loan_over_the_range_of_use():
+    """Airspeeds from the floor to 400 ft/s, scale lengths 10-2500 ft, spans 10-60 ft, steps 1-50 ms."""
+    from helidyn.environment.turbulence import DEFAULT_V_MIN_FPS
+
+    lengths = (10.0, 47.0, 330.0, 2500.0)
+    for v in (DEFAULT_V_MIN_FPS, 27.0, 100.0, 400.0):
+        for Lu, Lv, Lw in [(x, y, z) for x in lengths for y in lengths for z in lengths]:
+            for b in (10.0, 44.0, 60.0):
+                for dt in (0.001, 0.01, 0.05):
+                    _check_against_oracle(v, Lu, Lv, Lw, b, dt)
+
+
+@pytest.mark.parametrize("rel", [0.0, 1e-12, 1e-8, -1e-8, 1e-4, -1e-4, 1e-2, -1e-2, 0.3, -0.3])
+def test_per_step_discretisation_when_the_z_lag_rate_is_close_to_the_cascade_rate(rel):
+    """c = 1/tau_r (v) and c = 1/tau_q (w) equal to, or within rel of, a = V/L: the divided
+    differences of the closed form must not lose digits there."""
+    for v in (10.0, 100.0, 400.0):
+        for b in (10.0, 44.0, 60.0):
+            for dt in (0.001, 0.01, 0.05):
+                # a_v = c_r at L_v = 3b/pi, a_w = c_q at L_w = 4b/pi
+                _check_against_oracle(v, 200.0, 3 * b / math.pi * (1 + rel), 4 * b / math.pi * (1 + rel), b, dt)
+
+
+@pytest.mark.parametrize("rel", [0.0, 1e-14, 1e-8, 1e-4, 1e-2])
+def test_three_state_channel_at_equal_rates(rel):
+    """One 3-state channel with c == a to the bit (the full model forms a and c by different
+    expressions, so equal rates are set here directly) against van Loan on its 3 x 3 block."""
+    for a in (0.004, 0.3, 7.0, 40.0):
+        c = a * (1.0 + rel)
+        A = np.array([[-a, 0.0, 0.0], [a, -a, 0.0], [c * filt._C1, c * filt._C2, -c]])
+        B = np.array([[math.sqrt(2.0 * a)], [0.0], [0.0]])
+        for h in (1e-3, 0.01, 0.05, 0.5):
+            Phi, G = np.zeros((8, 8)), np.zeros((8, 8))
+            filt._lag_cascade(a, c, h, 1, Phi, G)
+            Phi_ref, Q_ref = filt._van_loan_exact(A, B, h)
+            Phi, G = Phi[1:4, 1:4], G[1:4, 1:4]
+            tol = 1e-14 + 8.0 * 2.0 ** _oracle_levels(A, B, h) * np.finfo(float).eps  # a h up to 20
+            np.testing.assert_allclose(Phi, Phi_ref, rtol=0, atol=tol * np.abs(Phi_ref).max())
+            np.testing.assert_allclose(G @ G.T, Q_ref, rtol=0, atol=tol * np.abs(Q_ref).max())
+
+
+def test_per_step_discretisation_beyond_the_range_of_use():
+    """Random speeds, lengths, spans and steps from 1e-5 s to 5 s (hundreds of time constants):
+    the tolerance grows with the oracle's 2^s squarings (module comment above)."""
     rng = np.random.default_rng(11)
-    Phi, G = np.empty((8, 8)), np.empty((8, 8))
     cases = [(V, *LEN, B_FT, DT), (0.5, 50.0, 40.0, 10.0, 44.0, 2.0), (300.0, 1750.0, 1750.0, 1750.0, 10.0, 0.001)]
-    for _ in range(40):
+    for _ in range(300):
         cases.append(
             (
-                10 ** rng.uniform(0.5, 2.6),
-                *10 ** rng.uniform(1.0, 3.3, 3),
-                rng.uniform(5.0, 80.0),
-                10 ** rng.uniform(-3.0, 0.5),
+                10 ** rng.uniform(0.0, 2.7),
+                *10 ** rng.uniform(0.5, 3.5, 3),
+                rng.uniform(2.0, 100.0),
+                10 ** rng.uniform(-5.0, 0.7),
             )
         )
     for c in cases:
-        Phi_ref, Q = filt.dryden_discrete(*c)
-        filt.dryden_discrete_cholesky(*c, Phi, G)
-        assert np.array_equal(Phi, Phi_ref), c
-        assert np.array_equal(G, filt.psd_cholesky(Q)), c
+        A, B = filt.dryden_continuous(*c[:5])
+        s = _oracle_levels(A, B, c[5])
+        _check_against_oracle(*c, 1e-14 + 8.0 * 2.0**s * np.finfo(float).eps, 16.0 + 8.0 * 2.0**s)
+
+
+def _decimal(x, f):
+    """f(x) of the Decimal x at 60 digits; the closed forms lose 2 log10(1/x) digits to cancellation,
+    so the series is used below x = 0.1."""
+    import decimal
+
+    with decimal.localcontext() as ctx:
+        ctx.prec = 60
+        return float(f(decimal.Decimal(float(x))))
+
+
+def _phi1_exact(x):
+    if x < 0.1:  # sum_n (-x)^n / (n + 1)!
+        s, t = x * 0 + 1, x * 0 + 1
+        for n in range(1, 40):
+            t *= -x / (n + 1)
+            s += t
+        return s
+    return (1 - (-x).exp()) / x
+
+
+def _psi1_exact(x):
+    if x < 0.1:  # sum_n (-x)^n / (n! (n + 2))
+        s, t = x * 0 + 1 / (x * 0 + 2), x * 0 + 1
+        for n in range(1, 40):
+            t *= -x / n
+            s += t / (n + 2)
+        return s
+    return (1 - (1 + x) * (-x).exp()) / (x * x)
+
+
+def test_closed_form_helpers_against_high_precision():
+    """(1 - e^{-x})/x and int_0^1 u e^{-xu} du against 60-digit decimal arithmetic, on both sides of
+    the switch of _psi1 from its series to the closed form (x = 1): a few ulps everywhere."""
+    xs = np.concatenate(
+        [[0.0, 1e-300, 1e-12, 1e-6], np.linspace(0.001, 3.0, 600), [0.999999, 1.0, 1.000001, 30.0, 700.0]]
+    )
+    for x in xs:
+        assert filt._phi1n(x) == pytest.approx(_decimal(x, _phi1_exact), rel=4.5e-16, abs=0), x
+        assert filt._psi1(x) == pytest.approx(_decimal(x, _psi1_exact), rel=6.7e-16, abs=0), x
 
 
 def test_the_compiled_parameter_law_interpolates_the_chart_as_numpy():

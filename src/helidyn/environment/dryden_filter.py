@@ -40,7 +40,9 @@ then doubled back up (Phi(2h) = Phi(h)^2, Q(2h) = Q(h) + Phi(h) Q(h) Phi(h)^T, s
 semidefinite terms, so no cancellation for any dt/tau).  The step is
 x_{k+1} = Phi x_k + G nu_k with G G^T = Q_d (Cholesky) and nu_k ~ N(0, I_8).  The sampled gusts
 therefore have exactly the statistics of the continuous process at the sample instants, whatever
-dt is.
+dt is.  That general computation (:func:`dryden_discrete`) is the reference; the simulation's, every
+step (:func:`dryden_discrete_cholesky`), gives the same Phi and G to round-off per channel: closed
+forms, and for Q_d of v and w the Taylor series of its Lyapunov equation on a short step, doubled up.
 
 Sign of the rate gusts
 ----------------------
@@ -335,139 +337,232 @@ def dryden_run(x, Phi, G, C, nu):
     return y
 
 
-# the channel blocks (first state, size) of the block-diagonal discrete model: u, v, w, p
-_BLOCK_START = (0, 1, 4, 7)
-_BLOCK_SIZE = (1, 3, 3, 1)
+# ------------------------------------------------------------------ the per-step discretisation
+# (dryden_discrete_cholesky).  Notation of the 3-state channels (v, w): a = V/L the rate of the two
+# cascaded lags, c = 1/tau the rate of the z lag, A = [[-a, 0, 0], [a, -a, 0], [c C1, c C2, -c]],
+# noise gain B = sqrt(2a) e_1.  The impulse response of the block is g(s) = e^{As} B.
+
+#: below this argument _psi1 sums its Taylor series instead of the closed form
+_PSI1_SERIES_BELOW = 1.0
+#: the covariance series of _lag_cascade_q_series runs on a step with |A|_1 h at most this
+_Q_SERIES_RHO = 0.5
 
 
 @njit
-def _block_matmul(a, b, m, out):
-    """out[:m, :m] = a[:m, :m] @ b[:m, :m], skipping zero entries of ``a`` as :func:`_matmul` does."""
-    for i in range(m):
-        for j in range(m):
-            out[i, j] = 0.0
-        for k in range(m):
-            aik = a[i, k]
-            if aik != 0.0:
-                for j in range(m):
-                    out[i, j] += aik * b[k, j]
+def _phi1n(x):
+    """int_0^1 e^{-x u} du = (1 - e^{-x})/x for x >= 0 (1 at x = 0).
 
-
-@njit(nrt=True)
-def dryden_discrete_cholesky(V, L_u, L_v, L_w, b, dt, Phi, G):
-    """Phi = e^{A dt} and G = chol(Q_d) into the given (8, 8) arrays: the work of
-    :func:`dryden_discrete` and :func:`psd_cholesky` channel by channel.
-
-    The discrete model is block diagonal over the four noise channels (u: 1 state, v: 3, w: 3,
-    p: 1), so the 16 x 16 van Loan exponential of :func:`_van_loan_exact` splits into blocks of
-    2, 6, 6 and 2.  The scaling (the 1-norm of the whole block matrix), the number of Taylor terms
-    (the largest term over all blocks) and every product are those of the full computation, whose
-    off-block terms are exact zeros, so the results are the same bits at about a tenth of the
-    cost (tests/unit/test_turbulence.py compares the two).  It runs once per step of a simulation
-    with turbulence, because the airspeed, and with it Phi, changes every step.
+    -expm1(-x) is accurate to an ulp or two for every x and the quotient adds one rounding, so the
+    function is accurate to a few ulps from 0 to infinity without a series near 0.
     """
-    n = 8
-    A, B = dryden_continuous(V, L_u, L_v, L_w, b)
-    W = _matmul_bt(B, B)
-    norm = 0.0  # the 1-norm of [[-A dt, W dt], [0, A^T dt]], summed as _van_loan_exact sums it
-    for j in range(2 * n):
-        col = 0.0
-        for i in range(2 * n):
-            if i < n and j < n:
-                v = -A[i, j] * dt
-            elif i < n:
-                v = W[i, j - n] * dt
-            elif j < n:
-                v = 0.0
-            else:
-                v = A[j - n, i - n] * dt
-            col += abs(v)
-        norm = max(norm, col)
-    s = 0
-    if norm > 0.5:
-        s = int(math.ceil(math.log2(norm / 0.5)))
-    scale = 0.5**s
-    nb = len(_BLOCK_START)
-    M = np.zeros((nb, 6, 6))
-    E = np.zeros((nb, 6, 6))
-    T = np.zeros((nb, 6, 6))
-    T2 = np.zeros((6, 6))
-    for c in range(nb):
-        o, m = _BLOCK_START[c], _BLOCK_SIZE[c]
-        for i in range(m):
-            E[c, i, i] = 1.0
-            E[c, m + i, m + i] = 1.0
-            T[c, i, i] = 1.0
-            T[c, m + i, m + i] = 1.0
-            for j in range(m):
-                M[c, i, j] = (-A[o + i, o + j] * dt) * scale
-                M[c, i, m + j] = (W[o + i, o + j] * dt) * scale
-                M[c, m + i, m + j] = (A[o + j, o + i] * dt) * scale
-    for k in range(1, 40):
-        tmax = 0.0
-        for c in range(nb):
-            m2 = 2 * _BLOCK_SIZE[c]
-            _block_matmul(T[c], M[c], m2, T2)
-            for i in range(m2):
-                for j in range(m2):
-                    t = T2[i, j] / k
-                    T[c, i, j] = t
-                    E[c, i, j] += t
-                    tmax = max(tmax, abs(t))
-        if tmax < 1e-18:
+    if x == 0.0:
+        return 1.0
+    return -math.expm1(-x) / x
+
+
+@njit
+def _psi1(x):
+    """int_0^1 u e^{-x u} du = (1 - (1 + x) e^{-x})/x^2 for x >= 0 (1/2 at x = 0).
+
+    The closed form subtracts (1 + x) e^{-x} from 1, which costs (1 + x) e^{-x} / (1 - (1 + x) e^{-x})
+    ulps: 2.8 at x = 1, but 2/x^2 as x -> 0.  Below x = 1 the Taylor series
+    sum_n (-x)^n / (n! (n + 2)) is summed instead: alternating, its terms fall at least by the
+    factor x/(n + 1), so it loses nothing to cancellation and has converged to 1e-17 of the sum
+    after at most 19 terms (at x = 1; 8 at x = 0.02).
+    """
+    if x >= _PSI1_SERIES_BELOW:
+        return (-math.expm1(-x) - x * math.exp(-x)) / (x * x)
+    s = 0.5
+    t = 1.0
+    n = 0
+    while n < 40:
+        n += 1
+        t *= -x / n
+        d = t / (n + 2)
+        s += d
+        if abs(d) <= 1e-17 * s:
             break
-    P = np.zeros((6, 6))
-    Q = np.zeros((6, 6))
-    X = np.zeros((6, 6))
-    Y = np.zeros((6, 6))
-    for i in range(n):
-        for j in range(n):
+    return s
+
+
+@njit
+def _lag_cascade_phi(a, c, h):
+    """The nonzero entries (f11 = f22, f21, f33, f31, f32) of e^{A h} for a 3-state channel.
+
+    The cascade of two equal lags gives e^{-ah} on the diagonal and a h e^{-ah} below it.  The z lag
+    is driven by c (C1 x1 + C2 x2) with x1 = e^{-ar}, x2 = a r e^{-ar} (response to x1(0) = 1) or
+    x2 = e^{-ar} (to x2(0) = 1), so f31 = c (C1 I0 + C2 a I1) and f32 = c C2 I0 with the convolutions
+    I0 = int_0^h e^{-c(h-r)} e^{-ar} dr and I1 = int_0^h e^{-c(h-r)} r e^{-ar} dr.  Factoring out
+    the slower of the two exponentials leaves functions of x = |c - a| h >= 0 only:
+    a <= c: I0 = h e^{-ah} phi1(x), I1 = h^2 e^{-ah} (phi1(x) - psi1(x));
+    a > c:  I0 = h e^{-ch} phi1(x), I1 = h^2 e^{-ch} psi1(x)
+    (phi1 = :func:`_phi1n`, psi1 = :func:`_psi1`; phi1 - psi1 = int_0^1 (1 - u) e^{-xu} du, a
+    difference of at most a factor 2 cancellation).  x = 0 (c == a) is the confluent case
+    h e^{-ah}, h^2 e^{-ah}/2 without a special branch, and nothing overflows for any h.
+    """
+    ea = math.exp(-a * h)
+    ec = math.exp(-c * h)
+    if a <= c:
+        x = (c - a) * h
+        p1 = _phi1n(x)
+        i0 = h * ea * p1
+        i1 = h * ea * h * (p1 - _psi1(x))  # (h e^{-ah}) first: no inf * 0 for a huge h
+    else:
+        x = (a - c) * h
+        i0 = h * ec * _phi1n(x)
+        i1 = h * ec * h * _psi1(x)
+    return ea, a * h * ea, ec, c * (_C1 * i0 + _C2 * a * i1), c * _C2 * i0
+
+
+@njit
+def _lag_cascade_q_series(a, c, h):
+    """Q(h) = int_0^h g g^T ds of a 3-state channel by its Taylor series, for |A|_1 h <= 1/2.
+
+    Q solves dQ/dh = A Q + Q A^T + B B^T with Q(0) = 0, so Q(h) = sum_k T_k with T_1 = h B B^T and
+    T_{k+1} = h (A T_k + T_k A^T)/(k + 1); the six entries (q11, q21, q22, q31, q32, q33) of the
+    symmetric T_k follow from the lower-triangular A in a few operations.  The operator norm of
+    X -> A X + X A^T is at most 2 |A|_1, so term k+1 is at most 1/(k + 1) of term k, and every
+    entry's terms carry the couplings it needs (q33 two factors of c), so each entry converges
+    relative to itself; the sum stops when every entry's term is below 1e-17 of its sum (at most
+    about 20 terms at |A|_1 h = 1/2, 12 at the usual 0.01 s step).
+    """
+    p = c * _C1
+    q = c * _C2
+    ac = a + c
+    t11 = 2.0 * a * h
+    t21 = t22 = t31 = t32 = t33 = 0.0
+    q11, q21, q22, q31, q32, q33 = t11, 0.0, 0.0, 0.0, 0.0, 0.0
+    k = 1
+    while k < 60:
+        k += 1
+        f = h / k
+        n11 = f * (-2.0 * a * t11)
+        n21 = f * (a * t11 - 2.0 * a * t21)
+        n22 = f * (2.0 * a * (t21 - t22))
+        n31 = f * (p * t11 + q * t21 - ac * t31)
+        n32 = f * (p * t21 + q * t22 + a * t31 - ac * t32)
+        n33 = f * (2.0 * (p * t31 + q * t32 - c * t33))
+        t11, t21, t22, t31, t32, t33 = n11, n21, n22, n31, n32, n33
+        q11, q21, q22, q31, q32, q33 = q11 + t11, q21 + t21, q22 + t22, q31 + t31, q32 + t32, q33 + t33
+        done = abs(t11) <= 1e-17 * abs(q11) and abs(t21) <= 1e-17 * abs(q21) and abs(t22) <= 1e-17 * abs(q22)
+        done = done and abs(t31) <= 1e-17 * abs(q31) and abs(t32) <= 1e-17 * abs(q32)
+        if k >= 4 and done and abs(t33) <= 1e-17 * abs(q33):
+            break
+    return q11, q21, q22, q31, q32, q33
+
+
+@njit
+def _lag_cascade(a, c, h, o, Phi, G):
+    """Phi = e^{A h} and G = chol(Q_d) of one 3-state channel into rows/columns o..o+2 of Phi, G.
+
+    Q_d is summed by :func:`_lag_cascade_q_series` on h0 = h/2^s with |A|_1 h0 <= 1/2 and doubled
+    back up, Q(2t) = Q(t) + Phi(t) Q(t) Phi(t)^T (a sum of positive semidefinite terms: no
+    cancellation however long the step), with Phi(t) in closed form (:func:`_lag_cascade_phi`) on
+    every level.  The 3 x 3 Cholesky factor is written out, with the pivot rule of
+    :func:`psd_cholesky`.
+    """
+    h0 = h
+    s = 0
+    rho = 2.0 * a + _C1 * c  # |A|_1, the first column's sum
+    while rho * h0 > _Q_SERIES_RHO and s < 1100:  # the bound: an infinite step gives NaN, not a hang
+        h0 *= 0.5
+        s += 1
+    q11, q21, q22, q31, q32, q33 = _lag_cascade_q_series(a, c, h0)
+    t = h0
+    for _ in range(s):
+        e, f21, f33, f31, f32 = _lag_cascade_phi(a, c, t)
+        # the lower triangle of M = Phi Q (all that Phi Q Phi^T needs), then Q += M Phi^T
+        m11 = e * q11
+        m21 = f21 * q11 + e * q21
+        m22 = f21 * q21 + e * q22
+        m31 = f31 * q11 + f32 * q21 + f33 * q31
+        m32 = f31 * q21 + f32 * q22 + f33 * q32
+        m33 = f31 * q31 + f32 * q32 + f33 * q33
+        q11 += m11 * e
+        q21 += m21 * e
+        q22 += m21 * f21 + m22 * e
+        q31 += m31 * e
+        q32 += m31 * f21 + m32 * e
+        q33 += m31 * f31 + m32 * f32 + m33 * f33
+        t += t
+    e, f21, f33, f31, f32 = _lag_cascade_phi(a, c, h)
+    Phi[o, o] = e
+    Phi[o + 1, o] = f21
+    Phi[o + 1, o + 1] = e
+    Phi[o + 2, o] = f31
+    Phi[o + 2, o + 1] = f32
+    Phi[o + 2, o + 2] = f33
+    # psd_cholesky of the block, written out
+    g11 = g21 = g31 = g22 = g32 = 0.0
+    if q11 > 1e-12 * q11:
+        g11 = math.sqrt(q11)
+        g21 = q21 / g11
+        g31 = q31 / g11
+    d = q22 - g21 * g21
+    if d > 1e-12 * q22:
+        g22 = math.sqrt(d)
+        g32 = (q32 - g31 * g21) / g22
+    d = q33 - g31 * g31 - g32 * g32
+    G[o, o] = g11
+    G[o + 1, o] = g21
+    G[o + 2, o] = g31
+    G[o + 1, o + 1] = g22
+    G[o + 2, o + 1] = g32
+    G[o + 2, o + 2] = math.sqrt(d) if d > 1e-12 * q33 else 0.0
+
+
+@njit
+def _first_order(a, h, o, Phi, G):
+    """Phi = e^{-ah} and G = sqrt(1 - e^{-2ah}) of a 1-state channel (dx = -a x dt + sqrt(2a) deta).
+
+    Q_d = 2a int_0^h e^{-2as} ds = -expm1(-2ah), accurate to an ulp for small and large a h alike.
+    """
+    Phi[o, o] = math.exp(-a * h)
+    qd = -math.expm1(-2.0 * a * h)
+    G[o, o] = math.sqrt(qd) if qd > 0.0 else 0.0
+
+
+@njit
+def dryden_discrete_cholesky(V, L_u, L_v, L_w, b, dt, Phi, G):
+    """Phi = e^{A dt} and G = chol(Q_d) into the given (8, 8) arrays: what :func:`dryden_discrete`
+    and :func:`psd_cholesky` give, channel by channel and without allocating.
+
+    It runs once per step of a simulation with turbulence (the airspeed, and with it Phi, changes
+    every step), so it solves each noise channel of the block-diagonal model (A, B of
+    :func:`dryden_continuous`, the MIL-F-8785C filters of docs/equations 9.2) from its own structure
+    rather than through the 16 x 16 van Loan exponential of :func:`_van_loan_exact`:
+
+    * u and p (one state, dx = -a x dt + sqrt(2a) deta): Phi = e^{-a dt}, Q_d = 1 - e^{-2a dt}
+      (expm1), G = sqrt(Q_d).
+    * v and w (two equal lags a = V/L in cascade and the z lag c = 1/tau_r or 1/tau_q fed by
+      C1 x1 + C2 x2): Phi in closed form from the convolution integrals of the lower-triangular
+      A, written in (1 - e^{-x})/x and int_0^1 u e^{-xu} du of x = |c - a| dt so that it stays
+      exact for c == a and c close to a and for small and large a dt (:func:`_lag_cascade_phi`);
+      Q_d by the Taylor series of its Lyapunov equation dQ/dt = A Q + Q A^T + B B^T on a step with
+      |A|_1 h <= 1/2, doubled back up with the closed-form Phi (:func:`_lag_cascade`), and its
+      3 x 3 Cholesky factor written out.
+
+    Both are exact up to round-off: Phi and G G^T agree with :func:`_van_loan_exact` (the reference)
+    to 1e-14 of each channel block's largest entry over the speeds, lengths, spans and steps of use,
+    at c == a and close to it, and G with psd_cholesky of its Q_d to the conditioning of the Cholesky
+    factor (tests/unit/test_turbulence.py).  Pivots of Q_d below 1e-12 of the diagonal entry give a
+    zero column, as in :func:`psd_cholesky`.  About a tenth of the cost of the blockwise van Loan
+    computation it replaces.
+    """
+    for i in range(N_STATES):
+        for j in range(N_STATES):
             Phi[i, j] = 0.0
             G[i, j] = 0.0
-    for c in range(nb):
-        o, m = _BLOCK_START[c], _BLOCK_SIZE[c]
-        for i in range(m):
-            for j in range(m):
-                P[i, j] = E[c, m + j, m + i]
-                X[i, j] = E[c, i, m + j]
-        _block_matmul(P, X, m, Q)
-        for _ in range(s):
-            _block_matmul(P, Q, m, X)  # Phi Q
-            for i in range(m):
-                for j in range(m):
-                    acc = 0.0
-                    for kk in range(m):
-                        acc += X[i, kk] * P[j, kk]
-                    Y[i, j] = acc
-            for i in range(m):
-                for j in range(m):
-                    Q[i, j] = Q[i, j] + Y[i, j]
-            _block_matmul(P, P, m, X)
-            for i in range(m):
-                for j in range(m):
-                    P[i, j] = X[i, j]
-        for i in range(m):
-            for j in range(i + 1, m):
-                h = 0.5 * (Q[i, j] + Q[j, i])
-                Q[i, j] = h
-                Q[j, i] = h
-        for i in range(m):
-            for j in range(m):
-                Phi[o + i, o + j] = P[i, j]
-        # psd_cholesky of the block (its off-block entries are exact zeros)
-        for j in range(m):
-            d = Q[j, j]
-            for kk in range(j):
-                d -= G[o + j, o + kk] * G[o + j, o + kk]
-            if d <= 1e-12 * Q[j, j]:
-                continue
-            g = math.sqrt(d)
-            G[o + j, o + j] = g
-            for i in range(j + 1, m):
-                acc = Q[i, j]
-                for kk in range(j):
-                    acc -= G[o + i, o + kk] * G[o + j, o + kk]
-                G[o + i, o + j] = acc / g
+    # the rates as dryden_continuous forms them (1/tau)
+    a_u = 1.0 / (L_u / V)
+    a_v = 1.0 / (L_v / V)
+    a_w = 1.0 / (L_w / V)
+    c_q = 1.0 / (4.0 * b / (math.pi * V))  # 1/tau_q = 1/tau_p
+    c_r = 1.0 / (3.0 * b / (math.pi * V))
+    _first_order(a_u, dt, 0, Phi, G)
+    _lag_cascade(a_v, c_r, dt, 1, Phi, G)
+    _lag_cascade(a_w, c_q, dt, 4, Phi, G)
+    _first_order(c_q, dt, 7, Phi, G)
 
 
 @njit(nrt=True)

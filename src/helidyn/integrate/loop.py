@@ -14,9 +14,10 @@
 
 This is exactly what the reference loop of :func:`helidyn.sim.run.simulate` (``_force_python``)
 does in Python with the same compiled pieces; tests/integration/test_compiled_run.py checks the two
-agree.  Nothing is allocated per step except when the airspeed changes the turbulence
-discretisation (:func:`~helidyn.environment.dryden_filter.dryden_discrete_cholesky`, a few small
-arrays).
+agree.  Nothing is allocated per step except when the turbulence intensities (or L_w) change and
+its output matrix is rebuilt (:func:`~helidyn.environment.dryden_filter.dryden_output_matrix`); the
+discretisation, which the airspeed changes every step
+(:func:`~helidyn.environment.dryden_filter.dryden_discrete_cholesky`), writes into the run's arrays.
 """
 
 from __future__ import annotations
