@@ -297,3 +297,44 @@ def test_tables_match_their_definitions():
         assert k == _floor_log10_pow2(q)
         g = (int(csvtext.G1[k - csvtext.K_MIN]) << 63) + int(csvtext.G0[k - csvtext.K_MIN])
         assert 2**125 < g <= 2**126
+
+
+def test_digit_lanes():
+    """csvtext._digits8's lane divisions, exhaustively: (v * 5243) >> 19 is v // 100 for every v < 10^4,
+    (v * 103) >> 10 is v // 10 for every v < 100; and its digits of edge and random numbers."""
+    v = np.arange(10**4, dtype=U64)
+    assert ((v * U64(5243)) >> U64(19) == v // U64(100)).all()
+    v = np.arange(100, dtype=U64)
+    assert ((v * U64(103)) >> U64(10) == v // U64(10)).all()
+    digits8 = _jit.python(csvtext._digits8)
+    xs = [0, 1, 9, 10, 99, 100, 9999, 10**4, 10**7, 12345678, 90000009, 10**8 - 1]
+    xs += _rng(10).integers(0, 10**8, _n(2000)).tolist()
+    for x in xs:
+        w = int(digits8(U64(x)))
+        assert w.to_bytes(8, "little") == bytes(int(ch) for ch in f"{x:08d}"), x
+
+
+def test_every_binade_of_the_exact_path():
+    """The binades csvtext._to_decimal_exact takes (2^-85 .. 2^0 times the significand, not the powers
+    of two) and the ones around them: random significands, the smallest and largest ones."""
+    rng = _rng(11)
+    qs = np.arange(csvtext.Q_EXACT_MIN - 3, 4)
+    per = max(2, _n(400_000) // qs.size)
+    c = rng.integers(2**52, 2**53, (qs.size, per))
+    c[:, :4] = [2**52 + 1, 2**52 + 2, 2**53 - 1, 2**53 - 2]
+    x = np.ldexp(c.astype(np.float64), qs[:, None])
+    _check(np.concatenate([x.ravel(), -x.ravel()]), cols=8)
+
+
+@pytest.mark.parametrize("nblock", [1, 3])
+def test_a_tight_buffer_ends_each_block_byte_by_byte(nblock):
+    """A buffer of only MAX_CHARS + 1 bytes a value (not a whole number of 8-byte words): the values
+    too near the end of their block for the word stores are written byte by byte, the text the same."""
+    x = -_rng(12).uniform(1, 10, 1000) * 1e-300
+    x = x[[len(repr(v)) == csvtext.MAX_CHARS for v in x.tolist()]][:120].reshape(30, 4)  # the longest texts
+    out = np.empty(x.size * (csvtext.MAX_CHARS + 1) + 3, np.uint8)
+    ends = np.empty(nblock, np.int64)
+    with np.errstate(over="ignore"):
+        n = csvtext._encode(x.view(U64), out, nblock, ends)
+    want = "".join(",".join(repr(float(v)) for v in row) + "\n" for row in x).encode()
+    assert n == x.size * (csvtext.MAX_CHARS + 1) and out[:n].tobytes() == want

@@ -38,9 +38,23 @@ module is imported, with Python's exact integers (nothing pasted in).  Two depar
 paper's Java (``Double.toString``), which must write at least two digits: the shorter multiple of
 ``10^(k+1)`` is looked for at every ``s``, not only for ``s >= 100``, and the subnormals
 ``c = 1, 2`` are not rescaled by ten; ``repr`` writes ``5e-324`` where Java writes ``4.9E-324``.
+
+The exact path: for the normal doubles of the binades ``q = -85 .. 0`` (``v`` from about
+``1.2e-10`` to ``2^53``, nearly every number a simulation writes) that are not powers of two, the
+same choice is made with exact integers instead.  With ``m = -k`` (here ``0 <= m <= 26``),
+``v / 10^k = c 5^m / 2^z`` with ``z = -(q + m)``; ``10^k <= 2^q < 10^(k+1)`` gives
+``2^z <= 5^m < 10 2^z``, and the binades are those with ``5^m < 2^63`` and ``z <= 59``.  The one
+128-bit product ``N = c 5^m`` (below ``2^116``) gives ``s = N >> z`` and the fraction
+``F = N mod 2^z`` of ``v / 10^k`` in units of ``2^-z``; the half width of ``R`` is ``5^m / 2`` of
+those units.  So ``s + d`` (``d`` an integer, ``-9 <= d <= 10``) is in ``R`` exactly when
+``2 |d 2^z - F| <= 5^m`` (``<`` for an odd ``c``), the closer of ``s`` and ``s + 1`` is told by
+``2F`` against ``2^z``, and every quantity compared is an integer below ``2^64`` (``2^z <= 2^59``).
+That is the rule above with no rounding anywhere, so it makes the same choice as the general path;
+the tests compare both with ``repr`` in every one of these binades.  Everything else (subnormals,
+powers of two, larger and smaller numbers) takes the general path.
 The tests check the text against ``repr`` itself (a million random bit patterns, every power of
 ten and two with their neighbours, the exact ties, the decimals halfway between two doubles, the
-subnormals).
+subnormals, every binade of the exact path).
 
 The text: the digits ``d1 ... dn`` (trailing zeros removed) and the point position ``p``
 (``v = 0.d1...dn 10^p``) are written as ``repr`` does: positional for ``-4 < p <= 16``
@@ -48,20 +62,37 @@ The text: the digits ``d1 ... dn`` (trailing zeros removed) and the point positi
 ``d1.d2...dn`` and ``e``, a sign and at least two exponent digits (``1e-05``, ``1e+16``,
 ``1.7976931348623157e+308``).
 
+The digits of the text are made eight at a time in a 64-bit word (lane arithmetic, no table) and
+written with 8-byte stores at any byte offset (through a view of the buffer as uint64 words one byte
+apart), the point inserted by storing the digits after it a second time one byte to the right;
+which format, where the point goes and where the text ends are arithmetic on 0/1 flags rather than
+branches, as the format of one number says little about the next one's and a mispredicted branch
+costs about as much as the digits.
+
 Speed: compiled with numba; the rows are cut into one block per numba thread, formatted in
-parallel (``prange``) into a buffer with room for 25 bytes per value (the longest text,
-``-1.2345678901234567e-308``, is 24 characters, then the separator), each block from its own place;
+parallel (``prange``) into a buffer with a slot of 32 bytes per value (the longest text,
+``-1.2345678901234567e-308``, is 24 characters, then the separator, and the word stores may write a
+few bytes past the end of the text, which the next value overwrites), each block from its own place;
 the blocks are then moved together and the buffer cut to the text's length.  No allocation per
 value.  With ``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
 """
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from helidyn._jit import DISABLED, _numba, njit
 
 prange = range if _numba is None else _numba.prange
+if _numba is None:
+    from numpy.lib.stride_tricks import as_strided as _strided
+else:  # numba's as_strided, without the function around it that needs the memory manager (nrt)
+    from numba.np.arrayobj import reshape_unchecked as _strided
+
+#: the word stores put the lowest byte of a uint64 first (elsewhere the byte-by-byte path writes all)
+_LITTLE = sys.byteorder == "little"
 
 # ---------------------------------------------------------------------------------------------
 # tables, computed exactly at import time
@@ -71,9 +102,11 @@ Q_MIN = -1074  # exponent of the subnormals (and of the smallest normal binade)
 Q_MAX = 2046 - 1075  # exponent of the largest binade
 C_MIN_INT = 1 << (P - 1)
 
-#: the longest text of one value ("-1.2345678901234567e-308") and a slot with its separator
+#: the longest text of one value ("-1.2345678901234567e-308"); the buffer has a slot of 32 bytes for
+#: each: the text, its separator and the bytes the word stores write past the text (overwritten by the
+#: next value or cut off)
 MAX_CHARS = 24
-SLOT = MAX_CHARS + 1
+SLOT = 32
 
 
 def _floor_log10(num: int, den: int) -> int:
@@ -137,8 +170,45 @@ def _build_tables():
 
 
 K_MIN, K_REG, H_REG, K_IRR, H_IRR, G1, G0 = _build_tables()
+
+
+def _build_exact_tables():
+    """For the binades q = Q_EXACT_MIN .. 0 (:func:`_to_decimal_exact`): m = -k = -floor(log10(2^q)),
+    5^m and z = -(q + m), so that ``c 2^q / 10^k = c 5^m / 2^z``, with 5^m < 2^63 and z <= 59."""
+    qs, ms, zs = [], [], []
+    q = 0
+    while True:
+        m = -_floor_log10(*_pow2(q))
+        z = -(q + m)
+        if z > 59 or 5**m >= 1 << 63:
+            break
+        # 10^k <= 2^q < 10^(k+1), so 2^z <= 5^m < 10 2^z: one unit of c 2^q / 10^k is 2^z, and the
+        # rounding interval's half width 2^(q-1) / 10^k is 5^m / 2 of the units 2^-z
+        assert 1 << z <= 5**m < 10 << z
+        qs.append(q)
+        ms.append(m)
+        zs.append(z)
+        q -= 1
+    qs, ms, zs = qs[::-1], ms[::-1], zs[::-1]
+    return qs[0], np.array(ms, np.int64), np.array([5**m for m in ms], np.uint64), np.array(zs, np.int64)
+
+
+Q_EXACT_MIN, M_EXACT, P5_EXACT, Z_EXACT = _build_exact_tables()
+#: the biased exponents (of the doubles' bit patterns) of the binades :func:`_to_decimal_exact` takes
+BE_EXACT_MIN = Q_EXACT_MIN + 1075
+BE_EXACT_MAX = 1075
 #: "00", "01", ... "99" as 200 ASCII bytes
 DIGIT_PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), np.uint8).copy()
+
+#: the exponent of ``d.ddde+XX``, x = -324 .. 308 at [x + 324]: "e", the sign, two or three digits, as a
+#: word (lowest byte first), its length in the top byte
+EXP_WORDS = np.array(
+    [
+        int.from_bytes(f"e{x:+03d}".encode().ljust(7, b"\0") + bytes([len(f"e{x:+03d}")]), "little")
+        for x in range(-324, 309)
+    ],
+    np.uint64,
+)
 
 #: trailing zeros of a two-digit group "00" .. "99" (2: look further)
 TZ2 = np.array([2 if i == 0 else (1 if i % 10 == 0 else 0) for i in range(100)], np.int64)
@@ -157,11 +227,25 @@ U1E4 = np.uint64(10**4)
 U1E8 = np.uint64(10**8)
 U1E15 = np.uint64(10**15)
 U1E16 = np.uint64(10**16)
+U8 = np.uint64(8)
+U16 = np.uint64(16)
+U19 = np.uint64(19)
+U56 = np.uint64(56)
+U103 = np.uint64(103)
+U5243 = np.uint64(5243)
+U1E9 = np.uint64(10**9)
 M32 = np.uint64((1 << 32) - 1)
 M63 = np.uint64((1 << 63) - 1)
 EXP_MASK = np.uint64(0x7FF)
 T_MASK = np.uint64((1 << 52) - 1)
 C_MIN = np.uint64(C_MIN_INT)
+
+#: masks of the quotients in the two 32-bit and the four 16-bit lanes of :func:`_digits8`
+LANES_7F = np.uint64(0x0000007F0000007F)
+LANES_0F = np.uint64(0x000F000F000F000F)
+#: "0" in every byte, and the word "0.000000" (lowest byte first)
+ZEROS8 = np.uint64(0x3030303030303030)
+PREFIX0 = np.uint64(int.from_bytes(b"0.000000", "little"))
 
 #: positions are indices as uint64 (numba tests a signed index for a negative one at every access)
 _u = np.uint64
@@ -253,6 +337,38 @@ def _to_decimal(q, c):
     if vbl + out <= (sp10 << U2):
         f = sp10
     return f, k
+
+
+@njit(inline="always")
+def _to_decimal_exact(i, c):
+    """:func:`_to_decimal` for a normal double ``c 2^q`` that is not a power of two (c > 2^52), with
+    q = Q_EXACT_MIN + i <= 0: the same choice, made with exact integers (one 128-bit product).
+
+    With ``m = -k``, ``P = v / 10^k = c 5^m / 2^z`` exactly (the tables): ``N = c 5^m`` (< 2^116) as a
+    128-bit product, ``s = floor(P) = N >> z``, ``F = N mod 2^z`` the fraction of P in units of 2^-z,
+    ``U = 2^z`` one unit of P, and R's half width ``2^(q-1) / 10^k`` is ``5^m / 2`` of those units.  A
+    number ``s + d`` (d an integer) is in R when ``2 |d U - F| <= 5^m`` (``<`` for an odd c).  Every
+    quantity compared is below 2^64 (U <= 2^59, 5^m < 10 U, |d| <= 10)."""
+    p5 = P5_EXACT[_u(i)]
+    z = np.uint64(Z_EXACT[_u(i)])
+    hi, lo = _mul128(c, p5)
+    s = ((hi << U1) << (U63 - z)) | (lo >> z)
+    one = U1 << z
+    fr = lo & (one - U1)
+    lim = p5 - (c & U1)  # x in R: 2 |distance| <= lim
+    fr2 = fr << U1
+    f = s + np.uint64(fr2 > one) + np.uint64(fr2 == one) * (s & U1)  # the closer, the even on a tie
+    if fr2 > lim:  # s not in R
+        f = s + U1
+    if (one - fr) << U1 > lim:  # s + 1 not in R
+        f = s
+    r = s - U10 * (s // U10)
+    sp10 = s - r
+    if ((U10 - r) * one - fr) << U1 <= lim:  # the multiple of ten above s in R
+        f = sp10 + U10
+    if (r * one + fr) << U1 <= lim:  # the one at or below s
+        f = sp10
+    return f, -M_EXACT[_u(i)]
 
 
 @njit(inline="always")
@@ -365,23 +481,166 @@ def _put_value(buf, p, x):
     return _put_decimal(buf, p, f, e)
 
 
+# ---------------------------------------------------------------------------------------------
+# the word path: the digits as ASCII in uint64 words, written with 8-byte stores at any byte offset
+# (W[q] writes out[q:q+8]: a view of out with a stride of one byte)
+# ---------------------------------------------------------------------------------------------
+@njit(inline="always")
+def _digits8(x):
+    """The 8 decimal digits of ``x`` (uint64 < 10^8, leading zeros kept) as byte values 0..9 in a
+    uint64, the first (most significant) digit in the lowest byte.
+
+    Lane arithmetic in one register: ``x`` split into two 4-digit numbers (32-bit lanes), each into
+    two 2-digit ones (16-bit lanes), each into two digits (bytes).  ``(v * 5243) >> 19`` is
+    ``v // 100`` for every ``v < 10^4`` and ``(v * 103) >> 10`` is ``v // 10`` for every ``v < 100``
+    (both checked exhaustively by the tests); the products stay inside their lanes (``< 2^26`` in 32
+    bits, ``< 2^14`` in 16), and the one shift of the whole word moves each lane's quotient to the
+    bottom of its lane, the bits it brings down from the lane above being masked off."""
+    hi = x // U1E4
+    y = hi | ((x - hi * U1E4) << U32)
+    q = ((y * U5243) >> U19) & LANES_7F
+    y = q | ((y - q * U100) << U16)
+    q = ((y * U103) >> U10) & LANES_0F
+    return q | ((y - q * U10) << U8)
+
+
+@njit(inline="always")
+def _nbytes(x):
+    """The number of bytes of ``x`` (uint64 > 0) up to its highest nonzero one (1..8)."""
+    c = np.uint64(x >> U32 == U0)
+    n = np.int64(8) - 4 * np.int64(c)
+    x = x << (U32 * c)
+    c = np.uint64(x >> np.uint64(48) == U0)
+    n -= 2 * np.int64(c)
+    x = x << (U16 * c)
+    return n - np.int64(x >> U56 == U0)
+
+
+@njit(inline="always")
+def _put_decimal_w(W, buf, p, f, e):
+    """:func:`_put_decimal` with word stores (``W`` the byte-strided uint64 view of ``buf``); writes
+    nothing beyond ``buf[p + 29]``.  Returns the position after the text.
+
+    The 17 digits ``S = d0 ... d16`` of ``f`` (scaled to 17 digits) are three words, ``L0 = S[0:8]``,
+    ``L1 = S[8:16]``, ``L2 = S[16]``.  Every format is the digits ``S[0:dp]`` (stored unshifted from
+    ``base``), then the digits ``S[dp:]`` one place to the right (two words cut from ``L0 L1 L2`` by
+    shifts, stored over the first ones), the point at ``p + dp``: ``dp`` is the point position for
+    ``123.45``, 1 for ``1.2345e-05``; ``0.00012345`` puts the prefix ``0.000`` first, then ``S`` from
+    ``base = p + 2 - decpt``, and its second part unshifted.  The exponent word follows (for the
+    positional formats it lands past the end).  Stores past the end of the text are overwritten by
+    the next value's (or cut off); none reaches past the value's slot (``buf[p + 30]``, p after the
+    sign)."""
+    while f < U1E15:  # subnormals only: make it 16 digits (the added zeros are trailing zeros)
+        f = f * U10
+        e -= 1
+    # the choices below are arithmetic on 0/1 flags, not branches (numba's ``x if c else y``, ``and``
+    # and chained comparisons are branches, which the format of random numbers mispredicts)
+    short = np.int64(f < U1E16)  # f < 10^17 always: make it 17 digits
+    f = f * np.uint64(1 + 9 * short)
+    decpt = e + 17 - short  # v = 0.d0 d1 ... d16 10^decpt
+    hi = f // U1E9  # d0 .. d7, 10^7 <= hi < 10^8
+    r = f - hi * U1E9
+    d8 = r // U1E8
+    lo = r - d8 * U1E8  # d9 .. d16
+    a = _digits8(hi)
+    b = _digits8(lo)
+    # the significant digits (d0 is not zero): up to the last nonzero byte of b, or d8, or in a
+    nb = _nbytes(b if b != U0 else a)
+    nd = 9 + nb if b != U0 else (9 if d8 != U0 else nb)
+    l0 = a + ZEROS8
+    b = b + ZEROS8
+    l1 = (d8 + np.uint64(_ZERO)) | (b << U8)
+    l2 = b >> U56
+    fplus = np.int64(decpt > 0) & np.int64(decpt <= 16)
+    f0 = np.int64(decpt > -4) & np.int64(decpt <= 0)
+    fixed = fplus | f0
+    dp = 1 + fplus * (decpt - 1)
+    j0 = min(dp, 15)  # the second part starts at S[j0] (stored at p + j0 + 1) and S[j1] (p + j1 + 1)
+    j1 = min(dp + 8, 15)
+    s0 = U8 * np.uint64(j0 & 7)
+    x0 = l1 if j0 >= 8 else l0
+    x1 = l2 if j0 >= 8 else l1
+    w0 = (x0 >> s0) | ((x1 << U1) << (U63 - s0))  # S[j0:j0+8]
+    s1 = U8 * np.uint64(j1 - 8)
+    w1 = (l1 >> s1) | (l2 << (U64 - s1))  # S[j1:j1+8], 8 <= s1 <= 56
+    base = p + f0 * (2 - decpt)
+    sh = 1 - f0
+    W[_u(p)] = PREFIX0
+    W[_u(base)] = l0
+    W[_u(base + 8)] = l1
+    W[_u(base + j1 + sh)] = w1
+    W[_u(base + j0 + sh)] = w0
+    buf[_u(p + dp)] = _DOT
+    # the end, and the exponent written after d0.d1...dn (a single digit: no point) or, for the
+    # positional formats, past their end
+    xw = EXP_WORDS[_u(decpt + 323)]
+    end = base + nd + fplus * (p + max(nd, decpt + 1) + 1 - base - nd)
+    d = p + nd + 1 - np.int64(nd == 1)
+    d += fixed * (end - d)
+    W[_u(d)] = xw
+    return d + (1 - fixed) * np.int64(xw >> U56)
+
+
+@njit(inline="always")
+def _put_value_w(W, buf, p, x):
+    """:func:`_put_value` with :func:`_put_decimal_w`; writes nothing beyond ``buf[p + SLOT - 1]``."""
+    be = np.int64((x >> U52) & EXP_MASK)
+    t = x & T_MASK
+    if be == 0x7FF:
+        if t != U0:  # nan
+            buf[_u(p)] = 110
+            buf[_u(p + 1)] = 97
+            buf[_u(p + 2)] = 110
+            return p + 3
+        buf[_u(p)] = _MINUS
+        p += np.int64(x >> U63)
+        buf[_u(p)] = 105  # inf
+        buf[_u(p + 1)] = 110
+        buf[_u(p + 2)] = 102
+        return p + 3
+    buf[_u(p)] = _MINUS  # kept for a negative number, overwritten otherwise
+    p += np.int64(x >> U63)
+    if be == 0:
+        if t == U0:
+            buf[_u(p)] = _ZERO
+            buf[_u(p + 1)] = _DOT
+            buf[_u(p + 2)] = _ZERO
+            return p + 3
+        f, e = _to_decimal(Q_MIN, t)
+    elif BE_EXACT_MIN <= be <= BE_EXACT_MAX and t != U0:
+        f, e = _to_decimal_exact(be - BE_EXACT_MIN, t | C_MIN)
+    else:
+        f, e = _to_decimal(be - 1075, t | C_MIN)
+    return _put_decimal_w(W, buf, p, f, e)
+
+
 @njit(parallel=True, nogil=True)  # nogil: a history's writer thread encodes while the run computes
 def _encode(bits, out, nblock, ends):
     """The rows of ``bits`` (the doubles' bit patterns) as CSV lines into ``out``; returns their length.
 
     The rows are cut into ``nblock`` equal blocks, formatted in parallel, block ``b`` packed from
-    ``r0 cap`` on (its first row times ``cap``, the most a line can take) to ``ends[b]``; then each
-    block is moved down to follow the one before."""
+    ``r0 cap`` on (its first row times ``cap``, the most a line can take: ``MAX_CHARS + 1`` bytes a
+    value will do, ``SLOT`` lets every value take the word path) to ``ends[b]``; then each block is
+    moved down to follow the one before.  A value is written with word stores when its slot of
+    ``SLOT`` bytes lies inside its block (and inside the whole 8-byte words of ``out``), else byte by
+    byte; either writes nothing past its slot."""
     rows = bits.shape[0]
     ncol = bits.shape[1]
     cap = out.size // rows
+    n8 = out.size // 8 * 8
     for b in prange(nblock):
+        # W[q] is out[q:q+8] as a uint64 (made here, from out, so that numba knows they are one array)
+        W = _strided(out[:n8].view(np.uint64), (max(n8 - 7, 0),), (1,))
         r0 = b * rows // nblock
         r1 = (b + 1) * rows // nblock
         p = r0 * cap
+        lim = min(r1 * cap, n8) - SLOT  # the last start of a slot for the word path
         for r in range(r0, r1):
             for j in range(ncol):
-                p = _put_value(out, p, bits[r, j])
+                if _LITTLE and p <= lim:
+                    p = _put_value_w(W, out, p, bits[r, j])
+                else:  # the block's last bytes (or a big-endian machine): byte by byte
+                    p = _put_value(out, p, bits[r, j])
                 out[_u(p)] = _COMMA
                 p += 1
             if ncol == 0:
@@ -410,9 +669,10 @@ def encode_block(values) -> np.ndarray:
     ``0.10000000149011612``).  No rows give an empty array, a row of no columns ``"\\n"``.
     ``float()`` of every field gives back the double bit for bit (a NaN as a NaN).
 
-    An array rather than ``bytes``: the text is formatted into a buffer of 25 bytes per value (the
-    most it can take), which is then cut to the text's length in place; ``bytes`` would cost one more
-    copy into memory the operating system hands out in small pages, a third of the formatting time.
+    An array rather than ``bytes``: the text is formatted into a buffer of 32 bytes per value (the
+    most it can take, 25, and room for the word stores), which is then cut to the text's length in
+    place; ``bytes`` would cost one more copy into memory the operating system hands out in small
+    pages, a third of the formatting time.
     """
     a = np.asarray(values)
     if a.ndim != 2:
