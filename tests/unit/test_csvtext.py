@@ -300,8 +300,12 @@ def test_tables_match_their_definitions():
 
 
 def test_digit_lanes():
-    """csvtext._digits8's lane divisions, exhaustively: (v * 5243) >> 19 is v // 100 for every v < 10^4,
+    """csvtext._digits8's divisions, exhaustively: (x * 109951163) >> 40 is x // 10^4 for every x < 10^8,
+    (v * 5243) >> 19 is v // 100 for every v < 10^4,
     (v * 103) >> 10 is v // 10 for every v < 100; and its digits of edge and random numbers."""
+    for start in range(0, 10**8, 10**7):  # (x * 109951163) >> 40 is x // 10^4 for every x < 10^8
+        x = np.arange(start, start + 10**7, dtype=U64)
+        assert ((x * U64(109951163)) >> U64(40) == x // U64(10**4)).all()
     v = np.arange(10**4, dtype=U64)
     assert ((v * U64(5243)) >> U64(19) == v // U64(100)).all()
     v = np.arange(100, dtype=U64)

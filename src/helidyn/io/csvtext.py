@@ -228,6 +228,8 @@ U1E8 = np.uint64(10**8)
 U1E15 = np.uint64(10**15)
 U1E16 = np.uint64(10**16)
 U8 = np.uint64(8)
+U40 = np.uint64(40)
+R1E4 = np.uint64(109951163)  # ceil(2^40 / 10^4)
 U16 = np.uint64(16)
 U19 = np.uint64(19)
 U56 = np.uint64(56)
@@ -491,12 +493,13 @@ def _digits8(x):
     uint64, the first (most significant) digit in the lowest byte.
 
     Lane arithmetic in one register: ``x`` split into two 4-digit numbers (32-bit lanes), each into
-    two 2-digit ones (16-bit lanes), each into two digits (bytes).  ``(v * 5243) >> 19`` is
+    two 2-digit ones (16-bit lanes), each into two digits (bytes).  ``(x * 109951163) >> 40`` is
+    ``x // 10^4`` for every ``x < 10^8``, ``(v * 5243) >> 19`` is
     ``v // 100`` for every ``v < 10^4`` and ``(v * 103) >> 10`` is ``v // 10`` for every ``v < 100``
     (both checked exhaustively by the tests); the products stay inside their lanes (``< 2^26`` in 32
     bits, ``< 2^14`` in 16), and the one shift of the whole word moves each lane's quotient to the
     bottom of its lane, the bits it brings down from the lane above being masked off."""
-    hi = x // U1E4
+    hi = (x * R1E4) >> U40  # x // 10^4
     y = hi | ((x - hi * U1E4) << U32)
     q = ((y * U5243) >> U19) & LANES_7F
     y = q | ((y - q * U100) << U16)
@@ -538,10 +541,10 @@ def _put_decimal_w(W, buf, p, f, e):
     short = np.int64(f < U1E16)  # f < 10^17 always: make it 17 digits
     f = f * np.uint64(1 + 9 * short)
     decpt = e + 17 - short  # v = 0.d0 d1 ... d16 10^decpt
-    hi = f // U1E9  # d0 .. d7, 10^7 <= hi < 10^8
-    r = f - hi * U1E9
-    d8 = r // U1E8
-    lo = r - d8 * U1E8  # d9 .. d16
+    hi = f // U1E9  # d0 .. d7, 10^7 <= hi < 10^8 (hi and m8 side by side: a shorter chain)
+    m8 = f // U1E8
+    d8 = m8 - hi * U10
+    lo = f - m8 * U1E8  # d9 .. d16
     a = _digits8(hi)
     b = _digits8(lo)
     # the significant digits (d0 is not zero): up to the last nonzero byte of b, or d8, or in a
@@ -582,36 +585,48 @@ def _put_decimal_w(W, buf, p, f, e):
 
 
 @njit(inline="always")
-def _put_value_w(W, buf, p, x):
-    """:func:`_put_value` with :func:`_put_decimal_w`; writes nothing beyond ``buf[p + SLOT - 1]``."""
+def _decimal_of(x):
+    """The double with bit pattern ``x`` as ``(f, e, kind)``: kind 0 a finite nonzero one, ``|v| = f 10^e``
+    (:func:`_to_decimal_exact` where it applies, else :func:`_to_decimal`); 1 a zero, 2 an infinity,
+    3 a NaN (f, e then meaningless)."""
     be = np.int64((x >> U52) & EXP_MASK)
     t = x & T_MASK
+    if np.uint64(be - BE_EXACT_MIN) <= np.uint64(BE_EXACT_MAX - BE_EXACT_MIN) and t != U0:
+        f, e = _to_decimal_exact(be - BE_EXACT_MIN, t | C_MIN)
+        return f, e, 0
     if be == 0x7FF:
-        if t != U0:  # nan
-            buf[_u(p)] = 110
-            buf[_u(p + 1)] = 97
-            buf[_u(p + 2)] = 110
-            return p + 3
-        buf[_u(p)] = _MINUS
-        p += np.int64(x >> U63)
-        buf[_u(p)] = 105  # inf
-        buf[_u(p + 1)] = 110
-        buf[_u(p + 2)] = 102
+        return U1, 0, 2 + np.int64(t != U0)
+    if be == 0:
+        if t == U0:
+            return U1, 0, 1
+        f, e = _to_decimal(Q_MIN, t)
+        return f, e, 0
+    f, e = _to_decimal(be - 1075, t | C_MIN)
+    return f, e, 0
+
+
+@njit(inline="always")
+def _put_number_w(W, buf, p, x, f, e, kind):
+    """:func:`_put_value` with :func:`_put_decimal_w`, from ``(f, e, kind)`` of :func:`_decimal_of`;
+    writes nothing beyond ``buf[p + SLOT - 1]``."""
+    if kind == 3:  # nan
+        buf[_u(p)] = 110
+        buf[_u(p + 1)] = 97
+        buf[_u(p + 2)] = 110
         return p + 3
     buf[_u(p)] = _MINUS  # kept for a negative number, overwritten otherwise
     p += np.int64(x >> U63)
-    if be == 0:
-        if t == U0:
-            buf[_u(p)] = _ZERO
-            buf[_u(p + 1)] = _DOT
-            buf[_u(p + 2)] = _ZERO
-            return p + 3
-        f, e = _to_decimal(Q_MIN, t)
-    elif BE_EXACT_MIN <= be <= BE_EXACT_MAX and t != U0:
-        f, e = _to_decimal_exact(be - BE_EXACT_MIN, t | C_MIN)
+    if kind == 0:
+        return _put_decimal_w(W, buf, p, f, e)
+    if kind == 1:
+        buf[_u(p)] = _ZERO
+        buf[_u(p + 1)] = _DOT
+        buf[_u(p + 2)] = _ZERO
     else:
-        f, e = _to_decimal(be - 1075, t | C_MIN)
-    return _put_decimal_w(W, buf, p, f, e)
+        buf[_u(p)] = 105  # inf
+        buf[_u(p + 1)] = 110
+        buf[_u(p + 2)] = 102
+    return p + 3
 
 
 @njit(parallel=True, nogil=True)  # nogil: a history's writer thread encodes while the run computes
@@ -628,6 +643,7 @@ def _encode(bits, out, nblock, ends):
     ncol = bits.shape[1]
     cap = out.size // rows
     n8 = out.size // 8 * 8
+    flat = bits.reshape(rows * ncol)  # C-contiguous: a view
     for b in prange(nblock):
         # W[q] is out[q:q+8] as a uint64 (made here, from out, so that numba knows they are one array)
         W = _strided(out[:n8].view(np.uint64), (max(n8 - 7, 0),), (1,))
@@ -635,17 +651,30 @@ def _encode(bits, out, nblock, ends):
         r1 = (b + 1) * rows // nblock
         p = r0 * cap
         lim = min(r1 * cap, n8) - SLOT  # the last start of a slot for the word path
-        for r in range(r0, r1):
-            for j in range(ncol):
-                if _LITTLE and p <= lim:
-                    p = _put_value_w(W, out, p, bits[r, j])
-                else:  # the block's last bytes (or a big-endian machine): byte by byte
-                    p = _put_value(out, p, bits[r, j])
-                out[_u(p)] = _COMMA
+        if ncol == 0:
+            for _r in range(r0, r1):
+                out[_u(p)] = _NL
                 p += 1
-            if ncol == 0:
-                p += 1
-            out[_u(p - 1)] = _NL
+        # the values in row order; the decimal of the next one is worked out before this one is
+        # written (the two are independent, so the processor overlaps them)
+        k1 = r1 * ncol
+        nf, ne, nkind = U1, 0, 1
+        if r0 * ncol < k1:
+            nf, ne, nkind = _decimal_of(flat[_u(r0 * ncol)])
+        j = 0
+        for k in range(r0 * ncol, k1):
+            x = flat[_u(k)]
+            f, e, kind = nf, ne, nkind
+            nf, ne, nkind = _decimal_of(flat[_u(min(k + 1, k1 - 1))])
+            if _LITTLE and p <= lim:
+                p = _put_number_w(W, out, p, x, f, e, kind)
+            else:  # the block's last bytes (or a big-endian machine): byte by byte
+                p = _put_value(out, p, x)
+            j += 1
+            last = j == ncol  # the separator: "\n" after the row's last value, else ","
+            out[_u(p)] = _COMMA + (_NL - _COMMA) * np.int64(last)
+            j *= 1 - np.int64(last)
+            p += 1
         ends[b] = p
     n = ends[0]
     for b in range(1, nblock):
