@@ -73,8 +73,10 @@ Speed: compiled with numba; the rows are cut into one block per numba thread, fo
 parallel (``prange``) into a buffer with a slot of 32 bytes per value (the longest text,
 ``-1.2345678901234567e-308``, is 24 characters, then the separator, and the word stores may write a
 few bytes past the end of the text, which the next value overwrites), each block from its own place;
-the blocks are then moved together and the buffer cut to the text's length.  No allocation per
-value.  With ``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
+the blocks are then moved together and the buffer cut to the text's length.  Within a block the
+decimal of the next value is worked out before the current one is written: the two are
+independent, and side by side the processor overlaps them.  No allocation per value.  With
+``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
 """
 
 from __future__ import annotations
@@ -631,7 +633,8 @@ def _put_number_w(W, buf, p, x, f, e, kind):
 
 @njit(parallel=True, nogil=True)  # nogil: a history's writer thread encodes while the run computes
 def _encode(bits, out, nblock, ends):
-    """The rows of ``bits`` (the doubles' bit patterns) as CSV lines into ``out``; returns their length.
+    """The rows of ``bits`` (the doubles' bit patterns, C-contiguous) as CSV lines into ``out``; returns
+    their length.
 
     The rows are cut into ``nblock`` equal blocks, formatted in parallel, block ``b`` packed from
     ``r0 cap`` on (its first row times ``cap``, the most a line can take: ``MAX_CHARS + 1`` bytes a
