@@ -586,6 +586,12 @@ def _put_decimal_w(W, buf, p, f, e):
     return d + (1 - fixed) * np.int64(xw >> U56)
 
 
+@njit
+def _put_value_call(buf, p, x):
+    """:func:`_put_value` as a call (for the few values at the ends of the blocks)."""
+    return _put_value(buf, p, x)
+
+
 @njit(inline="always")
 def _decimal_of(x):
     """The double with bit pattern ``x`` as ``(f, e, kind)``: kind 0 a finite nonzero one, ``|v| = f 10^e``
@@ -596,6 +602,15 @@ def _decimal_of(x):
     if np.uint64(be - BE_EXACT_MIN) <= np.uint64(BE_EXACT_MAX - BE_EXACT_MIN) and t != U0:
         f, e = _to_decimal_exact(be - BE_EXACT_MIN, t | C_MIN)
         return f, e, 0
+    return _decimal_rest(x)
+
+
+@njit
+def _decimal_rest(x):
+    """:func:`_decimal_of` outside the exact path: a call, not inlined (rare, and the loop that
+    inlines the common case keeps its registers)."""
+    be = np.int64((x >> U52) & EXP_MASK)
+    t = x & T_MASK
     if be == 0x7FF:
         return U1, 0, 2 + np.int64(t != U0)
     if be == 0:
@@ -672,7 +687,7 @@ def _encode(bits, out, nblock, ends):
             if _LITTLE and p <= lim:
                 p = _put_number_w(W, out, p, x, f, e, kind)
             else:  # the block's last bytes (or a big-endian machine): byte by byte
-                p = _put_value(out, p, x)
+                p = _put_value_call(out, p, x)
             j += 1
             last = j == ncol  # the separator: "\n" after the row's last value, else ","
             out[_u(p)] = _COMMA + (_NL - _COMMA) * np.int64(last)
