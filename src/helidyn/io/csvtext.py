@@ -70,10 +70,12 @@ branches, as the format of one number says little about the next one's and a mis
 costs about as much as the digits.
 
 Speed: compiled with numba; the rows are cut into one block per numba thread, formatted in
-parallel (``prange``) into a buffer with a slot of 32 bytes per value (the longest text,
-``-1.2345678901234567e-308``, is 24 characters, then the separator, and the word stores may write a
-few bytes past the end of the text, which the next value overwrites), each block from its own place;
-the blocks are then moved together and the buffer cut to the text's length.  Within a block the
+parallel (``prange``) into a buffer with room for 25 bytes per value (the longest text,
+``-1.2345678901234567e-308``, is 24 characters, then the separator), each block from its own place.
+The word stores of a value may write up to 32 bytes from its start, past its text (the next value
+overwrites those bytes, or they are cut off), so the values less than 32 bytes before the end of
+their block are written byte by byte, as they were before the word path.  The blocks are then moved
+together and the buffer cut to the text's length.  Within a block the
 decimal of the next value is worked out before the current one is written: the two are
 independent, and side by side the processor overlaps them.  No allocation per value.  With
 ``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
@@ -104,11 +106,12 @@ Q_MIN = -1074  # exponent of the subnormals (and of the smallest normal binade)
 Q_MAX = 2046 - 1075  # exponent of the largest binade
 C_MIN_INT = 1 << (P - 1)
 
-#: the longest text of one value ("-1.2345678901234567e-308"); the buffer has a slot of 32 bytes for
-#: each: the text, its separator and the bytes the word stores write past the text (overwritten by the
-#: next value or cut off)
+#: the longest text of one value ("-1.2345678901234567e-308") and a slot with its separator
 MAX_CHARS = 24
-SLOT = 32
+SLOT = MAX_CHARS + 1
+#: how far from a value's start the word stores of :func:`_put_number_w` may write (past the text: the
+#: next value overwrites those bytes, or they are cut off)
+REACH = 32
 
 
 def _floor_log10(num: int, den: int) -> int:
@@ -533,8 +536,7 @@ def _put_decimal_w(W, buf, p, f, e):
     ``123.45``, 1 for ``1.2345e-05``; ``0.00012345`` puts the prefix ``0.000`` first, then ``S`` from
     ``base = p + 2 - decpt``, and its second part unshifted.  The exponent word follows (for the
     positional formats it lands past the end).  Stores past the end of the text are overwritten by
-    the next value's (or cut off); none reaches past the value's slot (``buf[p + 30]``, p after the
-    sign)."""
+    the next value's (or cut off); none reaches ``buf[p + 31]`` (p after the sign)."""
     while f < U1E15:  # subnormals only: make it 16 digits (the added zeros are trailing zeros)
         f = f * U10
         e -= 1
@@ -625,7 +627,7 @@ def _decimal_rest(x):
 @njit(inline="always")
 def _put_number_w(W, buf, p, x, f, e, kind):
     """:func:`_put_value` with :func:`_put_decimal_w`, from ``(f, e, kind)`` of :func:`_decimal_of`;
-    writes nothing beyond ``buf[p + SLOT - 1]``."""
+    writes nothing beyond ``buf[p + REACH - 1]``."""
     if kind == 3:  # nan
         buf[_u(p)] = 110
         buf[_u(p + 1)] = 97
@@ -652,11 +654,10 @@ def _encode(bits, out, nblock, ends):
     their length.
 
     The rows are cut into ``nblock`` equal blocks, formatted in parallel, block ``b`` packed from
-    ``r0 cap`` on (its first row times ``cap``, the most a line can take: ``MAX_CHARS + 1`` bytes a
-    value will do, ``SLOT`` lets every value take the word path) to ``ends[b]``; then each block is
-    moved down to follow the one before.  A value is written with word stores when its slot of
-    ``SLOT`` bytes lies inside its block (and inside the whole 8-byte words of ``out``), else byte by
-    byte; either writes nothing past its slot."""
+    ``r0 cap`` on (its first row times ``cap``, the most a line can take) to ``ends[b]``; then each
+    block is moved down to follow the one before.  A value is written with word stores when the
+    ``REACH`` bytes from its start lie inside its block (and inside the whole 8-byte words of
+    ``out``), else byte by byte (writing nothing past its ``SLOT``)."""
     rows = bits.shape[0]
     ncol = bits.shape[1]
     cap = out.size // rows
@@ -668,7 +669,7 @@ def _encode(bits, out, nblock, ends):
         r0 = b * rows // nblock
         r1 = (b + 1) * rows // nblock
         p = r0 * cap
-        lim = min(r1 * cap, n8) - SLOT  # the last start of a slot for the word path
+        lim = min(r1 * cap, n8) - REACH  # the last start of a value for the word path
         if ncol == 0:
             for _r in range(r0, r1):
                 out[_u(p)] = _NL
@@ -716,10 +717,9 @@ def encode_block(values) -> np.ndarray:
     ``0.10000000149011612``).  No rows give an empty array, a row of no columns ``"\\n"``.
     ``float()`` of every field gives back the double bit for bit (a NaN as a NaN).
 
-    An array rather than ``bytes``: the text is formatted into a buffer of 32 bytes per value (the
-    most it can take, 25, and room for the word stores), which is then cut to the text's length in
-    place; ``bytes`` would cost one more copy into memory the operating system hands out in small
-    pages, a third of the formatting time.
+    An array rather than ``bytes``: the text is formatted into a buffer of 25 bytes per value (the
+    most it can take), which is then cut to the text's length in place; ``bytes`` would cost one more
+    copy into memory the operating system hands out in small pages, a third of the formatting time.
     """
     a = np.asarray(values)
     if a.ndim != 2:
