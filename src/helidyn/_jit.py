@@ -33,7 +33,7 @@ DISABLED = os.environ.get("HELIDYN_NO_JIT", "") not in ("", "0")
 
 
 #: the compiled core: these packages and modules (relative to the helidyn package) name the cache
-CORE = ("model", "environment", "integrate", "io/csvtext.py", "_jit.py", "constants.py", "units.py")
+CORE = ("model", "environment", "integrate", "io/csvtext.py", "io/csvtables.py", "_jit.py", "constants.py", "units.py")
 
 
 def _source_hash(root=None) -> str:
