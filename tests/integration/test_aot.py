@@ -147,7 +147,8 @@ def test_trim_and_linearize_on_the_module_print_the_jits_numbers(tmp_path):
 
 @needs_module
 def test_the_modules_csv_text_equals_the_jits_across_threads():
-    """The module's serial kernel, run in threads over row blocks, gives encode_block's text exactly."""
+    """The module's serial kernel, run in one thread per core over row blocks (the history writer's
+    io.tables.encode_row_parts), gives the JIT's encode_block text exactly."""
     from helidyn.io.csvtext import encode_block
 
     rng = np.random.default_rng(11)
@@ -162,10 +163,13 @@ def test_the_modules_csv_text_equals_the_jits_across_threads():
             import json, hashlib, numpy as np
             from helidyn import _jit
             assert _jit.ahead_of_time()
-            from helidyn.io import csvtext
+            from helidyn.io import csvtext, tables
             a = np.load({str(path)!r})
-            text = csvtext.encode_block(a).tobytes()
-            print(json.dumps([hashlib.sha256(text).hexdigest(), len(text), csvtext._threads()]))
+            parts = tables.encode_row_parts(a)
+            text = b"".join(p.tobytes() for p in parts)
+            one = csvtext.encode_block(a).tobytes()
+            sha = hashlib.sha256(text).hexdigest()
+            print(json.dumps([sha, len(text), len(parts), tables.encoder_threads(), text == one]))
             """
         )
     finally:
@@ -173,8 +177,8 @@ def test_the_modules_csv_text_equals_the_jits_across_threads():
     import hashlib
 
     want = encode_block(bits).tobytes()
-    assert got[:2] == [hashlib.sha256(want).hexdigest(), len(want)]
-    assert got[2] == len(os.sched_getaffinity(0))
+    cores = len(os.sched_getaffinity(0))
+    assert got == [hashlib.sha256(want).hexdigest(), len(want), cores, cores, True]
 
 
 @needs_module

@@ -33,14 +33,28 @@ The product is formed as in the paper, from the two 63-bit halves of ``g``, drop
 bits of ``g0 c'`` and the last bit of ``g1 c'``; the paper proves that, formed so, it gives every
 comparison the outcome exact arithmetic would, for every double.  The 128-bit products come from
 32-bit partial products (numba has no 128-bit integer); ``g c'`` is formed once and the ends follow
-by adding or subtracting ``g`` shifted.  ``g`` and the exponent tables are computed when this
-module is imported, with Python's exact integers (nothing pasted in).  Two departures from the
+by adding or subtracting ``g`` shifted.  ``g`` and the exponent tables are computed when
+:mod:`helidyn.io.csvtables` is imported, with Python's exact integers (nothing pasted in).  Two departures from the
 paper's Java (``Double.toString``), which must write at least two digits: the shorter multiple of
 ``10^(k+1)`` is looked for at every ``s``, not only for ``s >= 100``, and the subnormals
 ``c = 1, 2`` are not rescaled by ten; ``repr`` writes ``5e-324`` where Java writes ``4.9E-324``.
+
+The exact path: for the normal doubles of the binades ``q = -85 .. 0`` (``v`` from about
+``1.2e-10`` to ``2^53``, nearly every number a simulation writes) that are not powers of two, the
+same choice is made with exact integers instead.  With ``m = -k`` (here ``0 <= m <= 26``),
+``v / 10^k = c 5^m / 2^z`` with ``z = -(q + m)``; ``10^k <= 2^q < 10^(k+1)`` gives
+``2^z <= 5^m < 10 2^z``, and the binades are those with ``5^m < 2^63`` and ``z <= 59``.  The one
+128-bit product ``N = c 5^m`` (below ``2^116``) gives ``s = N >> z`` and the fraction
+``F = N mod 2^z`` of ``v / 10^k`` in units of ``2^-z``; the half width of ``R`` is ``5^m / 2`` of
+those units.  So ``s + d`` (``d`` an integer, ``-9 <= d <= 10``) is in ``R`` exactly when
+``2 |d 2^z - F| <= 5^m`` (``<`` for an odd ``c``), the closer of ``s`` and ``s + 1`` is told by
+``2F`` against ``2^z``, and every quantity compared is an integer below ``2^64`` (``2^z <= 2^59``).
+That is the rule above with no rounding anywhere, so it makes the same choice as the general path;
+the tests compare both with ``repr`` in every one of these binades.  Everything else (subnormals,
+powers of two, larger and smaller numbers) takes the general path.
 The tests check the text against ``repr`` itself (a million random bit patterns, every power of
 ten and two with their neighbours, the exact ties, the decimals halfway between two doubles, the
-subnormals).
+subnormals, every binade of the exact path).
 
 The text: the digits ``d1 ... dn`` (trailing zeros removed) and the point position ``p``
 (``v = 0.d1...dn 10^p``) are written as ``repr`` does: positional for ``-4 < p <= 16``
@@ -48,122 +62,101 @@ The text: the digits ``d1 ... dn`` (trailing zeros removed) and the point positi
 ``d1.d2...dn`` and ``e``, a sign and at least two exponent digits (``1e-05``, ``1e+16``,
 ``1.7976931348623157e+308``).
 
+The digits of the text are made eight at a time in a 64-bit word (lane arithmetic, no table) and
+written with 8-byte stores at any byte offset (through a view of the buffer as uint64 words one byte
+apart), the point inserted by storing the digits after it a second time one byte to the right;
+which format, where the point goes and where the text ends are arithmetic on 0/1 flags rather than
+branches, as the format of one number says little about the next one's and a mispredicted branch
+costs about as much as the digits.
+
 Speed: compiled with numba; the rows are cut into one block per numba thread, formatted in
 parallel (``prange``) into a buffer with room for 25 bytes per value (the longest text,
-``-1.2345678901234567e-308``, is 24 characters, then the separator), each block from its own place;
-the blocks are then moved together and the buffer cut to the text's length.  No allocation per
-value.  With ``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
+``-1.2345678901234567e-308``, is 24 characters, then the separator), each block from its own place.
+The word stores of a value may write up to 32 bytes from its start, past its text (the next value
+overwrites those bytes, or they are cut off), so the values less than 32 bytes before the end of
+their block are written byte by byte, as they were before the word path.  The blocks are then moved
+together and the buffer cut to the text's length.  Within a block the
+decimal of the next value is worked out before the current one is written: the two are
+independent, and side by side the processor overlaps them.  No allocation per value.  With
+``HELIDYN_NO_JIT=1`` the same code runs as Python: correct, about 0.1 ms per value.
 """
 
 from __future__ import annotations
 
-import os
+import sys
 
 import numpy as np
 
 from helidyn._jit import DISABLED, _numba, entry, njit
+from helidyn.io.csvtables import (  # noqa: F401 (K_REG, G1, G0, K_MIN: the tests read them here)
+    BE_EXACT_MAX,
+    BE_EXACT_MIN,
+    C_MIN,
+    DIGIT_PAIRS,
+    EXP_MASK,
+    EXP_WORDS,
+    G0,
+    G1,
+    H_IRR,
+    H_REG,
+    K_IRR,
+    K_MIN,
+    K_REG,
+    LANES_0F,
+    LANES_7F,
+    M32,
+    M63,
+    M_EXACT,
+    P5_EXACT,
+    PREFIX0,
+    Q_EXACT_MIN,
+    Q_MIN,
+    R1E4,
+    T_MASK,
+    TZ2,
+    U0,
+    U1,
+    U1E4,
+    U1E8,
+    U1E9,
+    U1E15,
+    U1E16,
+    U2,
+    U8,
+    U10,
+    U16,
+    U19,
+    U32,
+    U40,
+    U52,
+    U56,
+    U63,
+    U64,
+    U100,
+    U103,
+    U5243,
+    Z_EXACT,
+    ZEROS8,
+    P,
+)
 
 prange = range if _numba is None else _numba.prange
+if _numba is None:
+    from numpy.lib.stride_tricks import as_strided as _strided
+else:  # numba's as_strided, without the function around it that needs the memory manager (nrt)
+    from numba.np.arrayobj import reshape_unchecked as _strided
 
-# ---------------------------------------------------------------------------------------------
-# tables, computed exactly at import time
-# ---------------------------------------------------------------------------------------------
-P = 53  # significand bits of a double, the hidden one included
-Q_MIN = -1074  # exponent of the subnormals (and of the smallest normal binade)
-Q_MAX = 2046 - 1075  # exponent of the largest binade
-C_MIN_INT = 1 << (P - 1)
+#: the word stores put the lowest byte of a uint64 first (elsewhere the byte-by-byte path writes all)
+_LITTLE = sys.byteorder == "little"
+
 
 #: the longest text of one value ("-1.2345678901234567e-308") and a slot with its separator
 MAX_CHARS = 24
 SLOT = MAX_CHARS + 1
+#: how far from a value's start the word stores of :func:`_put_number_w` may write (past the text: the
+#: next value overwrites those bytes, or they are cut off)
+REACH = 32
 
-
-def _floor_log10(num: int, den: int) -> int:
-    """The largest integer k with 10^k <= num / den (num, den > 0), exactly."""
-    k = (num.bit_length() - den.bit_length()) * 3 // 10 - 2  # below the answer
-
-    def le(j):  # 10^j <= num / den
-        return 10**j * den <= num if j >= 0 else den <= num * 10 ** (-j)
-
-    while not le(k):
-        k -= 1
-    while le(k + 1):
-        k += 1
-    return k
-
-
-def _pow2(q: int) -> tuple[int, int]:
-    """2^q as a fraction (num, den)."""
-    return (1 << q, 1) if q >= 0 else (1, 1 << -q)
-
-
-def _build_tables():
-    qs = range(Q_MIN, Q_MAX + 1)
-    k_reg = [_floor_log10(*_pow2(q)) for q in qs]  # floor(log10(2^q)): width of R is 2^q
-    k_irr = []  # floor(log10(3/4 2^q)): width of R is 3/4 2^q at a power of two
-    for q in qs:
-        num, den = _pow2(q)
-        k_irr.append(_floor_log10(3 * num, 4 * den))
-    k_min, k_max = min(k_reg + k_irr), max(k_reg + k_irr)
-    g1, g0, r_of_k = [], [], []
-    for k in range(k_min, k_max + 1):
-        # 10^-k = beta 2^r with 2^125 <= beta < 2^126, g = floor(beta) + 1
-        if k <= 0:
-            m = 10 ** (-k)
-            r = m.bit_length() - 126
-            fl = m >> r if r >= 0 else m << -r
-        else:
-            m = 10**k
-            r = -(125 + m.bit_length())
-            fl = (1 << -r) // m
-        assert 1 << 125 <= fl < 1 << 126
-        g = fl + 1
-        g1.append(g >> 63)
-        g0.append(g & ((1 << 63) - 1))
-        r_of_k.append(r)
-    # h = q + floor(log2(10^-k)) + 2, and floor(log2(10^-k)) = r + 125
-    h_reg = [q + r_of_k[k - k_min] + 127 for q, k in zip(qs, k_reg, strict=True)]
-    h_irr = [q + r_of_k[k - k_min] + 127 for q, k in zip(qs, k_irr, strict=True)]
-    # the shifted significands (4c + 2 < 2^55) stay below 2^63, as the product needs
-    assert min(h_reg + h_irr) >= 1 and max(h_reg + h_irr) <= 63 - (P + 2)
-    i64 = np.int64
-    return (
-        k_min,
-        np.array(k_reg, i64),
-        np.array(h_reg, i64),
-        np.array(k_irr, i64),
-        np.array(h_irr, i64),
-        np.array(g1, np.uint64),
-        np.array(g0, np.uint64),
-    )
-
-
-K_MIN, K_REG, H_REG, K_IRR, H_IRR, G1, G0 = _build_tables()
-#: "00", "01", ... "99" as 200 ASCII bytes
-DIGIT_PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), np.uint8).copy()
-
-#: trailing zeros of a two-digit group "00" .. "99" (2: look further)
-TZ2 = np.array([2 if i == 0 else (1 if i % 10 == 0 else 0) for i in range(100)], np.int64)
-
-# unsigned constants (numba types a bare integer literal as int64, and uint64 op int64 is not uint64)
-U0 = np.uint64(0)
-U1 = np.uint64(1)
-U2 = np.uint64(2)
-U10 = np.uint64(10)
-U32 = np.uint64(32)
-U52 = np.uint64(52)
-U63 = np.uint64(63)
-U64 = np.uint64(64)
-U100 = np.uint64(100)
-U1E4 = np.uint64(10**4)
-U1E8 = np.uint64(10**8)
-U1E15 = np.uint64(10**15)
-U1E16 = np.uint64(10**16)
-M32 = np.uint64((1 << 32) - 1)
-M63 = np.uint64((1 << 63) - 1)
-EXP_MASK = np.uint64(0x7FF)
-T_MASK = np.uint64((1 << 52) - 1)
-C_MIN = np.uint64(C_MIN_INT)
 
 #: positions are indices as uint64 (numba tests a signed index for a negative one at every access)
 _u = np.uint64
@@ -255,6 +248,38 @@ def _to_decimal(q, c):
     if vbl + out <= (sp10 << U2):
         f = sp10
     return f, k
+
+
+@njit(inline="always")
+def _to_decimal_exact(i, c):
+    """:func:`_to_decimal` for a normal double ``c 2^q`` that is not a power of two (c > 2^52), with
+    q = Q_EXACT_MIN + i <= 0: the same choice, made with exact integers (one 128-bit product).
+
+    With ``m = -k``, ``P = v / 10^k = c 5^m / 2^z`` exactly (the tables): ``N = c 5^m`` (< 2^116) as a
+    128-bit product, ``s = floor(P) = N >> z``, ``F = N mod 2^z`` the fraction of P in units of 2^-z,
+    ``U = 2^z`` one unit of P, and R's half width ``2^(q-1) / 10^k`` is ``5^m / 2`` of those units.  A
+    number ``s + d`` (d an integer) is in R when ``2 |d U - F| <= 5^m`` (``<`` for an odd c).  Every
+    quantity compared is below 2^64 (U <= 2^59, 5^m < 10 U, |d| <= 10)."""
+    p5 = P5_EXACT[_u(i)]
+    z = np.uint64(Z_EXACT[_u(i)])
+    hi, lo = _mul128(c, p5)
+    s = ((hi << U1) << (U63 - z)) | (lo >> z)
+    one = U1 << z
+    fr = lo & (one - U1)
+    lim = p5 - (c & U1)  # x in R: 2 |distance| <= lim
+    fr2 = fr << U1
+    f = s + np.uint64(fr2 > one) + np.uint64(fr2 == one) * (s & U1)  # the closer, the even on a tie
+    if fr2 > lim:  # s not in R
+        f = s + U1
+    if (one - fr) << U1 > lim:  # s + 1 not in R
+        f = s
+    r = s - U10 * (s // U10)
+    sp10 = s - r
+    if ((U10 - r) * one - fr) << U1 <= lim:  # the multiple of ten above s in R
+        f = sp10 + U10
+    if (r * one + fr) << U1 <= lim:  # the one at or below s
+        f = sp10
+    return f, -M_EXACT[_u(i)]
 
 
 @njit(inline="always")
@@ -367,29 +392,213 @@ def _put_value(buf, p, x):
     return _put_decimal(buf, p, f, e)
 
 
+# ---------------------------------------------------------------------------------------------
+# the word path: the digits as ASCII in uint64 words, written with 8-byte stores at any byte offset
+# (W[q] writes out[q:q+8]: a view of out with a stride of one byte)
+# ---------------------------------------------------------------------------------------------
+@njit(inline="always")
+def _digits8(x):
+    """The 8 decimal digits of ``x`` (uint64 < 10^8, leading zeros kept) as byte values 0..9 in a
+    uint64, the first (most significant) digit in the lowest byte.
+
+    Lane arithmetic in one register: ``x`` split into two 4-digit numbers (32-bit lanes), each into
+    two 2-digit ones (16-bit lanes), each into two digits (bytes).  ``(x * 109951163) >> 40`` is
+    ``x // 10^4`` for every ``x < 10^8``, ``(v * 5243) >> 19`` is
+    ``v // 100`` for every ``v < 10^4`` and ``(v * 103) >> 10`` is ``v // 10`` for every ``v < 100``
+    (both checked exhaustively by the tests); the products stay inside their lanes (``< 2^26`` in 32
+    bits, ``< 2^14`` in 16), and the one shift of the whole word moves each lane's quotient to the
+    bottom of its lane, the bits it brings down from the lane above being masked off."""
+    hi = (x * R1E4) >> U40  # x // 10^4
+    y = hi | ((x - hi * U1E4) << U32)
+    q = ((y * U5243) >> U19) & LANES_7F
+    y = q | ((y - q * U100) << U16)
+    q = ((y * U103) >> U10) & LANES_0F
+    return q | ((y - q * U10) << U8)
+
+
+@njit(inline="always")
+def _nbytes(x):
+    """The number of bytes of ``x`` (uint64 > 0) up to its highest nonzero one (1..8)."""
+    c = np.uint64(x >> U32 == U0)
+    n = np.int64(8) - 4 * np.int64(c)
+    x = x << (U32 * c)
+    c = np.uint64(x >> np.uint64(48) == U0)
+    n -= 2 * np.int64(c)
+    x = x << (U16 * c)
+    return n - np.int64(x >> U56 == U0)
+
+
+@njit(inline="always")
+def _put_decimal_w(W, buf, p, f, e):
+    """:func:`_put_decimal` with word stores (``W`` the byte-strided uint64 view of ``buf``); writes
+    nothing beyond ``buf[p + 29]``.  Returns the position after the text.
+
+    The 17 digits ``S = d0 ... d16`` of ``f`` (scaled to 17 digits) are three words, ``L0 = S[0:8]``,
+    ``L1 = S[8:16]``, ``L2 = S[16]``.  Every format is the digits ``S[0:dp]`` (stored unshifted from
+    ``base``), then the digits ``S[dp:]`` one place to the right (two words cut from ``L0 L1 L2`` by
+    shifts, stored over the first ones), the point at ``p + dp``: ``dp`` is the point position for
+    ``123.45``, 1 for ``1.2345e-05``; ``0.00012345`` puts the prefix ``0.000`` first, then ``S`` from
+    ``base = p + 2 - decpt``, and its second part unshifted.  The exponent word follows (for the
+    positional formats it lands past the end).  Stores past the end of the text are overwritten by
+    the next value's (or cut off); none reaches ``buf[p + 31]`` (p after the sign)."""
+    while f < U1E15:  # subnormals only: make it 16 digits (the added zeros are trailing zeros)
+        f = f * U10
+        e -= 1
+    # the choices below are arithmetic on 0/1 flags, not branches (numba's ``x if c else y``, ``and``
+    # and chained comparisons are branches, which the format of random numbers mispredicts)
+    short = np.int64(f < U1E16)  # f < 10^17 always: make it 17 digits
+    f = f * np.uint64(1 + 9 * short)
+    decpt = e + 17 - short  # v = 0.d0 d1 ... d16 10^decpt
+    hi = f // U1E9  # d0 .. d7, 10^7 <= hi < 10^8 (hi and m8 side by side: a shorter chain)
+    m8 = f // U1E8
+    d8 = m8 - hi * U10
+    lo = f - m8 * U1E8  # d9 .. d16
+    a = _digits8(hi)
+    b = _digits8(lo)
+    # the significant digits (d0 is not zero): up to the last nonzero byte of b, or d8, or in a
+    nb = _nbytes(b if b != U0 else a)
+    nd = 9 + nb if b != U0 else (9 if d8 != U0 else nb)
+    l0 = a + ZEROS8
+    b = b + ZEROS8
+    l1 = (d8 + np.uint64(_ZERO)) | (b << U8)
+    l2 = b >> U56
+    fplus = np.int64(decpt > 0) & np.int64(decpt <= 16)
+    f0 = np.int64(decpt > -4) & np.int64(decpt <= 0)
+    fixed = fplus | f0
+    dp = 1 + fplus * (decpt - 1)
+    j0 = min(dp, 15)  # the second part starts at S[j0] (stored at p + j0 + 1) and S[j1] (p + j1 + 1)
+    j1 = min(dp + 8, 15)
+    s0 = U8 * np.uint64(j0 & 7)
+    x0 = l1 if j0 >= 8 else l0
+    x1 = l2 if j0 >= 8 else l1
+    w0 = (x0 >> s0) | ((x1 << U1) << (U63 - s0))  # S[j0:j0+8]
+    s1 = U8 * np.uint64(j1 - 8)
+    w1 = (l1 >> s1) | (l2 << (U64 - s1))  # S[j1:j1+8], 8 <= s1 <= 56
+    base = p + f0 * (2 - decpt)
+    sh = 1 - f0
+    W[_u(p)] = PREFIX0
+    W[_u(base)] = l0
+    W[_u(base + 8)] = l1
+    W[_u(base + j1 + sh)] = w1
+    W[_u(base + j0 + sh)] = w0
+    buf[_u(p + dp)] = _DOT
+    # the end, and the exponent written after d0.d1...dn (a single digit: no point) or, for the
+    # positional formats, past their end
+    xw = EXP_WORDS[_u(decpt + 323)]
+    end = base + nd + fplus * (p + max(nd, decpt + 1) + 1 - base - nd)
+    d = p + nd + 1 - np.int64(nd == 1)
+    d += fixed * (end - d)
+    W[_u(d)] = xw
+    return d + (1 - fixed) * np.int64(xw >> U56)
+
+
+@njit
+def _put_value_call(buf, p, x):
+    """:func:`_put_value` as a call (for the few values at the ends of the blocks)."""
+    return _put_value(buf, p, x)
+
+
+@njit(inline="always")
+def _decimal_of(x):
+    """The double with bit pattern ``x`` as ``(f, e, kind)``: kind 0 a finite nonzero one, ``|v| = f 10^e``
+    (:func:`_to_decimal_exact` where it applies, else :func:`_to_decimal`); 1 a zero, 2 an infinity,
+    3 a NaN (f, e then meaningless)."""
+    be = np.int64((x >> U52) & EXP_MASK)
+    t = x & T_MASK
+    if np.uint64(be - BE_EXACT_MIN) <= np.uint64(BE_EXACT_MAX - BE_EXACT_MIN) and t != U0:
+        f, e = _to_decimal_exact(be - BE_EXACT_MIN, t | C_MIN)
+        return f, e, 0
+    return _decimal_rest(x)
+
+
+@njit
+def _decimal_rest(x):
+    """:func:`_decimal_of` outside the exact path: a call, not inlined (rare, and the loop that
+    inlines the common case keeps its registers)."""
+    be = np.int64((x >> U52) & EXP_MASK)
+    t = x & T_MASK
+    if be == 0x7FF:
+        return U1, 0, 2 + np.int64(t != U0)
+    if be == 0:
+        if t == U0:
+            return U1, 0, 1
+        f, e = _to_decimal(Q_MIN, t)
+        return f, e, 0
+    f, e = _to_decimal(be - 1075, t | C_MIN)
+    return f, e, 0
+
+
+@njit(inline="always")
+def _put_number_w(W, buf, p, x, f, e, kind):
+    """:func:`_put_value` with :func:`_put_decimal_w`, from ``(f, e, kind)`` of :func:`_decimal_of`;
+    writes nothing beyond ``buf[p + REACH - 1]``."""
+    if kind == 3:  # nan
+        buf[_u(p)] = 110
+        buf[_u(p + 1)] = 97
+        buf[_u(p + 2)] = 110
+        return p + 3
+    buf[_u(p)] = _MINUS  # kept for a negative number, overwritten otherwise
+    p += np.int64(x >> U63)
+    if kind == 0:
+        return _put_decimal_w(W, buf, p, f, e)
+    if kind == 1:
+        buf[_u(p)] = _ZERO
+        buf[_u(p + 1)] = _DOT
+        buf[_u(p + 2)] = _ZERO
+    else:
+        buf[_u(p)] = 105  # inf
+        buf[_u(p + 1)] = 110
+        buf[_u(p + 2)] = 102
+    return p + 3
+
+
 @entry("int64(uint64[:, ::1], uint8[::1], int64, int64[::1])", serial=True)
 @njit(parallel=True, nogil=True)  # nogil: a history's writer thread encodes while the run computes
 def _encode(bits, out, nblock, ends):
-    """The rows of ``bits`` (the doubles' bit patterns) as CSV lines into ``out``; returns their length.
+    """The rows of ``bits`` (the doubles' bit patterns, C-contiguous) as CSV lines into ``out``; returns
+    their length.
 
     The rows are cut into ``nblock`` equal blocks, formatted in parallel, block ``b`` packed from
     ``r0 cap`` on (its first row times ``cap``, the most a line can take) to ``ends[b]``; then each
-    block is moved down to follow the one before."""
+    block is moved down to follow the one before.  A value is written with word stores when the
+    ``REACH`` bytes from its start lie inside its block (and inside the whole 8-byte words of
+    ``out``), else byte by byte (writing nothing past its ``SLOT``)."""
     rows = bits.shape[0]
     ncol = bits.shape[1]
     cap = out.size // rows
+    n8 = out.size // 8 * 8
+    flat = bits.reshape(rows * ncol)  # C-contiguous: a view
     for b in prange(nblock):
+        # W[q] is out[q:q+8] as a uint64 (made here, from out, so that numba knows they are one array)
+        W = _strided(out[:n8].view(np.uint64), (max(n8 - 7, 0),), (1,))
         r0 = b * rows // nblock
         r1 = (b + 1) * rows // nblock
         p = r0 * cap
-        for r in range(r0, r1):
-            for j in range(ncol):
-                p = _put_value(out, p, bits[r, j])
-                out[_u(p)] = _COMMA
+        lim = min(r1 * cap, n8) - REACH  # the last start of a value for the word path
+        if ncol == 0:
+            for _r in range(r0, r1):
+                out[_u(p)] = _NL
                 p += 1
-            if ncol == 0:
-                p += 1
-            out[_u(p - 1)] = _NL
+        # the values in row order; the decimal of the next one is worked out before this one is
+        # written (the two are independent, so the processor overlaps them)
+        k1 = r1 * ncol
+        nf, ne, nkind = U1, 0, 1
+        if r0 * ncol < k1:
+            nf, ne, nkind = _decimal_of(flat[_u(r0 * ncol)])
+        j = 0
+        for k in range(r0 * ncol, k1):
+            x = flat[_u(k)]
+            f, e, kind = nf, ne, nkind
+            nf, ne, nkind = _decimal_of(flat[_u(min(k + 1, k1 - 1))])
+            if _LITTLE and p <= lim:
+                p = _put_number_w(W, out, p, x, f, e, kind)
+            else:  # the block's last bytes (or a big-endian machine): byte by byte
+                p = _put_value_call(out, p, x)
+            j += 1
+            last = j == ncol  # the separator: "\n" after the row's last value, else ","
+            out[_u(p)] = _COMMA + (_NL - _COMMA) * np.int64(last)
+            j *= 1 - np.int64(last)
+            p += 1
         ends[b] = p
     n = ends[0]
     for b in range(1, nblock):
@@ -427,57 +636,9 @@ def encode_block(values) -> np.ndarray:
     if rows == 0:
         return np.empty(0, np.uint8)
     out = np.empty(rows * max(cols * SLOT, 1), np.uint8)
-    bits = a.view(np.uint64)
-    if _threads() > 1 and rows >= 2 * _THREAD_ROWS:
-        n = _encode_threads(bits, out, min(_threads(), rows // _THREAD_ROWS))
-    else:
-        nblock = min(rows, 1 if _numba is None or DISABLED else _numba.get_num_threads())
-        ends = np.empty(nblock, np.int64)
-        with np.errstate(over="ignore"):  # the uncompiled core wraps modulo 2^64 like the compiled one
-            n = _encode(bits, out, nblock, ends)
+    nblock = min(rows, 1 if _numba is None or DISABLED else _numba.get_num_threads())
+    ends = np.empty(nblock, np.int64)
+    with np.errstate(over="ignore"):  # the uncompiled core wraps modulo 2^64 like the compiled one
+        n = _encode(a.view(np.uint64), out, nblock, ends)
     out.resize(n, refcheck=False)  # no view of it exists; gives the unused tail back
     return out
-
-
-#: the fewest rows a thread of :func:`_encode_threads` gets
-_THREAD_ROWS = 64
-
-
-def _threads() -> int:
-    """Threads for the kernel compiled ahead of time (serial, releasing the GIL): the cores this
-    process may use; 1 for the JIT (its kernel is parallel itself) and for plain Python (the GIL)."""
-    if type(_encode).__name__ != "builtin_function_or_method":  # a numba dispatcher or a Python function
-        return 1
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover - not on Linux
-        return os.cpu_count() or 1
-
-
-def _encode_threads(bits, out, nthreads):
-    """:func:`_encode` of the module compiled ahead of time, its blocks in ``nthreads`` Python threads
-    (the kernel releases the GIL): block ``b`` formatted into its own part of ``out``, then the parts
-    moved together, as the parallel kernel does."""
-    import threading
-
-    rows = bits.shape[0]
-    cap = out.size // rows
-    cuts = [b * rows // nthreads for b in range(nthreads + 1)]
-    lengths = [0] * nthreads
-
-    def work(b):
-        r0, r1 = cuts[b], cuts[b + 1]
-        lengths[b] = _encode(bits[r0:r1], out[r0 * cap : r1 * cap], 1, np.empty(1, np.int64))
-
-    pool = [threading.Thread(target=work, args=(b,)) for b in range(1, nthreads)]
-    for t in pool:
-        t.start()
-    work(0)
-    for t in pool:
-        t.join()
-    n = lengths[0]
-    for b in range(1, nthreads):
-        start = cuts[b] * cap
-        out[n : n + lengths[b]] = out[start : start + lengths[b]]  # forwards, as the kernel moves them
-        n += lengths[b]
-    return n

@@ -57,6 +57,53 @@ def encode_rows(values):
     return encode_block(values)
 
 
+#: the fewest rows a thread of :func:`encode_row_parts` gets
+PART_ROWS = 64
+
+
+def encoder_threads() -> int:
+    """Threads :func:`encode_row_parts` uses: the cores this process may use when the encoder's kernel
+    is the ahead-of-time module's (serial, and it releases the GIL: :mod:`helidyn.aot`); 1 for the
+    JIT's kernel (parallel itself, ``prange``) and for plain Python (the GIL)."""
+    from helidyn.io import csvtext
+
+    if type(csvtext._encode).__name__ != "builtin_function_or_method":  # a numba dispatcher or Python
+        return 1
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+def encode_row_parts(values) -> list:
+    """:func:`encode_rows` of consecutive blocks of rows, one per thread of :func:`encoder_threads`,
+    encoded side by side; joined in order they are :func:`encode_rows` of the whole array."""
+    import numpy as np
+
+    values = np.ascontiguousarray(values, dtype=np.float64)
+    rows = len(values)
+    n = min(encoder_threads(), rows // PART_ROWS)
+    if n <= 1:
+        return [encode_rows(values)]
+    import threading
+
+    cuts = [b * rows // n for b in range(n + 1)]
+    parts: list = [None] * n
+
+    def work(b):
+        parts[b] = encode_rows(values[cuts[b] : cuts[b + 1]])
+
+    pool = [threading.Thread(target=work, args=(b,), name="helidyn-csv-encoder") for b in range(1, n)]
+    for t in pool:
+        t.start()
+    work(0)
+    for t in pool:
+        t.join()
+    if any(p is None for p in parts):  # a thread failed (no memory): the whole block in this one
+        return [encode_rows(values)]
+    return parts
+
+
 def _replace_regular_file(path: str) -> None:
     """Remove an earlier regular file at ``path`` (not a link, a device or a pipe) before it is written
     anew.  Truncating it in place, as ``open(path, "wb")`` does, makes ext4 write the new file out
@@ -98,7 +145,14 @@ class BlockCsvWriter:
 
     def write_block(self, rows) -> None:
         if len(rows):
-            self._write(encode_rows(rows))
+            start = self._size
+            try:
+                for text in encode_row_parts(rows):
+                    self._write(text)
+            except OSError:  # whole blocks only: the parts already written go too
+                self._f.truncate(start)
+                self._size = start
+                raise
 
     def close(self) -> None:
         if not self._f.closed:
