@@ -23,7 +23,8 @@ How it is built, and why the results do not change:
   project's choice) for the wrappers it builds here.
 * A function compiled with ``parallel=True`` (the CSV encoder, ``prange`` over blocks of rows)
   cannot be built ahead of time; ``serial=True`` entries are built from the plain Python function,
-  where ``prange`` is ``range``: the same text, one block at a time.
+  where ``prange`` is ``range``: the same text, one block at a time (the history writer,
+  :func:`helidyn.io.tables.encode_row_parts`, runs it in a thread per core).
 
 It needs a C compiler and setuptools (``numba.pycc`` links the module with them); without them,
 or with ``HELIDYN_NO_JIT`` set, nothing is built and every command uses the JIT.  ``numba.pycc``

@@ -342,3 +342,23 @@ def test_a_tight_buffer_ends_each_block_byte_by_byte(nblock):
         n = csvtext._encode(x.view(U64), out, nblock, ends)
     want = "".join(",".join(repr(float(v)) for v in row) + "\n" for row in x).encode()
     assert n == x.size * (csvtext.MAX_CHARS + 1) and out[:n].tobytes() == want
+
+
+def test_the_saved_tables_are_the_ones_the_exact_arithmetic_builds():
+    """csvtables keeps its tables in the core's cache directory; what is loaded equals a fresh build."""
+    import os
+
+    from helidyn import _jit
+    from helidyn.io import csvtables
+
+    for name, build in (("general", csvtables._build_tables), ("exact", csvtables._build_exact_tables)):
+        csvtables._tables(name, build)  # saved (by the import already, or now)
+        if _jit._cache_dir_now() is not None:
+            assert os.path.exists(os.path.join(_jit._cache_dir_now(), f"csvtables-{name}.npz"))
+        loaded, fresh = csvtables._tables(name, build), build()  # the second from the file
+        assert len(loaded) == len(fresh)
+        for a, b in zip(loaded, fresh, strict=True):
+            if isinstance(b, int):
+                assert type(a) is int and a == b
+            else:
+                assert a.dtype == b.dtype and np.array_equal(a, b)

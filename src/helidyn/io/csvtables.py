@@ -11,6 +11,8 @@ these values in.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 P = 53  # significand bits of a double, the hidden one included
@@ -79,7 +81,35 @@ def _build_tables():
     )
 
 
-K_MIN, K_REG, H_REG, K_IRR, H_IRR, G1, G0 = _build_tables()
+def _tables(name, build):
+    """``build()`` (a tuple of integers and arrays), kept in the compiled core's cache directory once
+    made: the exact arithmetic takes about 30 ms, more than the rest of a short command's imports,
+    and the directory is named after the core's source, this file included (``helidyn._jit.CORE``),
+    so a saved table is always this source's.  Without a cache directory (the compiler off) it is
+    built every time.  tests/unit/test_csvtext.py checks the saved tables equal fresh ones."""
+    from helidyn import _jit
+
+    cache = _jit._cache_dir_now()
+    path = os.path.join(cache, f"csvtables-{name}.npz") if cache else None
+    if path is not None:
+        try:
+            with np.load(path) as f:
+                return tuple(int(v) if v.ndim == 0 else v for v in (f[f"a{i}"] for i in range(len(f.files))))
+        except (OSError, ValueError, KeyError):  # absent, or written by another NumPy: build it
+            pass
+    out = build()
+    if path is not None:
+        try:
+            os.makedirs(cache, exist_ok=True)
+            tmp = f"{path}.{os.getpid()}.tmp.npz"
+            np.savez(tmp, **{f"a{i}": np.asarray(v) for i, v in enumerate(out)})
+            os.replace(tmp, path)
+        except OSError:  # pragma: no cover - a read-only cache: built every time
+            pass
+    return out
+
+
+K_MIN, K_REG, H_REG, K_IRR, H_IRR, G1, G0 = _tables("general", _build_tables)
 
 
 def _build_exact_tables():
@@ -103,7 +133,7 @@ def _build_exact_tables():
     return qs[0], np.array(ms, np.int64), np.array([5**m for m in ms], np.uint64), np.array(zs, np.int64)
 
 
-Q_EXACT_MIN, M_EXACT, P5_EXACT, Z_EXACT = _build_exact_tables()
+Q_EXACT_MIN, M_EXACT, P5_EXACT, Z_EXACT = _tables("exact", _build_exact_tables)
 #: the biased exponents (of the doubles' bit patterns) of the binades :func:`_to_decimal_exact` takes
 BE_EXACT_MIN = Q_EXACT_MIN + 1075
 BE_EXACT_MAX = 1075

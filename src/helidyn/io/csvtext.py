@@ -612,7 +612,7 @@ def _encode(bits, out, nblock, ends):
 # ---------------------------------------------------------------------------------------------
 # the Python entry point
 # ---------------------------------------------------------------------------------------------
-def encode_block(values) -> np.ndarray:
+def encode_block(values, out=None) -> np.ndarray:
     """The CSV text of a 2-D array (rows x columns), as a 1-D ``uint8`` array of ASCII bytes: each value
     as ``repr(float(v))`` writes it, ``,`` between values, ``\\n`` after every row (the last too), no
     header.  Write it to a binary file as it is (``f.write(text)``) or take ``text.tobytes()``.
@@ -625,6 +625,8 @@ def encode_block(values) -> np.ndarray:
     An array rather than ``bytes``: the text is formatted into a buffer of 25 bytes per value (the
     most it can take), which is then cut to the text's length in place; ``bytes`` would cost one more
     copy into memory the operating system hands out in small pages, a third of the formatting time.
+    ``out``: a ``uint8`` buffer to format into when it is large enough (25 bytes per value); the text
+    is then a view of its start, and fresh memory is not touched again block after block.
     """
     a = np.asarray(values)
     if a.ndim != 2:
@@ -635,10 +637,13 @@ def encode_block(values) -> np.ndarray:
     rows, cols = a.shape
     if rows == 0:
         return np.empty(0, np.uint8)
-    out = np.empty(rows * max(cols * SLOT, 1), np.uint8)
+    size = rows * max(cols * SLOT, 1)
+    reuse = out is not None and out.dtype == np.uint8 and out.ndim == 1 and out.size >= size
+    buf = out[:size] if reuse else np.empty(size, np.uint8)
     nblock = min(rows, 1 if _numba is None or DISABLED else _numba.get_num_threads())
-    ends = np.empty(nblock, np.int64)
     with np.errstate(over="ignore"):  # the uncompiled core wraps modulo 2^64 like the compiled one
-        n = _encode(a.view(np.uint64), out, nblock, ends)
-    out.resize(n, refcheck=False)  # no view of it exists; gives the unused tail back
-    return out
+        n = _encode(a.view(np.uint64), buf, nblock, np.empty(nblock, np.int64))
+    if reuse:
+        return buf[:n]
+    buf.resize(n, refcheck=False)  # no view of it exists; gives the unused tail back
+    return buf

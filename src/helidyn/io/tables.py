@@ -75,23 +75,37 @@ def encoder_threads() -> int:
         return os.cpu_count() or 1
 
 
-def encode_row_parts(values) -> list:
+def encode_row_parts(values, buffers=None) -> list:
     """:func:`encode_rows` of consecutive blocks of rows, one per thread of :func:`encoder_threads`,
-    encoded side by side; joined in order they are :func:`encode_rows` of the whole array."""
+    encoded side by side; joined in order they are :func:`encode_rows` of the whole array.
+
+    ``buffers``: a list of ``uint8`` arrays (one per part, grown and kept in the list) to format
+    into; the parts are then views of them, valid until the next call with that list.  A writer
+    that keeps its list spares the system a fresh 25 bytes per value for every block (whose first
+    touch cost the threads about as much as the formatting)."""
     import numpy as np
+
+    from helidyn.io.csvtext import SLOT, encode_block
 
     values = np.ascontiguousarray(values, dtype=np.float64)
     rows = len(values)
-    n = min(encoder_threads(), rows // PART_ROWS)
-    if n <= 1:
-        return [encode_rows(values)]
+    n = max(min(encoder_threads(), rows // PART_ROWS), 1)
+    cuts = [b * rows // n for b in range(n + 1)]
+    if buffers is not None:
+        for b in range(n):
+            need = (cuts[b + 1] - cuts[b]) * max(values.shape[1] * SLOT, 1)
+            if b == len(buffers):
+                buffers.append(np.empty(0, np.uint8))
+            if buffers[b].size < need:
+                buffers[b] = np.empty(need + need // 4, np.uint8)
+    if n == 1:
+        return [encode_block(values, buffers[0] if buffers is not None else None)]
     import threading
 
-    cuts = [b * rows // n for b in range(n + 1)]
     parts: list = [None] * n
 
     def work(b):
-        parts[b] = encode_rows(values[cuts[b] : cuts[b + 1]])
+        parts[b] = encode_block(values[cuts[b] : cuts[b + 1]], buffers[b] if buffers is not None else None)
 
     pool = [threading.Thread(target=work, args=(b,), name="helidyn-csv-encoder") for b in range(1, n)]
     for t in pool:
@@ -100,7 +114,7 @@ def encode_row_parts(values) -> list:
     for t in pool:
         t.join()
     if any(p is None for p in parts):  # a thread failed (no memory): the whole block in this one
-        return [encode_rows(values)]
+        return [encode_block(values)]
     return parts
 
 
@@ -128,6 +142,7 @@ class BlockCsvWriter:
         _replace_regular_file(self.path)
         self._f = open(self.path, "wb", buffering=0)  # unbuffered: what write() took is in the file
         self._size = 0
+        self._buffers: list = []  # the text's buffers, reused block after block (encode_row_parts)
         self._write((",".join(self.columns) + "\n").encode())
 
     def _write(self, data: bytes) -> None:
@@ -147,7 +162,7 @@ class BlockCsvWriter:
         if len(rows):
             start = self._size
             try:
-                for text in encode_row_parts(rows):
+                for text in encode_row_parts(rows, self._buffers):
                     self._write(text)
             except OSError:  # whole blocks only: the parts already written go too
                 self._f.truncate(start)
