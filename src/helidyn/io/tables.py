@@ -121,8 +121,9 @@ def encode_row_parts(values, buffers=None) -> list:
 def _replace_regular_file(path: str) -> None:
     """Remove an earlier regular file at ``path`` (not a link, a device or a pipe) before it is written
     anew.  Truncating it in place, as ``open(path, "wb")`` does, makes ext4 write the new file out
-    when it is closed (its ``auto_da_alloc`` guard for files rewritten in place): for a long run's
-    history that close took 0.17-0.3 s here.  A new file is written back by the system in its own time."""
+    when it is closed (its ``auto_da_alloc`` guard for files rewritten in place): for a 2000 s run's
+    385 MB history that close took 0.16-0.17 s here, against 0.03 s to remove the earlier file first.
+    A new file is written back by the system in its own time."""
     try:
         if os.path.isfile(path) and not os.path.islink(path):
             os.unlink(path)
