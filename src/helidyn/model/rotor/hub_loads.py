@@ -61,6 +61,15 @@ def profile_drag_from(ct, inv_sigma_a):
 
 
 @njit(inline="always")
+def pitch_flap_terms(theta0, a1c, b1c, k1, a0, a1, b1, a1p, b1p):
+    """The combinations the closed forms of the H and Y forces, the torque, the hub moments and the
+    lift moments share (TM-84281 App. C; docs/equations 2.5): the pitch with the pitch-flap coupling,
+    ``T = theta0 - K1 a0``, ``A' = A1c - K1 a1``, ``B' = B1c - K1 b1``, and the flapping rates with
+    the cross flapping, ``x1 = b1' - a1``, ``x2 = a1' + b1``."""
+    return theta0 - k1 * a0, a1c - k1 * a1, b1c - k1 * b1, b1p - a1, a1p + b1
+
+
+@njit(inline="always")
 def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0p, a1p, b1p, o=0):
     """H/F0, Y/F0 and Q/(F0 R) in hub-wind axes (TM-84281 App. C; docs/equations 2.5, verified forms)."""
     eps = rp[o + RP_EPS]
@@ -74,11 +83,7 @@ def hub_wind_forces(rp, mu, lam, pb, qb, theta0, a1c, b1c, delta, a0, a1, b1, a0
     c4 = 0.25 - 2.0 / 3.0 * eps + 0.5 * eps * eps
     tw = 2.0 / 3.0 - eps
     th = 1.0 / 3.0 - 0.5 * eps
-    big_t = theta0 - k1 * a0
-    aa = a1c - k1 * a1
-    bb = b1c - k1 * b1
-    x1 = b1p - a1
-    x2 = a1p + b1
+    big_t, aa, bb, x1, x2 = pitch_flap_terms(theta0, a1c, b1c, k1, a0, a1, b1, a1p, b1p)
     mu2 = mu * mu
 
     h = (
@@ -183,11 +188,7 @@ def hub_wind_moments(
     e2 = 1.0 - eps * eps
     e1 = 1.0 - eps
     mu2 = mu * mu
-    big_t = theta0 - k1 * a0
-    aa = a1c - k1 * a1
-    bb = b1c - k1 * b1
-    x1 = b1p - a1
-    x2 = a1p + b1
+    big_t, aa, bb, x1, x2 = pitch_flap_terms(theta0, a1c, b1c, k1, a0, a1, b1, a1p, b1p)
     sb = rp[o + RP_MBETA] / rp[o + RP_G]  # first mass moment of the blade about the hinge, slug ft
     er = eps * r
     w2 = omega * omega
@@ -247,11 +248,7 @@ def lift_moments_over_f0(rp, mu, lam, pba, qba, theta0, a1c, b1c, a0, a1, b1, a0
     j1 = 0.5 * (1.0 - eps * eps)
     j2 = (1.0 - eps * eps * eps) / 3.0
     j3 = 0.25 * (1.0 - eps * eps * eps * eps)
-    big_t = theta0 - k1 * a0
-    aa = a1c - k1 * a1
-    bb = b1c - k1 * b1
-    x1 = b1p - a1
-    x2 = a1p + b1
+    big_t, aa, bb, x1, x2 = pitch_flap_terms(theta0, a1c, b1c, k1, a0, a1, b1, a1p, b1p)
     mu2 = mu * mu
     cs = (
         -0.5 * bb * j3
